@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(twr_convoy VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+# Lockstep runs must equal the offline runner byte for byte: keep floating point
+# strict (no -ffast-math, no -march=native, no FMA contraction).
+add_compile_options(-ffp-contract=off)
+
+option(TWR_WERROR "Treat warnings as errors" OFF)
+set(TWR_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(TWR_WERROR)
+  list(APPEND TWR_WARNINGS -Werror)
+endif()
+
+# Applies the project's warning set to one of its own targets (never to generated code).
+function(twr_warnings target)
+  target_compile_options(${target} PRIVATE ${TWR_WARNINGS})
+endfunction()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(GTest REQUIRED)
+
+enable_testing()
+include(GoogleTest)
+
+add_subdirectory(core)
+add_subdirectory(cli)
+add_subdirectory(sim_world)
+add_subdirectory(tests)

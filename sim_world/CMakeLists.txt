@@ -1,0 +1,10 @@
+# twr_world: the world's physics and the offline runner (pure; no DDS).
+add_library(twr_world offline.cpp world.cpp)
+add_library(twr::world ALIAS twr_world)
+target_include_directories(twr_world PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(twr_world PUBLIC twr_core)
+twr_warnings(twr_world)
+
+add_executable(twr-sim sim_main.cpp)
+target_link_libraries(twr-sim PRIVATE twr_world twr_cli)
+twr_warnings(twr-sim)

@@ -1,0 +1,91 @@
+#include "sim_world/offline.hpp"
+
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/profile.hpp"
+
+namespace twr::sim {
+
+Scenario paper_scenario(int followers) {
+  if (followers < 1) {
+    throw std::invalid_argument("followers must be >= 1 (got " + std::to_string(followers) + ")");
+  }
+  Scenario s;
+  s.name = "paper";
+  s.duration = core::kPaperDuration;
+  s.leader_profile = core::paper_profile;
+  s.robots.push_back({0, -1, {0.0, 0.0, 0.0}});  // B, eq. (31)
+  for (int i = 1; i <= followers; ++i) {
+    s.robots.push_back({i, i - 1, {-0.5 * i, 1.0 * i, core::kPi / 2.0}});  // A for i = 1
+  }
+  return s;
+}
+
+void run_offline(const Scenario& scenario, const core::ControllerSpec& controller,
+                 const OfflineOptions& options, const std::function<void(const Row&)>& sink) {
+  const double duration = options.duration.value_or(scenario.duration);
+  if (!(duration >= 0.0) || !std::isfinite(duration)) {
+    std::ostringstream msg;
+    msg << "duration must be finite and >= 0 (got " << duration << ")";
+    throw std::invalid_argument(msg.str());
+  }
+  if (scenario.robots.empty()) throw std::invalid_argument("scenario has no robots");
+  std::vector<RobotBody> bodies;
+  std::map<int, std::size_t> index;
+  for (const ScenarioRobot& r : scenario.robots) {
+    index[r.id] = bodies.size();
+    bodies.push_back({r.id, r.start, scenario.limits});
+  }
+  std::vector<std::size_t> target(scenario.robots.size(), 0);
+  for (std::size_t i = 1; i < scenario.robots.size(); ++i) {
+    const auto it = index.find(scenario.robots[i].target);
+    if (it == index.end() || it->second == i) {
+      throw std::invalid_argument("robot " + std::to_string(scenario.robots[i].id) +
+                                  " tracks unknown robot " +
+                                  std::to_string(scenario.robots[i].target));
+    }
+    target[i] = it->second;
+  }
+  World world(std::move(bodies), options.dt);
+  const core::Tracker tracker(controller, options.tracker);
+
+  const auto steps = static_cast<std::uint64_t>(std::floor(duration / options.dt + 1e-9));
+  std::vector<std::optional<core::Velocity>> commands(scenario.robots.size());
+  std::vector<std::optional<core::PostureError>> errors(scenario.robots.size());
+  for (std::uint64_t k = 0;; ++k) {
+    const auto states = world.states();
+    const double t = world.time();
+    // Every robot answers state k from state k alone, as it does over DDS.
+    commands[0] = scenario.leader_profile(t);
+    for (std::size_t i = 1; i < states.size(); ++i) {
+      const BodyState& own = states[i];
+      const BodyState& ref = states[target[i]];
+      errors[i] = core::body_frame_error(own.pose, ref.pose);
+      // Bad numbers give no command: brake (the world treats zero as a stop).
+      commands[i] = tracker.command(*errors[i], ref.velocity).value_or(core::Velocity{});
+    }
+    for (std::size_t i = 0; i < states.size(); ++i) {
+      sink(Row{t, states[i].id, scenario.robots[i].target, states[i].pose, states[i].velocity,
+               errors[i]});
+    }
+    if (k == steps) break;
+    world.step(commands);
+  }
+}
+
+void write_csv_row(std::FILE* out, const Row& row) {
+  std::fprintf(out, "%.17g,%d,", row.t, row.robot);
+  if (row.target >= 0) std::fprintf(out, "%d", row.target);
+  std::fprintf(out, ",%.17g,%.17g,%.17g,%.17g,%.17g,", row.pose.x, row.pose.y, row.pose.psi,
+               row.velocity.u, row.velocity.r);
+  if (row.error) {
+    std::fprintf(out, "%.17g,%.17g,%.17g\n", row.error->x_e, row.error->y_e, row.error->psi_e);
+  } else {
+    std::fputs(",,\n", out);
+  }
+}
+
+}  // namespace twr::sim

@@ -1,0 +1,12 @@
+add_executable(twr_core_test
+  metrics_test.cpp
+  pole_design_test.cpp
+  posture_test.cpp
+  profile_test.cpp
+  standstill_test.cpp
+  trackers_test.cpp
+  unicycle_test.cpp
+)
+target_link_libraries(twr_core_test PRIVATE twr_core GTest::gmock_main)
+twr_warnings(twr_core_test)
+gtest_discover_tests(twr_core_test PROPERTIES LABELS "unit;core" TIMEOUT 60)
