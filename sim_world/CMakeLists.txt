@@ -8,3 +8,12 @@ twr_warnings(twr_world)
 add_executable(twr-sim sim_main.cpp)
 target_link_libraries(twr-sim PRIVATE twr_world twr_cli)
 twr_warnings(twr-sim)
+
+add_library(twr_paper paper.cpp plots.cpp)
+target_include_directories(twr_paper PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(twr_paper PUBLIC twr_world)
+twr_warnings(twr_paper)
+
+add_executable(twr-paper paper_main.cpp)
+target_link_libraries(twr-paper PRIVATE twr_paper CLI11::CLI11)
+twr_warnings(twr-paper)
