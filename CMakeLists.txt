@@ -27,6 +27,7 @@ endfunction()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 enable_testing()
 include(GoogleTest)

@@ -2,10 +2,12 @@
 add_library(twr_core
   controllers.cpp
   envelope.cpp
+  follower.cpp
   metrics.cpp
   pole_design.cpp
   posture.cpp
   profile.cpp
+  spacing.cpp
   trackers.cpp
   unicycle.cpp
 )

@@ -1,11 +1,12 @@
 #include "sim_world/offline.hpp"
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 
-#include "core/profile.hpp"
+#include "core/follower.hpp"
 
 namespace twr::sim {
 
@@ -16,7 +17,7 @@ Scenario paper_scenario(int followers) {
   Scenario s;
   s.name = "paper";
   s.duration = core::kPaperDuration;
-  s.leader_profile = core::paper_profile;
+  s.spacing = {0.0, 0.0};
   s.robots.push_back({0, -1, {0.0, 0.0, 0.0}});  // B, eq. (31)
   for (int i = 1; i <= followers; ++i) {
     s.robots.push_back({i, i - 1, {-0.5 * i, 1.0 * i, core::kPi / 2.0}});  // A for i = 1
@@ -24,8 +25,33 @@ Scenario paper_scenario(int followers) {
   return s;
 }
 
-void run_offline(const Scenario& scenario, const core::ControllerSpec& controller,
-                 const OfflineOptions& options, const std::function<void(const Row&)>& sink) {
+Scenario line_scenario(int followers, double spacing_m, core::LeaderProfile::Shape profile,
+                       double duration, core::Spacing spacing) {
+  if (followers < 1) {
+    throw std::invalid_argument("followers must be >= 1 (got " + std::to_string(followers) + ")");
+  }
+  Scenario s;
+  s.name = "line";
+  s.duration = duration;
+  s.profile = std::move(profile);
+  s.spacing = spacing;
+  s.robots.push_back({0, -1, {0.0, 0.0, 0.0}});
+  for (int i = 1; i <= followers; ++i) s.robots.push_back({i, i - 1, {-spacing_m * i, 0.0, 0.0}});
+  return s;
+}
+
+void track_proximity(std::span<const BodyState> states, double t, Proximity& p) {
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    for (std::size_t j = i + 1; j < states.size(); ++j) {
+      const double d = std::hypot(states[i].pose.x - states[j].pose.x,
+                                  states[i].pose.y - states[j].pose.y);
+      if (d < p.min_distance) p = {d, t, states[i].id, states[j].id};
+    }
+  }
+}
+
+Proximity run_offline(const Scenario& scenario, const core::ControllerSpec& controller,
+                      const OfflineOptions& options, const std::function<void(const Row&)>& sink) {
   const double duration = options.duration.value_or(scenario.duration);
   if (!(duration >= 0.0) || !std::isfinite(duration)) {
     std::ostringstream msg;
@@ -40,6 +66,8 @@ void run_offline(const Scenario& scenario, const core::ControllerSpec& controlle
     bodies.push_back({r.id, r.start, scenario.limits});
   }
   std::vector<std::size_t> target(scenario.robots.size(), 0);
+  std::vector<core::Follower> followers;
+  const core::Tracker tracker(controller, options.tracker);
   for (std::size_t i = 1; i < scenario.robots.size(); ++i) {
     const auto it = index.find(scenario.robots[i].target);
     if (it == index.end() || it->second == i) {
@@ -48,24 +76,29 @@ void run_offline(const Scenario& scenario, const core::ControllerSpec& controlle
                                   std::to_string(scenario.robots[i].target));
     }
     target[i] = it->second;
+    followers.emplace_back(tracker, scenario.spacing);
   }
   World world(std::move(bodies), options.dt);
-  const core::Tracker tracker(controller, options.tracker);
+  const core::LeaderProfile leader(scenario.profile, scenario.robots[0].start, duration);
 
   const auto steps = static_cast<std::uint64_t>(std::floor(duration / options.dt + 1e-9));
   std::vector<std::optional<core::Velocity>> commands(scenario.robots.size());
   std::vector<std::optional<core::PostureError>> errors(scenario.robots.size());
+  Proximity proximity{std::numeric_limits<double>::infinity(), 0.0, -1, -1};
   for (std::uint64_t k = 0;; ++k) {
     const auto states = world.states();
     const double t = world.time();
+    track_proximity(states, t, proximity);
     // Every robot answers state k from state k alone, as it does over DDS.
-    commands[0] = scenario.leader_profile(t);
+    commands[0] = leader.at(t);
     for (std::size_t i = 1; i < states.size(); ++i) {
-      const BodyState& own = states[i];
       const BodyState& ref = states[target[i]];
-      errors[i] = core::body_frame_error(own.pose, ref.pose);
-      // Bad numbers give no command: brake (the world treats zero as a stop).
-      commands[i] = tracker.command(*errors[i], ref.velocity).value_or(core::Velocity{});
+      core::Follower& f = followers[i - 1];
+      f.observe_target({t, ref.pose, ref.velocity});
+      const auto out = f.step(states[i].pose);
+      errors[i] = out ? std::optional(out->error) : std::nullopt;
+      // No usable command: brake (the world treats zero as a stop).
+      commands[i] = out ? out->command : core::Velocity{};
     }
     for (std::size_t i = 0; i < states.size(); ++i) {
       sink(Row{t, states[i].id, scenario.robots[i].target, states[i].pose, states[i].velocity,
@@ -74,6 +107,7 @@ void run_offline(const Scenario& scenario, const core::ControllerSpec& controlle
     if (k == steps) break;
     world.step(commands);
   }
+  return proximity;
 }
 
 void write_csv_row(std::FILE* out, const Row& row) {

@@ -1,6 +1,6 @@
 #pragma once
 // The offline runner: a whole scenario in one process, no DDS, with the same core code
-// (world physics, leader profile, tracker) that the live processes run.
+// (world physics, leader profile, follower step) that the live processes run.
 
 #include <cstdio>
 #include <functional>
@@ -10,7 +10,8 @@
 
 #include "core/controllers.hpp"
 #include "core/posture.hpp"
-#include "core/unicycle.hpp"
+#include "core/profile.hpp"
+#include "core/spacing.hpp"
 #include "sim_world/world.hpp"
 
 namespace twr::sim {
@@ -27,13 +28,20 @@ struct Scenario {
   std::vector<ScenarioRobot> robots;  ///< robots[0] is the leader
   double duration = 0.0;              ///< [s]
   WheelLimits limits;                 ///< for every robot
-  std::function<core::Velocity(double)> leader_profile;
+  core::LeaderProfile::Shape profile;  ///< the leader's; monostate is the paper's eq. (32)
+  core::Spacing spacing;              ///< for every follower
+  double robot_radius = 0.15;         ///< for the collision check [m]
 };
 
 /// Section IV of the paper: B (the leader, id 0) at (0, 0, 0) driving eq. (32) for 2 pi s;
 /// follower 1 (A) at (-0.5, 1, 90 deg). Further followers i > 1 start at (-0.5 i, i, 90 deg)
-/// and track i - 1. No wheel limits.
+/// and track i - 1. No wheel limits, no spacing (gap_s = d0 = 0), as in the paper.
 Scenario paper_scenario(int followers = 1);
+
+/// A chain in a line: the leader at (0, 0, 0), follower i at (-i spacing, 0, 0) tracking
+/// i - 1, all at rest. With spacing = d0 every follower starts on its reference.
+Scenario line_scenario(int followers, double spacing_m, core::LeaderProfile::Shape profile,
+                       double duration, core::Spacing spacing);
 
 /// One robot at one step: what a recording row holds.
 struct Row {
@@ -46,16 +54,27 @@ struct Row {
 };
 
 struct OfflineOptions {
-  double dt = 0.001;                    ///< [s]
-  std::optional<double> duration;       ///< [s]; the scenario's when empty
+  double dt = 0.001;               ///< [s]
+  std::optional<double> duration;  ///< [s]; the scenario's when empty
   core::TrackerOptions tracker;
+};
+
+/// Closest approach of any two robot centres over the run.
+struct Proximity {
+  double min_distance = 0.0;  ///< [m]; infinity with fewer than two robots
+  double t = 0.0;             ///< when [s]
+  int a = -1, b = -1;         ///< which robots
 };
 
 /// Runs `scenario` with every follower using `controller`. Calls `sink` for every robot at
 /// every step k = 0..N, N = floor(duration / dt), in robot order. Throws
 /// std::invalid_argument for bad options or a scenario that names an unknown target.
-void run_offline(const Scenario& scenario, const core::ControllerSpec& controller,
-                 const OfflineOptions& options, const std::function<void(const Row&)>& sink);
+Proximity run_offline(const Scenario& scenario, const core::ControllerSpec& controller,
+                      const OfflineOptions& options,
+                      const std::function<void(const Row&)>& sink);
+
+/// Updates `p` with the closest pair among `states` at time t.
+void track_proximity(std::span<const BodyState> states, double t, Proximity& p);
 
 /// The recording's columns, in order: t,robot,target,x,y,psi,u,r,x_e,y_e,psi_e.
 inline constexpr const char* kCsvHeader = "t,robot,target,x,y,psi,u,r,x_e,y_e,psi_e";

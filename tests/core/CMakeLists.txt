@@ -1,8 +1,10 @@
 add_executable(twr_core_test
+  leader_profile_test.cpp
   metrics_test.cpp
   pole_design_test.cpp
   posture_test.cpp
   profile_test.cpp
+  spacing_test.cpp
   standstill_test.cpp
   trackers_test.cpp
   unicycle_test.cpp

@@ -1,0 +1,116 @@
+#include "cli/convoy_flags.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <stdexcept>
+
+namespace twr::cli {
+
+void add_profile_flags(CLI::App& app, ProfileFlags& f) {
+  const std::string group = "Leader profile";
+  app.add_option("--profile", f.profile, "paper (eq. 32), circle, figure8, stop-and-go, waypoints")
+      ->check(CLI::IsMember({"paper", "circle", "figure8", "stop-and-go", "waypoints"}))
+      ->capture_default_str()
+      ->group(group);
+  app.add_option("--waypoints", f.waypoints_file,
+                 "waypoints profile: YAML file with 'points: [[x, y], ...]' [m]")
+      ->check(CLI::ExistingFile)
+      ->group(group);
+  app.add_option("--speed", f.speed, "cruise speed [m/s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str()
+      ->group(group);
+  app.add_option("--radius", f.radius, "circle / figure8 radius [m] (circle: < 0 turns right)")
+      ->capture_default_str()
+      ->group(group);
+  app.add_option("--accel", f.accel, "stop-and-go ramp [m/s^2]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str()
+      ->group(group);
+  app.add_option("--go-s", f.go_s, "stop-and-go: time at speed per cycle [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str()
+      ->group(group);
+  app.add_option("--stop-s", f.stop_s, "stop-and-go: time stopped per cycle [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str()
+      ->group(group);
+  app.add_option("--turn-rate", f.turn_rate, "waypoints: turn-in-place rate [rad/s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str()
+      ->group(group);
+}
+
+core::WaypointProfile read_waypoints(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument("--waypoints " + path + ": " + e.what());
+  }
+  const YAML::Node points = root["points"];
+  if (!points || !points.IsSequence()) {
+    throw std::invalid_argument("--waypoints " + path + ": needs a 'points' list of [x, y]");
+  }
+  core::WaypointProfile w;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const YAML::Node p = points[i];
+    if (!p.IsSequence() || p.size() != 2) {
+      throw std::invalid_argument("--waypoints " + path + ": points[" + std::to_string(i) +
+                                  "] (line " + std::to_string(p.Mark().line + 1) +
+                                  ") must be [x, y]");
+    }
+    try {
+      w.points.push_back({p[0].as<double>(), p[1].as<double>()});
+    } catch (const YAML::Exception&) {
+      throw std::invalid_argument("--waypoints " + path + ": points[" + std::to_string(i) +
+                                  "] (line " + std::to_string(p.Mark().line + 1) +
+                                  ") is not two numbers");
+    }
+  }
+  return w;
+}
+
+core::LeaderProfile::Shape profile_shape(const ProfileFlags& f) {
+  if (f.profile == "paper") return std::monostate{};
+  if (f.profile == "circle") return core::CircleProfile{f.speed, f.radius};
+  if (f.profile == "figure8") return core::FigureEightProfile{f.speed, f.radius};
+  if (f.profile == "stop-and-go") {
+    return core::StopAndGoProfile{f.speed, f.accel, f.go_s, f.stop_s};
+  }
+  if (f.profile == "waypoints") {
+    if (f.waypoints_file.empty()) {
+      throw std::invalid_argument("--profile waypoints needs --waypoints FILE");
+    }
+    core::WaypointProfile w = read_waypoints(f.waypoints_file);
+    w.speed = f.speed;
+    w.turn_rate = f.turn_rate;
+    return w;
+  }
+  throw std::invalid_argument("--profile: unknown profile '" + f.profile + "'");
+}
+
+void add_spacing_flags(CLI::App& app, SpacingFlags& f) {
+  const std::string group = "Spacing";
+  auto* gap_s = app.add_option("--gap-s", f.gap_s, "time gap to the target [s]")
+                    ->check(CLI::NonNegativeNumber)
+                    ->capture_default_str()
+                    ->group(group);
+  auto* d0 = app.add_option("--d0", f.d0, "standstill distance behind the target [m]")
+                 ->check(CLI::NonNegativeNumber)
+                 ->capture_default_str()
+                 ->group(group);
+  app.add_option("--gap-m", f.gap_m, "pure distance gap along the target's path [m]")
+      ->check(CLI::NonNegativeNumber)
+      ->excludes(gap_s)
+      ->excludes(d0)
+      ->group(group);
+}
+
+core::Spacing spacing(const SpacingFlags& f) {
+  const core::Spacing s = f.gap_m ? core::Spacing::distance(*f.gap_m) : core::Spacing{f.gap_s, f.d0};
+  s.validate();
+  return s;
+}
+
+}  // namespace twr::cli

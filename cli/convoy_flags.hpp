@@ -1,0 +1,45 @@
+#pragma once
+// Command-line flags for a leader's profile and a follower's spacing.
+
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+
+#include "core/profile.hpp"
+#include "core/spacing.hpp"
+
+namespace twr::cli {
+
+struct ProfileFlags {
+  std::string profile = "paper";
+  std::string waypoints_file;  ///< YAML: points: [[x, y], ...]
+  double speed = 1.0;          ///< [m/s]
+  double radius = 3.0;         ///< circle / figure-eight [m]
+  double accel = 0.5;          ///< stop-and-go ramps [m/s^2]
+  double go_s = 5.0;           ///< stop-and-go [s]
+  double stop_s = 3.0;         ///< stop-and-go [s]
+  double turn_rate = 1.0;      ///< waypoints [rad/s]
+};
+
+/// Adds --profile (paper|circle|figure8|stop-and-go|waypoints), --waypoints FILE, --speed,
+/// --radius, --accel, --go-s, --stop-s, --turn-rate.
+void add_profile_flags(CLI::App& app, ProfileFlags& flags);
+
+/// The shape the flags name. Throws std::invalid_argument naming the flag and value, or
+/// the file, line and field of a bad waypoints file.
+core::LeaderProfile::Shape profile_shape(const ProfileFlags& flags);
+
+/// Reads a waypoints YAML file: `points: [[x, y], ...]` (metres).
+core::WaypointProfile read_waypoints(const std::string& path);
+
+struct SpacingFlags {
+  double gap_s = 1.0;            ///< [s]
+  double d0 = 0.5;               ///< [m]
+  std::optional<double> gap_m;   ///< pure distance gap [m]
+};
+
+/// Adds --gap-s, --d0 and --gap-m (which excludes the other two).
+void add_spacing_flags(CLI::App& app, SpacingFlags& flags);
+core::Spacing spacing(const SpacingFlags& flags);
+
+}  // namespace twr::cli

@@ -1,0 +1,41 @@
+#pragma once
+// One follower's control step, the same in the offline runner and the live process:
+// target history -> reference (spacing) -> body-frame error (eq. 8) -> tracker -> command.
+
+#include <optional>
+
+#include "core/controllers.hpp"
+#include "core/spacing.hpp"
+
+namespace twr::core {
+
+struct FollowerStep {
+  Velocity command;
+  PostureError error;  ///< to the reference, eq. (8)
+  Reference reference;
+};
+
+class Follower {
+ public:
+  /// Throws std::invalid_argument for a bad spacing or history capacity.
+  Follower(Tracker tracker, Spacing spacing, std::size_t history_capacity = 1 << 16);
+
+  /// Feeds the target's state (in time order; see PathHistory::push).
+  bool observe_target(const TargetSample& sample) noexcept;
+
+  /// Command for the follower at posture `own`, against the reference at the newest
+  /// target sample's time. std::nullopt when there is no target sample yet or the numbers
+  /// are bad: the caller brakes. Never throws, never allocates.
+  std::optional<FollowerStep> step(const Posture& own) noexcept;
+
+  const Tracker& tracker() const noexcept { return tracker_; }
+  const Spacing& spacing() const noexcept { return spacing_; }
+  const PathHistory& history() const noexcept { return history_; }
+
+ private:
+  Tracker tracker_;
+  Spacing spacing_;
+  PathHistory history_;
+};
+
+}  // namespace twr::core
