@@ -1,5 +1,5 @@
 # twr_cli: command-line flag groups shared by the programs (CLI11, yaml-cpp).
-add_library(twr_cli controller_flags.cpp convoy_flags.cpp)
+add_library(twr_cli controller_flags.cpp convoy_flags.cpp dds_flags.cpp shutdown.cpp)
 add_library(twr::cli ALIAS twr_cli)
 target_include_directories(twr_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(twr_cli PUBLIC twr_core CLI11::CLI11 yaml-cpp)

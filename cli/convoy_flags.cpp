@@ -35,10 +35,19 @@ void add_profile_flags(CLI::App& app, ProfileFlags& f) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str()
       ->group(group);
+  app.add_option("--start-accel", f.start_accel,
+                 "ramp the speed up from rest at this rate [m/s^2] (default: 0.5; paper: 0, "
+                 "it starts at 1 m/s)")
+      ->check(CLI::NonNegativeNumber)
+      ->group(group);
   app.add_option("--turn-rate", f.turn_rate, "waypoints: turn-in-place rate [rad/s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str()
       ->group(group);
+}
+
+double start_accel(const ProfileFlags& f) {
+  return f.start_accel.value_or(f.profile == "paper" ? 0.0 : kDefaultStartAccel);
 }
 
 core::WaypointProfile read_waypoints(const std::string& path) {

@@ -19,15 +19,21 @@ struct ProfileFlags {
   double go_s = 5.0;           ///< stop-and-go [s]
   double stop_s = 3.0;         ///< stop-and-go [s]
   double turn_rate = 1.0;      ///< waypoints [rad/s]
+  std::optional<double> start_accel;  ///< speed ramp from rest [m/s^2]
 };
 
 /// Adds --profile (paper|circle|figure8|stop-and-go|waypoints), --waypoints FILE, --speed,
-/// --radius, --accel, --go-s, --stop-s, --turn-rate.
+/// --radius, --accel, --go-s, --stop-s, --turn-rate, --start-accel.
 void add_profile_flags(CLI::App& app, ProfileFlags& flags);
 
 /// The shape the flags name. Throws std::invalid_argument naming the flag and value, or
 /// the file, line and field of a bad waypoints file.
 core::LeaderProfile::Shape profile_shape(const ProfileFlags& flags);
+
+/// The start ramp: --start-accel, else 0 for the paper (it starts at 1 m/s) and
+/// kDefaultStartAccel for the other profiles.
+inline constexpr double kDefaultStartAccel = 0.5;  // [m/s^2]
+double start_accel(const ProfileFlags& flags);
 
 /// Reads a waypoints YAML file: `points: [[x, y], ...]` (metres).
 core::WaypointProfile read_waypoints(const std::string& path);

@@ -58,8 +58,13 @@ Velocity paper_profile(double t) {
   return {1.0, t < kPi ? 1.0 : -1.0};                          // eq. (32)
 }
 
-LeaderProfile::LeaderProfile(Shape shape, Posture start, double duration)
-    : shape_(std::move(shape)), duration_(duration) {
+LeaderProfile::LeaderProfile(Shape shape, Posture start, double duration, double start_accel)
+    : shape_(std::move(shape)), duration_(duration), start_accel_(start_accel) {
+  if (!(start_accel >= 0.0) || !std::isfinite(start_accel)) {
+    std::ostringstream msg;
+    msg << "start_accel must be finite and >= 0 (got " << start_accel << ")";
+    throw std::invalid_argument(msg.str());
+  }
   if (!(duration >= 0.0) || !std::isfinite(duration)) {
     std::ostringstream msg;
     msg << "profile duration must be finite and >= 0 (got " << duration << ")";
@@ -118,7 +123,13 @@ Velocity LeaderProfile::at(double t) const noexcept {
       return it == legs.end() ? Velocity{} : it->v;
     }
   };
-  return std::visit(Eval{t, legs_}, shape_);
+  const Velocity v = std::visit(Eval{t, legs_}, shape_);
+  const double ramp = start_accel_ * t;  // the speed the start ramp allows [m/s]
+  if (start_accel_ > 0.0 && std::abs(v.u) > ramp) {
+    const double scale = ramp / std::abs(v.u);
+    return {v.u * scale, v.r * scale};
+  }
+  return v;
 }
 
 }  // namespace twr::core

@@ -60,8 +60,10 @@ class LeaderProfile {
   using Shape = std::variant<std::monostate, CircleProfile, FigureEightProfile,
                              StopAndGoProfile, WaypointProfile>;  // monostate = the paper
 
-  /// Throws std::invalid_argument naming the field and value.
-  LeaderProfile(Shape shape, Posture start, double duration);
+  /// `start_accel` [m/s^2] ramps the speed up from rest at the start (0 = none: the
+  /// shape's speed at once, as the paper does); the yaw rate is scaled with it, so the
+  /// path is the same. Throws std::invalid_argument naming the field and value.
+  LeaderProfile(Shape shape, Posture start, double duration, double start_accel = 0.0);
 
   /// Velocity to hold over [t, t + dt). Never throws; t outside [0, duration) gives (0, 0).
   Velocity at(double t) const noexcept;
@@ -76,6 +78,7 @@ class LeaderProfile {
   };
   Shape shape_;
   double duration_;
+  double start_accel_;
   std::string name_;
   std::vector<Leg> legs_;
 };

@@ -5,8 +5,14 @@ target_include_directories(twr_world PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(twr_world PUBLIC twr_core)
 twr_warnings(twr_world)
 
+# twr_live_world: the same world over DDS (lockstep), and its YAML robots file.
+add_library(twr_live_world live_world.cpp world_file.cpp)
+target_include_directories(twr_live_world PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(twr_live_world PUBLIC twr_world twr_comm twr_cli yaml-cpp)
+twr_warnings(twr_live_world)
+
 add_executable(twr-sim sim_main.cpp)
-target_link_libraries(twr-sim PRIVATE twr_world twr_cli)
+target_link_libraries(twr-sim PRIVATE twr_live_world twr_cli)
 twr_warnings(twr-sim)
 
 add_library(twr_paper paper.cpp plots.cpp)

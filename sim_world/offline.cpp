@@ -18,6 +18,7 @@ Scenario paper_scenario(int followers) {
   s.name = "paper";
   s.duration = core::kPaperDuration;
   s.spacing = {0.0, 0.0};
+  s.robot_radius = 0.0;  // A converges onto B's posture itself: point robots, no collisions
   s.robots.push_back({0, -1, {0.0, 0.0, 0.0}});  // B, eq. (31)
   for (int i = 1; i <= followers; ++i) {
     s.robots.push_back({i, i - 1, {-0.5 * i, 1.0 * i, core::kPi / 2.0}});  // A for i = 1
@@ -79,7 +80,8 @@ Proximity run_offline(const Scenario& scenario, const core::ControllerSpec& cont
     followers.emplace_back(tracker, scenario.spacing);
   }
   World world(std::move(bodies), options.dt);
-  const core::LeaderProfile leader(scenario.profile, scenario.robots[0].start, duration);
+  const core::LeaderProfile leader(scenario.profile, scenario.robots[0].start, duration,
+                                   scenario.leader_start_accel);
 
   const auto steps = static_cast<std::uint64_t>(std::floor(duration / options.dt + 1e-9));
   std::vector<std::optional<core::Velocity>> commands(scenario.robots.size());

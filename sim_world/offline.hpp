@@ -29,13 +29,15 @@ struct Scenario {
   double duration = 0.0;              ///< [s]
   WheelLimits limits;                 ///< for every robot
   core::LeaderProfile::Shape profile;  ///< the leader's; monostate is the paper's eq. (32)
+  double leader_start_accel = 0.0;    ///< the leader's speed ramp from rest [m/s^2]
   core::Spacing spacing;              ///< for every follower
   double robot_radius = 0.15;         ///< for the collision check [m]
 };
 
 /// Section IV of the paper: B (the leader, id 0) at (0, 0, 0) driving eq. (32) for 2 pi s;
 /// follower 1 (A) at (-0.5, 1, 90 deg). Further followers i > 1 start at (-0.5 i, i, 90 deg)
-/// and track i - 1. No wheel limits, no spacing (gap_s = d0 = 0), as in the paper.
+/// and track i - 1. No wheel limits, no spacing (gap_s = d0 = 0) and point robots (radius 0:
+/// A converges onto B itself), as in the paper.
 Scenario paper_scenario(int followers = 1);
 
 /// A chain in a line: the leader at (0, 0, 0), follower i at (-i spacing, 0, 0) tracking

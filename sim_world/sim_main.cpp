@@ -1,54 +1,94 @@
-// twr-sim: the world. With --offline, runs a whole scenario in this one process.
+// twr-sim: the world. --lockstep runs the live world over DDS in lockstep with the robot
+// processes; --offline runs the same scenario with leader and followers in this process.
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <memory>
 
 #include "cli/controller_flags.hpp"
 #include "cli/convoy_flags.hpp"
+#include "cli/dds_flags.hpp"
+#include "cli/shutdown.hpp"
+#include "comm/transport.hpp"
+#include "sim_world/live_world.hpp"
 #include "sim_world/offline.hpp"
+#include "sim_world/world_file.hpp"
 
 namespace {
 
-struct OfflineFlags {
+struct Flags {
+  bool offline = false;
+  bool lockstep = false;
   std::string scenario = "paper";
+  std::string robots_file;
   int followers = 1;
+  std::optional<double> line_spacing;  // [m]
   double dt = 0.001;
   std::optional<double> duration;
+  bool forever = false;
+  std::optional<double> max_wheel_accel;
+  std::optional<double> robot_radius;
   std::string csv = "-";
+  std::string record;
+  double start_timeout = 60.0;
+  double silence_timeout = 5.0;
+  twr::cli::DdsFlags dds;
   twr::cli::ControllerFlags controller;
   twr::cli::ProfileFlags profile;
   twr::cli::SpacingFlags spacing;
   bool spacing_given = false;
-  std::optional<double> line_spacing;  // [m]
-  double max_wheel_accel = std::numeric_limits<double>::infinity();
+  bool wheel_speed_given = false;
 };
 
-twr::sim::Scenario make_scenario(const OfflineFlags& f) {
-  if (f.scenario == "paper") {
-    twr::sim::Scenario s = twr::sim::paper_scenario(f.followers);
+// The world's defaults outside the paper scenario (the paper states no limits).
+constexpr double kDefaultWheelSpeed = 1.5;  // [m/s]
+constexpr double kDefaultWheelAccel = 3.0;  // [m/s^2]
+
+twr::sim::Scenario make_scenario(const Flags& f) {
+  twr::sim::Scenario s;
+  if (f.scenario == "paper" && f.robots_file.empty()) {
+    s = twr::sim::paper_scenario(f.followers);
     if (f.spacing_given) s.spacing = twr::cli::spacing(f.spacing);
     if (f.profile.profile != "paper") s.profile = twr::cli::profile_shape(f.profile);
-    return s;
+  } else {
+    const twr::core::Spacing sp = twr::cli::spacing(f.spacing);
+    s = twr::sim::line_scenario(f.followers, f.line_spacing.value_or(sp.d0 > 0 ? sp.d0 : 0.5),
+                                twr::cli::profile_shape(f.profile), 30.0, sp);
+    s.limits.max_wheel_speed = kDefaultWheelSpeed;
+    s.limits.max_wheel_accel = kDefaultWheelAccel;
+    if (!f.robots_file.empty()) {
+      s = twr::sim::read_world_file(f.robots_file, s);
+      s.name = "file " + f.robots_file;
+    }
   }
-  const twr::core::Spacing sp = twr::cli::spacing(f.spacing);
-  const double duration = f.duration.value_or(30.0);
-  return twr::sim::line_scenario(f.followers, f.line_spacing.value_or(sp.d0 > 0 ? sp.d0 : 0.5),
-                                 twr::cli::profile_shape(f.profile), duration, sp);
+  if (f.wheel_speed_given) s.limits.max_wheel_speed = f.controller.max_wheel_speed;
+  if (f.max_wheel_accel) s.limits.max_wheel_accel = *f.max_wheel_accel;
+  s.limits.track_width = f.controller.track_width;
+  if (f.robot_radius) s.robot_radius = *f.robot_radius;
+  if (f.duration) s.duration = *f.duration;
+  s.leader_start_accel = twr::cli::start_accel(f.profile);
+  s.limits.validate();
+  return s;
 }
 
-int run_offline_command(const OfflineFlags& f) {
-  twr::sim::Scenario scenario = make_scenario(f);
-  scenario.limits.max_wheel_speed = f.controller.max_wheel_speed;
-  scenario.limits.track_width = f.controller.track_width;
-  scenario.limits.max_wheel_accel = f.max_wheel_accel;
+int report_proximity(const twr::sim::Proximity& near, double radius) {
+  std::fprintf(stderr, "twr-sim: closest approach %.3f m (robots %d and %d at t = %.3f s)\n",
+               near.min_distance, near.a, near.b, near.t);
+  if (near.min_distance < 2.0 * radius) {
+    std::fprintf(stderr, "twr-sim: error: collision: robots %d and %d closer than %.3f m\n",
+                 near.a, near.b, 2.0 * radius);
+    return 3;
+  }
+  return 0;
+}
+
+int run_offline_command(const Flags& f, const twr::sim::Scenario& scenario) {
   const twr::core::ControllerSpec spec = twr::cli::controller_spec(f.controller);
   twr::sim::OfflineOptions options;
   options.dt = f.dt;
-  options.duration = f.duration;
   options.tracker = twr::cli::tracker_options(f.controller);
-
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(nullptr, &std::fclose);
   std::FILE* out = stdout;
   if (f.csv != "-") {
@@ -58,74 +98,115 @@ int run_offline_command(const OfflineFlags& f) {
   }
   std::fprintf(out, "%s\n", twr::sim::kCsvHeader);
   twr::sim::Row last;
+  const int last_id = scenario.robots.back().id;
   const twr::sim::Proximity near =
       twr::sim::run_offline(scenario, spec, options, [&](const twr::sim::Row& row) {
         twr::sim::write_csv_row(out, row);
-        if (row.robot == f.followers) last = row;
+        if (row.robot == last_id) last = row;
       });
   if (std::ferror(out) != 0) throw std::runtime_error("--csv: write to '" + f.csv + "' failed");
-  std::fprintf(stderr, "twr-sim: %s, %s, %d follower(s), dt %g s, t_end %.4f s\n",
-               scenario.name.c_str(), spec.name.c_str(), f.followers, f.dt, last.t);
+  std::fprintf(stderr, "twr-sim: %s, %s, %zu robots, dt %g s, t_end %.4f s\n",
+               scenario.name.c_str(), spec.name.c_str(), scenario.robots.size(), f.dt, last.t);
   if (last.error) {
-    std::fprintf(stderr, "twr-sim: last follower's error x_e %.3g m, y_e %.3g m, psi_e %.3g rad\n",
+    std::fprintf(stderr, "twr-sim: last robot's error x_e %.3g m, y_e %.3g m, psi_e %.3g rad\n",
                  last.error->x_e, last.error->y_e, last.error->psi_e);
   }
-  std::fprintf(stderr, "twr-sim: closest approach %.3f m (robots %d and %d at t = %.3f s)\n",
-               near.min_distance, near.a, near.b, near.t);
-  if (near.min_distance < 2.0 * scenario.robot_radius) {
-    std::fprintf(stderr, "twr-sim: error: collision: robots %d and %d closer than %.3f m\n",
-                 near.a, near.b, 2.0 * scenario.robot_radius);
-    return 3;
-  }
-  return 0;
+  return report_proximity(near, scenario.robot_radius);
+}
+
+int run_live_command(const Flags& f, const twr::sim::Scenario& scenario) {
+  twr::cli::install_shutdown_handlers();
+  twr::sim::LiveConfig c;
+  c.domain = f.dds.domain;
+  c.transport = twr::comm::parse_transport(f.dds.transport);
+  c.robots = scenario.robots;
+  c.limits = scenario.limits;
+  c.robot_radius = scenario.robot_radius;
+  c.dt = f.dt;
+  c.steps = f.forever ? 0 : static_cast<std::uint64_t>(std::floor(scenario.duration / f.dt + 1e-9));
+  c.record_path = f.record;
+  c.start_timeout_s = f.start_timeout;
+  c.silence_timeout_s = f.silence_timeout;
+  std::fprintf(stderr, "twr-sim: %s, %zu robots, lockstep, dt %g s, %s, domain %d\n",
+               scenario.name.c_str(), scenario.robots.size(), f.dt,
+               f.forever ? "until stopped" : (std::to_string(c.steps) + " steps").c_str(),
+               f.dds.domain);
+  const twr::sim::LiveSummary s = twr::sim::run_lockstep_world(c);
+  std::fprintf(stderr, "twr-sim: %llu steps in %.3f s: %.0f steps/s, %llu re-sends\n",
+               static_cast<unsigned long long>(s.steps), s.wall_s,
+               s.wall_s > 0 ? static_cast<double>(s.steps) / s.wall_s : 0.0,
+               static_cast<unsigned long long>(s.resends));
+  const int prox = report_proximity(s.proximity, c.robot_radius);
+  if (s.interrupted) return 128 + twr::cli::shutdown_signal();
+  return prox;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"twr-sim: the convoy's world (physics of every robot, eq. (1))"};
-  bool offline = false;
-  OfflineFlags f;
-  app.add_flag("--offline", offline,
-               "run the scenario in this process (leader, followers and world), no DDS");
+  Flags f;
+  auto* offline = app.add_flag("--offline", f.offline,
+                               "run the scenario in this process (leader, followers and world), "
+                               "no DDS");
+  app.add_flag("--lockstep", f.lockstep,
+               "live world over DDS, stepping once every robot has answered (deterministic)")
+      ->excludes(offline);
   app.add_option("--scenario", f.scenario,
-                 "paper: section IV of the paper (no spacing unless given); line: a chain "
-                 "at rest in a line behind the leader")
+                 "paper: section IV of the paper (no limits, no spacing unless given); line: a "
+                 "chain at rest in a line behind the leader")
       ->check(CLI::IsMember({"paper", "line"}))
       ->capture_default_str();
+  app.add_option("--robots", f.robots_file, "robots from a YAML file (see sim_world/world_file.hpp)")
+      ->check(CLI::ExistingFile);
   app.add_option("--followers", f.followers, "number of followers, each tracking the one ahead")
-      ->check(CLI::Range(1, 1000))
+      ->check(CLI::Range(1, 250))
       ->capture_default_str();
   app.add_option("--line-spacing", f.line_spacing,
                  "line scenario: distance between robots at the start [m] (default: d0)")
       ->check(CLI::PositiveNumber);
   app.add_option("--dt", f.dt, "world step [s]")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--duration", f.duration,
-                 "simulated time [s] (default: the scenario's; line: 30)")
+  app.add_option("--duration", f.duration, "simulated time [s] (default: paper 2 pi, else 30)")
       ->check(CLI::NonNegativeNumber);
+  app.add_flag("--forever", f.forever, "live: run until SIGINT/SIGTERM");
   app.add_option("--max-wheel-accel", f.max_wheel_accel,
-                 "world: wheel acceleration limit [m/s^2] (default: none)")
+                 "wheel acceleration limit [m/s^2] (default: 3; paper: none)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--csv", f.csv,
-                 "recording: one row per robot per step, columns " +
-                     std::string(twr::sim::kCsvHeader) + " ('-' = stdout)")
+  app.add_option("--robot-radius", f.robot_radius, "for the collision check [m] (default 0.15)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--csv", f.csv, "offline recording ('-' = stdout), columns " +
+                                     std::string(twr::sim::kCsvHeader))
       ->capture_default_str();
+  app.add_option("--record", f.record, "live recording (CSV, the offline runner's columns)");
+  app.add_option("--start-timeout", f.start_timeout, "live: wait this long for discovery [s]")
+      ->capture_default_str();
+  app.add_option("--silence-timeout", f.silence_timeout,
+                 "live: abort when a robot answers nothing for this long [s]")
+      ->capture_default_str();
+  twr::cli::add_dds_flags(app, f.dds);
   twr::cli::add_controller_flags(app, f.controller);
   twr::cli::add_profile_flags(app, f.profile);
   twr::cli::add_spacing_flags(app, f.spacing);
-
+  app.footer(
+      "Offline, the controller, profile and spacing flags configure the in-process leader and "
+      "followers (--max-wheel-speed and --track-width also limit the world). Live, the robots "
+      "are separate processes (twr-leader, twr-follower) and only the world flags apply. "
+      "Default limits: 1.5 m/s wheel speed, 3 m/s^2 wheel acceleration, 0.3 m track; the paper "
+      "scenario has none.");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
   f.spacing_given = app.count("--gap-s") + app.count("--d0") + app.count("--gap-m") > 0;
+  f.wheel_speed_given = app.count("--max-wheel-speed") > 0;
   try {
-    if (!offline) {
+    if (!f.offline && !f.lockstep) {
       throw std::invalid_argument(
-          "this build of twr-sim runs scenarios with --offline only (see --help)");
+          "choose --offline or --lockstep (real-time pacing is not in this build)");
     }
-    return run_offline_command(f);
+    const twr::sim::Scenario scenario = make_scenario(f);
+    return f.offline ? run_offline_command(f, scenario) : run_live_command(f, scenario);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "twr-sim: error: %s\n", e.what());
     return 1;

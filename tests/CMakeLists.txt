@@ -1,2 +1,4 @@
 add_subdirectory(core)
 add_subdirectory(sim_world)
+add_subdirectory(comm)
+add_subdirectory(integration)

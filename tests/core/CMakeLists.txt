@@ -11,4 +11,4 @@ add_executable(twr_core_test
 )
 target_link_libraries(twr_core_test PRIVATE twr_core GTest::gmock_main)
 twr_warnings(twr_core_test)
-gtest_discover_tests(twr_core_test PROPERTIES LABELS "unit;core" TIMEOUT 60)
+twr_discover_tests(twr_core_test LABELS "unit;core" PROPERTIES TIMEOUT 60)

@@ -62,6 +62,17 @@ TEST(LeaderProfile, WaypointsAreReached) {
   EXPECT_NEAR(p.at(9.0).u, 0.0, 0.0);  // stopped at the last point
 }
 
+TEST(LeaderProfile, StartRampScalesSpeedAndYawRateTogether) {
+  // Circle u = 1, R = 2 (r = 0.5) with a 0.5 m/s^2 ramp: at t = 1 the speed is 0.5, so
+  // r = 0.25 keeps the radius; from t = 2 on the full speed.
+  const LeaderProfile p(CircleProfile{1.0, 2.0}, {}, 100.0, 0.5);
+  EXPECT_NEAR(p.at(1.0).u, 0.5, 1e-12);
+  EXPECT_NEAR(p.at(1.0).r, 0.25, 1e-12);
+  EXPECT_NEAR(p.at(3.0).u, 1.0, 0.0);
+  EXPECT_NEAR(p.at(0.0).u, 0.0, 0.0);
+  EXPECT_THROW(LeaderProfile(CircleProfile{}, {}, 1.0, -1.0), std::invalid_argument);
+}
+
 TEST(LeaderProfile, StopsOutsideItsDuration) {
   const LeaderProfile p(CircleProfile{}, {}, 2.0);
   EXPECT_NEAR(p.at(2.0).u, 0.0, 0.0);

@@ -119,3 +119,46 @@ TEST(OfflineRunner, RejectsBadOptions) {
 
 }  // namespace
 }  // namespace twr::sim
+
+namespace twr::sim {
+namespace {
+
+TEST(OfflineRunner, FiveFollowersOnACircleSettleOnTheirReferences) {
+  // The offline twin of the multi-process circle test: leader on R = 3 m at 1 m/s with
+  // a 0.5 m/s^2 start ramp, five 2c followers, 1 s gap, 0.5 m standstill distance, world
+  // wheel limits 1.5 m/s and 3 m/s^2. After 10 s every follower is within 2 cm.
+  Scenario s = line_scenario(5, 0.5, core::CircleProfile{1.0, 3.0}, 20.0, {1.0, 0.5});
+  s.limits.max_wheel_speed = 1.5;
+  s.limits.max_wheel_accel = 3.0;
+  s.leader_start_accel = 0.5;
+  std::map<int, double> worst;
+  const Proximity p = run_offline(s, core::paper_controller("2c"), {}, [&](const Row& r) {
+    if (r.error && r.t >= 10.0) {
+      worst[r.robot] = std::max(worst[r.robot], std::hypot(r.error->x_e, r.error->y_e));
+    }
+  });
+  ASSERT_EQ(worst.size(), 5u);
+  for (const auto& [id, w] : worst) EXPECT_LT(w, 0.02) << "follower " << id;
+  EXPECT_GT(p.min_distance, 2.0 * s.robot_radius);
+}
+
+TEST(OfflineRunner, WithoutAStartRampTheMinPolicyKinkBreaksTheChain) {
+  // The same chain with the leader at 1 m/s at once: when a follower's reference switches
+  // from the d0 term to the time term, its speed drops by the leader's speed change over
+  // the gap (here all of 1 m/s); with 3 m/s^2 wheels the followers overshoot and reverse,
+  // and the wave grows down the chain. This pins the reason for the default ramp.
+  Scenario s = line_scenario(5, 0.5, core::CircleProfile{1.0, 3.0}, 20.0, {1.0, 0.5});
+  s.limits.max_wheel_speed = 1.5;
+  s.limits.max_wheel_accel = 3.0;
+  double min_u = 0.0;
+  double worst_last = 0.0;
+  run_offline(s, core::paper_controller("2c"), {}, [&](const Row& r) {
+    if (r.robot > 0) min_u = std::min(min_u, r.velocity.u);
+    if (r.robot == 5 && r.t >= 10.0) worst_last = std::max(worst_last, std::hypot(r.error->x_e, r.error->y_e));
+  });
+  EXPECT_LT(min_u, -0.1);       // somebody reversed
+  EXPECT_GT(worst_last, 0.1);   // the last follower is still far off after 10 s
+}
+
+}  // namespace
+}  // namespace twr::sim

@@ -1,0 +1,19 @@
+#include "cli/dds_flags.hpp"
+
+namespace twr::cli {
+
+void add_dds_flags(CLI::App& app, DdsFlags& f) {
+  const std::string group = "DDS";
+  app.add_option("--domain", f.domain, "DDS domain id (every process of a convoy uses the same)")
+      ->envname("TWR_DOMAIN")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str()
+      ->group(group);
+  app.add_option("--transport", f.transport,
+                 "loopback (default: UDP discovery on 127.0.0.1, data over shared memory), "
+                 "shm, udp-loopback, or udp:<interface> to reach other hosts")
+      ->capture_default_str()
+      ->group(group);
+}
+
+}  // namespace twr::cli

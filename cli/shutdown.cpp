@@ -1,0 +1,27 @@
+#include "cli/shutdown.hpp"
+
+#include <atomic>
+#include <csignal>
+
+namespace twr::cli {
+namespace {
+
+std::atomic<int> g_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free, "signal handler needs a lock-free flag");
+
+extern "C" void on_signal(int sig) { g_signal.store(sig); }
+
+}  // namespace
+
+void install_shutdown_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+bool shutdown_requested() noexcept { return g_signal.load() != 0; }
+int shutdown_signal() noexcept { return g_signal.load(); }
+
+}  // namespace twr::cli

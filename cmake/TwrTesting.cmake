@@ -1,0 +1,12 @@
+# twr_discover_tests(<target> LABELS <l1;l2> [PROPERTIES <prop> <value> ...])
+# gtest_discover_tests with a list of labels. (CMake 3.25 splits a list value given in
+# gtest_discover_tests's PROPERTIES, so the labels are set from a test include file that
+# runs after the discovered tests are defined.)
+function(twr_discover_tests target)
+  cmake_parse_arguments(ARG "" "" "LABELS;PROPERTIES" ${ARGN})
+  gtest_discover_tests(${target} PROPERTIES ${ARG_PROPERTIES})
+  set(file ${CMAKE_CURRENT_BINARY_DIR}/${target}_labels.cmake)
+  file(WRITE ${file}
+    "set_tests_properties(\${${target}_TESTS} PROPERTIES LABELS \"${ARG_LABELS}\")\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${file})
+endfunction()

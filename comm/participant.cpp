@@ -1,0 +1,243 @@
+#include "comm/participant.hpp"
+
+#include <arpa/inet.h>
+#include <fastdds/rtps/transport/TransportInterface.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <ifaddrs.h>
+#include <netinet/in.h>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "comm/participant_core.hpp"
+#include "comm/profiles.hpp"
+
+namespace twr::comm {
+
+namespace fdds = eprosima::fastdds::dds;
+namespace frtps = eprosima::fastrtps::rtps;
+using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+
+// The IPv4 address of interface `name`, or `name` itself if it is an IPv4 address.
+std::string ipv4_of(const std::string& name) {
+  in_addr parsed{};
+  if (inet_pton(AF_INET, name.c_str(), &parsed) == 1) return name;
+  ifaddrs* list = nullptr;
+  if (getifaddrs(&list) != 0) throw std::runtime_error("twr::comm: getifaddrs failed");
+  std::string found;
+  for (ifaddrs* it = list; it != nullptr && found.empty(); it = it->ifa_next) {
+    if (it->ifa_addr != nullptr && it->ifa_addr->sa_family == AF_INET && name == it->ifa_name) {
+      char text[INET_ADDRSTRLEN] = {};
+      const auto* addr = reinterpret_cast<const sockaddr_in*>(it->ifa_addr);
+      if (inet_ntop(AF_INET, &addr->sin_addr, text, sizeof text) != nullptr) found = text;
+    }
+  }
+  freeifaddrs(list);
+  if (found.empty()) {
+    throw std::invalid_argument("twr::comm: interface '" + name + "' has no IPv4 address");
+  }
+  return found;
+}
+
+frtps::Locator_t udpv4_locator(const std::string& address) {
+  frtps::Locator_t locator;
+  locator.kind = LOCATOR_KIND_UDPv4;
+  frtps::IPLocator::setIPv4(locator, address);
+  return locator;
+}
+
+// This host's shared-memory unicast locator (port 0: Fast DDS assigns it), as the
+// profile's SHM transport would announce it. An SHM locator carries a host id that
+// only the transport knows, so ask a transport instance (never initialised: no
+// segment is opened). Throws std::runtime_error if the profile has no SHM transport.
+frtps::LocatorList_t local_shm_locators(const fdds::DomainParticipantQos& qos) {
+  for (const auto& descriptor : qos.transport().user_transports) {
+    if (std::dynamic_pointer_cast<eprosima::fastdds::rtps::SharedMemTransportDescriptor>(
+            descriptor)) {
+      std::unique_ptr<eprosima::fastdds::rtps::TransportInterface> shm(
+          descriptor->create_transport());
+      frtps::LocatorList_t locators;
+      if (shm && shm->getDefaultUnicastLocators(locators, 0) && !locators.empty()) {
+        return locators;
+      }
+    }
+  }
+  throw std::runtime_error(
+      "twr::comm: participant profile 'twr-loopback' has no usable SHM "
+      "transport for user data");
+}
+
+// Applies the run-time part of a transport choice to the XML profile's QoS.
+void apply_transport(const Transport& transport, fdds::DomainParticipantQos& qos) {
+  auto& wire = qos.wire_protocol();
+  if (transport.kind == TransportKind::kLoopback) {
+    // User data over SHM only: announcing an SHM unicast locator alone keeps remote
+    // writers from also sending each sample over UDP (XML cannot name SHM locators).
+    wire.default_unicast_locator_list = local_shm_locators(qos);
+  }
+  if (transport.kind == TransportKind::kUdpInterface) {
+    const std::string address = ipv4_of(transport.interface);
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    udp->interfaceWhiteList = {address};
+    udp->maxInitialPeersRange = 32;
+    qos.transport().user_transports = {udp};
+    qos.transport().use_builtin_transports = false;
+    wire.builtin.metatrafficUnicastLocatorList.clear();
+    wire.builtin.metatrafficUnicastLocatorList.push_back(udpv4_locator(address));
+    wire.builtin.metatrafficMulticastLocatorList.clear();
+    wire.default_unicast_locator_list.clear();
+    wire.default_unicast_locator_list.push_back(udpv4_locator(address));
+    wire.builtin.initialPeersList.clear();
+    wire.builtin.initialPeersList.push_back(udpv4_locator(address));
+    for (const std::string& peer : transport.peers) {
+      in_addr parsed{};
+      if (inet_pton(AF_INET, peer.c_str(), &parsed) != 1) {
+        throw std::invalid_argument("twr::comm: initial peer '" + peer + "' is not IPv4");
+      }
+      wire.builtin.initialPeersList.push_back(udpv4_locator(peer));
+    }
+  }
+  if (transport.max_initial_peers != 0) {
+    // The descriptors are shared with Fast DDS's profile registry: replace, never edit.
+    for (auto& descriptor : qos.transport().user_transports) {
+      using Udp = eprosima::fastdds::rtps::UDPv4TransportDescriptor;
+      if (auto udp = std::dynamic_pointer_cast<Udp>(descriptor)) {
+        auto copy = std::make_shared<Udp>(*udp);
+        copy->maxInitialPeersRange = transport.max_initial_peers;
+        descriptor = copy;
+      }
+    }
+  }
+}
+
+std::string to_text(const frtps::Locator_t& locator) {
+  std::ostringstream out;
+  out << locator;
+  return out.str();
+}
+
+}  // namespace
+
+namespace detail {
+
+ParticipantCore::ParticipantCore(int domain_id, std::string name, Transport transport)
+    : domain_id_(domain_id), name_(std::move(name)), transport_(std::move(transport)) {
+  if (domain_id_ < kMinDomainId || domain_id_ > kMaxDomainId) {
+    throw std::invalid_argument("twr::comm: DDS domain id " + std::to_string(domain_id_) +
+                                " is outside [" + std::to_string(kMinDomainId) + ", " +
+                                std::to_string(kMaxDomainId) + "]");
+  }
+  const auto path = profiles_path();
+  load_profiles(path);
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  const std::string profile = participant_profile(transport_.kind);
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode::RETCODE_OK) {
+    throw std::runtime_error("twr::comm: participant profile '" + profile + "' not found in '" +
+                             path.string() + "'");
+  }
+  qos.name(name_);
+  apply_transport(transport_, qos);
+  participant_ = factory->create_participant(domain_id_, qos, this, fdds::StatusMask::none());
+  if (participant_ == nullptr) {
+    throw std::runtime_error("twr::comm: create_participant failed (name '" + name_ + "', domain " +
+                             std::to_string(domain_id_) + ", profile '" + profile + "')");
+  }
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    const char* what = publisher_ == nullptr ? "create_publisher" : "create_subscriber";
+    participant_->delete_contained_entities();
+    factory->delete_participant(participant_);
+    throw std::runtime_error(std::string("twr::comm: ") + what + " failed in participant '" +
+                             name_ + "'");
+  }
+}
+
+ParticipantCore::~ParticipantCore() {
+  participant_->set_listener(nullptr);
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* ParticipantCore::topic(const std::string& name, TypeId type) {
+  const std::lock_guard lock(topics_mutex_);
+  if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+  fdds::TypeSupport support = make_type_support(type);
+  if (support.register_type(participant_) != ReturnCode::RETCODE_OK) {
+    throw std::runtime_error("twr::comm: register_type '" + support.get_type_name() +
+                             "' failed for topic '" + name + "'");
+  }
+  fdds::Topic* topic =
+      participant_->create_topic(name, support.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) {
+    throw std::runtime_error("twr::comm: create_topic '" + name + "' (type '" +
+                             support.get_type_name() + "') failed");
+  }
+  topics_.emplace(name, topic);
+  return topic;
+}
+
+void ParticipantCore::on_participant_discovery(fdds::DomainParticipant* /*participant*/,
+                                               frtps::ParticipantDiscoveryInfo&& info) {
+  std::ostringstream key;
+  key << info.info.m_guid.guidPrefix;
+  const std::lock_guard lock(peers_mutex_);
+  using Status = frtps::ParticipantDiscoveryInfo;
+  if (info.status == Status::DISCOVERED_PARTICIPANT ||
+      info.status == Status::CHANGED_QOS_PARTICIPANT) {
+    PeerInfo peer;
+    peer.name = info.info.m_participantName.to_string();
+    for (const auto& l : info.info.metatraffic_locators.unicast)
+      peer.metatraffic_locators.push_back(to_text(l));
+    for (const auto& l : info.info.metatraffic_locators.multicast)
+      peer.metatraffic_locators.push_back(to_text(l));
+    for (const auto& l : info.info.default_locators.unicast)
+      peer.user_locators.push_back(to_text(l));
+    for (const auto& l : info.info.default_locators.multicast)
+      peer.user_locators.push_back(to_text(l));
+    peers_[key.str()] = std::move(peer);
+  } else {
+    peers_.erase(key.str());
+  }
+  peers_cv_.notify_all();
+}
+
+std::vector<PeerInfo> ParticipantCore::peers() const {
+  const std::lock_guard lock(peers_mutex_);
+  std::vector<PeerInfo> out;
+  for (const auto& [key, peer] : peers_) out.push_back(peer);
+  return out;
+}
+
+std::size_t ParticipantCore::peer_count() const {
+  const std::lock_guard lock(peers_mutex_);
+  return peers_.size();
+}
+
+bool ParticipantCore::wait_for_peers(std::size_t n, std::chrono::milliseconds timeout) const {
+  std::unique_lock lock(peers_mutex_);
+  return peers_cv_.wait_for(lock, timeout, [&] { return peers_.size() >= n; });
+}
+
+}  // namespace detail
+
+Participant::Participant(int domain_id, std::string name, Transport transport)
+    : core_(std::make_shared<detail::ParticipantCore>(domain_id, std::move(name),
+                                                      std::move(transport))) {}
+Participant::~Participant() = default;
+
+int Participant::domain_id() const { return core_->domain_id(); }
+const std::string& Participant::name() const { return core_->name(); }
+const Transport& Participant::transport() const { return core_->transport(); }
+std::vector<PeerInfo> Participant::peers() const { return core_->peers(); }
+std::size_t Participant::peer_count() const { return core_->peer_count(); }
+bool Participant::wait_for_peers(std::size_t n, std::chrono::milliseconds timeout) const {
+  return core_->wait_for_peers(n, timeout);
+}
+
+}  // namespace twr::comm

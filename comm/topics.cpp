@@ -1,0 +1,10 @@
+#include "comm/topics.hpp"
+
+namespace twr::comm {
+
+std::string state_topic(std::uint32_t id) { return "twr/" + std::to_string(id) + "/state"; }
+std::string cmd_topic(std::uint32_t id) { return "twr/" + std::to_string(id) + "/cmd"; }
+std::string status_topic(std::uint32_t id) { return "twr/" + std::to_string(id) + "/status"; }
+std::string roster_topic() { return "twr/roster"; }
+
+}  // namespace twr::comm

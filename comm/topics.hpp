@@ -1,0 +1,26 @@
+// topics.hpp: topic names (DESIGN.md "Topics"): one topic per robot and kind.
+// Profile names to use with each: state -> "state", cmd -> "cmd", status -> "status",
+// roster -> "roster" (see idl/qos_profiles.xml).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace twr::comm {
+
+// "twr/<id>/state": twr::RobotState, written by sim_world.
+std::string state_topic(std::uint32_t id);
+// "twr/<id>/cmd": twr::VelocityCommand, written by the leader (0) or follower <id>.
+std::string cmd_topic(std::uint32_t id);
+// "twr/<id>/status": twr::TrackerStatus, written by follower <id>.
+std::string status_topic(std::uint32_t id);
+// "twr/roster": twr::Roster, written by sim_world.
+std::string roster_topic();
+
+// QoS profile names in qos_profiles.xml (same name for writer and reader).
+inline constexpr const char* kStateProfile = "state";
+inline constexpr const char* kCmdProfile = "cmd";
+inline constexpr const char* kStatusProfile = "status";
+inline constexpr const char* kRosterProfile = "roster";
+
+}  // namespace twr::comm

@@ -1,0 +1,69 @@
+#include "comm/writer.hpp"
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <stdexcept>
+
+#include "comm/endpoint_util.hpp"
+#include "comm/participant_core.hpp"
+#include "comm/profiles.hpp"
+
+namespace twr::comm::detail {
+
+struct WriterBase::Impl {
+  std::shared_ptr<ParticipantCore> core;
+  fdds::DataWriter* writer = nullptr;
+  std::string topic;
+};
+
+WriterBase::WriterBase(const Participant& participant, TypeId type, const std::string& topic,
+                       const std::string& profile, const WriterOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->core = participant.core();
+  impl_->topic = topic;
+  fdds::Topic* dds_topic = impl_->core->topic(topic, type);
+  fdds::Publisher* publisher = impl_->core->publisher();
+  fdds::DataWriterQos qos;
+  if (publisher->get_datawriter_qos_from_profile(profile, qos) != ReturnCode::RETCODE_OK) {
+    throw std::runtime_error("twr::comm: data_writer profile '" + profile + "' not found in '" +
+                             profiles_path().string() + "' (topic '" + topic + "')");
+  }
+  if (options.deadline) qos.deadline().period = to_duration(*options.deadline);
+  impl_->writer = publisher->create_datawriter(dds_topic, qos, nullptr, fdds::StatusMask::none());
+  if (impl_->writer == nullptr) {
+    throw std::runtime_error("twr::comm: create_datawriter failed for topic '" + topic +
+                             "' with profile '" + profile + "'");
+  }
+}
+
+WriterBase::~WriterBase() {
+  if (impl_ && impl_->writer != nullptr) impl_->core->publisher()->delete_datawriter(impl_->writer);
+}
+
+WriterBase::WriterBase(WriterBase&&) noexcept = default;
+WriterBase& WriterBase::operator=(WriterBase&&) noexcept = default;
+
+bool WriterBase::write_erased(const void* sample) noexcept {
+  // DataWriter::write takes a non-const pointer but only serializes the sample.
+  return impl_->writer->write(const_cast<void*>(sample));
+}
+
+int WriterBase::matched() const noexcept {
+  fdds::PublicationMatchedStatus status;
+  if (impl_->writer->get_publication_matched_status(status) != ReturnCode::RETCODE_OK) {
+    return 0;
+  }
+  return status.current_count;
+}
+
+bool WriterBase::wait_for_matched(int n, std::chrono::milliseconds timeout) const {
+  return poll_until([&] { return matched() >= n; }, timeout);
+}
+
+bool WriterBase::wait_for_acknowledgments(std::chrono::milliseconds timeout) const {
+  return impl_->writer->wait_for_acknowledgments(to_duration(timeout)) == ReturnCode::RETCODE_OK;
+}
+
+const std::string& WriterBase::topic() const noexcept { return impl_->topic; }
+
+}  // namespace twr::comm::detail

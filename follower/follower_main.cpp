@@ -1,0 +1,89 @@
+// twr-follower: tracks its target (default: the robot ahead, id - 1) with a core tracker.
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+
+#include "cli/controller_flags.hpp"
+#include "cli/convoy_flags.hpp"
+#include "cli/dds_flags.hpp"
+#include "cli/shutdown.hpp"
+#include "comm/transport.hpp"
+#include "core/follower.hpp"
+#include "robot/robot_node.hpp"
+
+namespace {
+
+twr::robot::Decision decide(twr::core::Follower& f, const twr::RobotState& own,
+                            const twr::RobotState& target) {
+  f.observe_target({target.sim_time(), {target.x(), target.y(), target.psi()},
+                    {target.u(), target.r()}});
+  const auto step = f.step({own.x(), own.y(), own.psi()});
+  twr::robot::Decision d;
+  d.gap = std::hypot(target.x() - own.x(), target.y() - own.y());
+  if (!step) {  // no usable command: brake
+    d.command.mode(twr::BRAKE);
+    d.command.has_error(false);
+    return d;
+  }
+  d.command.u(step->command.u);
+  d.command.r(step->command.r);
+  d.command.mode(twr::TRACK);
+  d.command.has_error(true);
+  d.command.x_e(step->error.x_e);
+  d.command.y_e(step->error.y_e);
+  d.command.psi_e(step->error.psi_e);
+  return d;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"twr-follower: one follower of the convoy, tracking the robot ahead of it"};
+  twr::cli::DdsFlags dds;
+  twr::cli::ControllerFlags controller;
+  twr::cli::SpacingFlags spacing;
+  unsigned id = 1;
+  std::optional<unsigned> target;
+  double start_timeout = 60.0;
+  double silence_timeout = 5.0;
+  app.add_option("--id", id, "robot id (>= 1)")->required()->check(CLI::PositiveNumber);
+  app.add_option("--target", target, "robot to track (default: id - 1)");
+  app.add_option("--start-timeout", start_timeout, "wait this long for the world's first state [s]")
+      ->capture_default_str();
+  app.add_option("--silence-timeout", silence_timeout, "exit if states stop for this long [s]")
+      ->capture_default_str();
+  twr::cli::add_dds_flags(app, dds);
+  twr::cli::add_controller_flags(app, controller);
+  twr::cli::add_spacing_flags(app, spacing);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    twr::cli::install_shutdown_handlers();
+    const unsigned tracked = target.value_or(id - 1);
+    if (tracked == id) throw std::invalid_argument("--target must differ from --id (" + std::to_string(id) + ")");
+    twr::core::Follower follower(
+        twr::core::Tracker(twr::cli::controller_spec(controller), twr::cli::tracker_options(controller)),
+        twr::cli::spacing(spacing));
+    twr::robot::NodeConfig node;
+    node.process_name = "twr-follower-" + std::to_string(id);
+    node.domain = dds.domain;
+    node.transport = twr::comm::parse_transport(dds.transport);
+    node.id = id;
+    node.target = tracked;
+    node.controller = follower.tracker().name();
+    node.start_timeout_s = start_timeout;
+    node.silence_timeout_s = silence_timeout;
+    twr::robot::RobotNode robot(node, [&follower](const twr::RobotState& own,
+                                                  const twr::RobotState* tgt) {
+      return decide(follower, own, *tgt);
+    });
+    return robot.run();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "twr-follower: error: %s\n", e.what());
+    return 1;
+  }
+}

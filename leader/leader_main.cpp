@@ -1,0 +1,73 @@
+// twr-leader: drives robot 0 along a velocity profile, evaluated at each state's sim time.
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <limits>
+
+#include "cli/convoy_flags.hpp"
+#include "cli/dds_flags.hpp"
+#include "cli/shutdown.hpp"
+#include "comm/transport.hpp"
+#include "core/profile.hpp"
+#include "robot/robot_node.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"twr-leader: drives the convoy's leader along a velocity profile"};
+  twr::cli::DdsFlags dds;
+  twr::cli::ProfileFlags profile;
+  unsigned id = 0;
+  std::optional<double> duration;
+  double start_timeout = 60.0;
+  double silence_timeout = 5.0;
+  app.add_option("--id", id, "robot id")->capture_default_str();
+  app.add_option("--duration", duration,
+                 "stop after this much sim time [s] (default: paper 2 pi, others never)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--start-timeout", start_timeout, "wait this long for the world's first state [s]")
+      ->capture_default_str();
+  app.add_option("--silence-timeout", silence_timeout, "exit if states stop for this long [s]")
+      ->capture_default_str();
+  twr::cli::add_dds_flags(app, dds);
+  twr::cli::add_profile_flags(app, profile);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    twr::cli::install_shutdown_handlers();
+    const double run_for = duration.value_or(profile.profile == "paper"
+                                                 ? twr::core::kPaperDuration
+                                                 : std::numeric_limits<double>::max());
+    const twr::core::LeaderProfile::Shape shape = twr::cli::profile_shape(profile);
+    // Validate now; the route is planned from the robot's first state (the world's start).
+    const double ramp = twr::cli::start_accel(profile);
+    twr::core::LeaderProfile leader(shape, {}, run_for, ramp);
+    bool planned = false;
+    twr::robot::NodeConfig node;
+    node.process_name = "twr-leader";
+    node.domain = dds.domain;
+    node.transport = twr::comm::parse_transport(dds.transport);
+    node.id = id;
+    node.controller = "profile " + leader.name();
+    node.start_timeout_s = start_timeout;
+    node.silence_timeout_s = silence_timeout;
+    twr::robot::RobotNode robot(node, [&](const twr::RobotState& own, const twr::RobotState*) {
+      if (!planned) {  // the first state is the start pose (nothing here throws: validated)
+        leader = twr::core::LeaderProfile(shape, {own.x(), own.y(), own.psi()}, run_for, ramp);
+        planned = true;
+      }
+      const twr::core::Velocity v = leader.at(own.sim_time());
+      twr::robot::Decision d;
+      d.command.u(v.u);
+      d.command.r(v.r);
+      d.command.mode(twr::TRACK);
+      d.command.has_error(false);
+      return d;
+    });
+    return robot.run();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "twr-leader: error: %s\n", e.what());
+    return 1;
+  }
+}

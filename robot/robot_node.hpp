@@ -1,0 +1,88 @@
+#pragma once
+// What the leader and follower processes share: one robot's DDS endpoints and the
+// lockstep answer rule.
+//
+// The node reads its own state (and, for a follower, its target's), and when it holds
+// both for the same world step k it calls the robot's control function once and writes
+// the command answering k. A state k that arrives again (the world re-sends when an
+// answer is missing) gets the same command again; older steps are ignored. Control runs
+// on the DDS listener thread: no hand-off to another thread on the hot path.
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "comm/participant.hpp"
+#include "comm/reader.hpp"
+#include "comm/writer.hpp"
+
+namespace twr::robot {
+
+/// The robot's decision for one step: the command and, for a follower, its status fields.
+struct Decision {
+  twr::VelocityCommand command;  ///< u, r, mode, has_error, x_e, y_e, psi_e filled in
+  double gap = 0.0;              ///< distance to the target [m]
+};
+
+struct NodeConfig {
+  std::string process_name;         ///< participant name, e.g. "twr-follower-3"
+  int domain = 0;
+  comm::Transport transport;
+  std::uint32_t id = 0;
+  std::optional<std::uint32_t> target;  ///< followers only
+  std::string controller;           ///< for the status topic
+  double start_timeout_s = 60.0;    ///< no state at all for this long: exit with an error [s]
+  double silence_timeout_s = 5.0;   ///< states stop for this long after the first: error [s]
+};
+
+/// Own state, the target's state (followers; null for the leader) -> decision.
+/// Called at most once per world step, on the listener thread. Must not throw.
+using ControlFn = std::function<Decision(const twr::RobotState& own, const twr::RobotState* target)>;
+
+class RobotNode {
+ public:
+  /// Creates the participant and endpoints; throws std::runtime_error naming what failed.
+  RobotNode(const NodeConfig& config, ControlFn control);
+  ~RobotNode();
+
+  /// Blocks until the world reports the run finished (returns 0) or aborted (returns 2),
+  /// SIGINT/SIGTERM (returns 128 + signal), or a timeout (throws std::runtime_error
+  /// naming it). Checks the roster's target for this robot against the configured one.
+  int run();
+
+ private:
+  void on_state(bool own, const twr::RobotState& state);
+  void on_roster(const twr::Roster& roster);
+  void publish_status(const twr::RobotState& own, const Decision& d);
+
+  NodeConfig config_;
+  ControlFn control_;
+  comm::Participant participant_;
+  comm::Writer<twr::VelocityCommand> cmd_writer_;
+  comm::Writer<twr::TrackerStatus> status_writer_;
+
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::optional<twr::RobotState> own_, target_;
+  std::optional<std::uint64_t> answered_;
+  twr::VelocityCommand last_command_;
+  std::uint64_t commands_sent_ = 0;
+  std::int64_t last_status_tick_ = -1;
+  double loop_sum_us_ = 0.0, loop_max_us_ = 0.0;
+  std::chrono::steady_clock::time_point last_state_;
+  bool got_state_ = false;
+  int run_end_ = -1;  // 0 finished, 2 aborted
+  std::string end_detail_, roster_error_;
+
+  // Readers last: their callbacks use the members above and stop when they are destroyed.
+  std::unique_ptr<comm::Reader<twr::Roster>> roster_reader_;
+  std::unique_ptr<comm::Reader<twr::RobotState>> own_reader_, target_reader_;
+};
+
+}  // namespace twr::robot

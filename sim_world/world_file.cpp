@@ -1,0 +1,90 @@
+#include "sim_world/world_file.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <set>
+#include <stdexcept>
+
+namespace twr::sim {
+namespace {
+
+[[noreturn]] void bad(const std::string& path, const YAML::Node& node, const std::string& what) {
+  throw std::invalid_argument(path + ":" + std::to_string(node.Mark().line + 1) + ": " + what);
+}
+
+double number(const std::string& path, const YAML::Node& node, const std::string& field) {
+  try {
+    return node.as<double>();
+  } catch (const YAML::Exception&) {
+    bad(path, node, field + " must be a number (got '" + YAML::Dump(node) + "')");
+  }
+}
+
+}  // namespace
+
+Scenario read_world_file(const std::string& path, Scenario s) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(path + ": " + e.what());
+  }
+  if (const YAML::Node r = root["robot_radius"]) s.robot_radius = number(path, r, "robot_radius");
+  if (const YAML::Node l = root["limits"]) {
+    for (const auto& kv : l) {
+      const std::string key = kv.first.as<std::string>();
+      const double v = number(path, kv.second, "limits." + key);
+      if (key == "max_wheel_speed") {
+        s.limits.max_wheel_speed = v;
+      } else if (key == "max_wheel_accel") {
+        s.limits.max_wheel_accel = v;
+      } else if (key == "track_width") {
+        s.limits.track_width = v;
+      } else {
+        bad(path, kv.first, "unknown field limits." + key +
+                                " (known: max_wheel_speed, max_wheel_accel, track_width)");
+      }
+    }
+    try {
+      s.limits.validate();
+    } catch (const std::invalid_argument& e) {
+      bad(path, l, std::string("limits: ") + e.what());
+    }
+  }
+  const YAML::Node robots = root["robots"];
+  if (!robots || !robots.IsSequence() || robots.size() == 0) {
+    throw std::invalid_argument(path + ": needs a non-empty 'robots' list");
+  }
+  s.robots.clear();
+  std::set<int> ids;
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    const YAML::Node r = robots[i];
+    const std::string where = "robots[" + std::to_string(i) + "]";
+    if (!r["id"]) bad(path, r, where + " needs an id");
+    ScenarioRobot robot;
+    robot.id = static_cast<int>(number(path, r["id"], where + ".id"));
+    if (robot.id < 0 || !ids.insert(robot.id).second) {
+      bad(path, r["id"], where + ".id " + std::to_string(robot.id) + " is negative or repeated");
+    }
+    if (r["target"]) robot.target = static_cast<int>(number(path, r["target"], where + ".target"));
+    const YAML::Node pose = r["pose"];
+    if (!pose || !pose.IsSequence() || pose.size() != 3) {
+      bad(path, r, where + ".pose must be [x, y, psi]");
+    }
+    robot.start = {number(path, pose[0], where + ".pose[0]"), number(path, pose[1], where + ".pose[1]"),
+                   number(path, pose[2], where + ".pose[2]")};
+    s.robots.push_back(robot);
+  }
+  if (s.robots.front().target >= 0) {
+    throw std::invalid_argument(path + ": robots[0] must be the leader (no target)");
+  }
+  for (const ScenarioRobot& r : s.robots) {
+    if (r.target >= 0 && !ids.count(r.target)) {
+      throw std::invalid_argument(path + ": robot " + std::to_string(r.id) + " tracks unknown robot " +
+                                  std::to_string(r.target));
+    }
+  }
+  return s;
+}
+
+}  // namespace twr::sim

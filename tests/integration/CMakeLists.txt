@@ -1,0 +1,30 @@
+# Multi-process integration tests. Each test gets its own DDS domain id (100-199 are the
+# tests'; this directory uses 120-139), a TIMEOUT, and the "dds" resource lock so that its
+# /dev/shm check sees only its own processes.
+add_executable(twr_integration_test lockstep_test.cpp process_group.cpp)
+target_link_libraries(twr_integration_test PRIVATE GTest::gtest_main)
+target_compile_definitions(twr_integration_test PRIVATE
+  TWR_SIM_BIN="$<TARGET_FILE:twr-sim>"
+  TWR_LEADER_BIN="$<TARGET_FILE:twr-leader>"
+  TWR_FOLLOWER_BIN="$<TARGET_FILE:twr-follower>"
+  TWR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+)
+add_dependencies(twr_integration_test twr-sim twr-leader twr-follower)
+twr_warnings(twr_integration_test)
+
+# twr_integration_test_case(NAME FILTER DOMAIN TIMEOUT)
+function(twr_integration_test_case name filter domain timeout)
+  add_test(NAME ${name} COMMAND twr_integration_test --gtest_filter=${filter})
+  set_tests_properties(${name} PROPERTIES
+    ENVIRONMENT "TWR_TEST_DOMAIN=${domain}"
+    TIMEOUT ${timeout}
+    RESOURCE_LOCK dds
+    LABELS "integration")
+endfunction()
+
+twr_integration_test_case(lockstep.paper_equals_offline
+  Lockstep.PaperRunEqualsOfflineByteForByteTwice 120 180)
+twr_integration_test_case(lockstep.five_followers_circle
+  Lockstep.FiveFollowersOnACircleKeepTheirReferences 121 300)
+twr_integration_test_case(lockstep.twelve_processes
+  Lockstep.TwelveProcessesDiscoverEachOtherAndRun500Steps 122 240)

@@ -1,0 +1,178 @@
+// Multi-process lockstep convoys: twr-sim --lockstep, twr-leader and twr-followers as
+// separate processes on this test's own DDS domain. Results are judged from the world's
+// sim-time recording, never from sleeps.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "process_group.hpp"
+
+namespace twr::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+struct Record {
+  // Per robot: t, x, y, and (followers) the error to the reference.
+  struct Sample {
+    double t, x, y, x_e, y_e;
+  };
+  std::map<int, std::vector<Sample>> robots;
+  std::size_t rows = 0;
+};
+
+Record parse_record(const std::string& text) {
+  Record rec;
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) f.push_back(cell);
+    while (f.size() < 11) f.emplace_back();
+    const auto num = [](const std::string& s) { return s.empty() ? NAN : std::stod(s); };
+    rec.robots[std::stoi(f[1])].push_back({num(f[0]), num(f[3]), num(f[4]), num(f[8]), num(f[9])});
+    ++rec.rows;
+  }
+  return rec;
+}
+
+class Lockstep : public ::testing::Test {
+ protected:
+  void SetUp() override { shm_before_ = fastdds_shm_entries(); }
+  void TearDown() override {
+    // Every process this test started has exited (ProcessGroup reaped it): their shared
+    // memory must be gone too.
+    const auto after = fastdds_shm_entries();
+    std::vector<std::string> left;
+    for (const auto& e : after) {
+      if (std::find(shm_before_.begin(), shm_before_.end(), e) == shm_before_.end()) left.push_back(e);
+    }
+    EXPECT_TRUE(left.empty()) << "left in /dev/shm: " << left.size() << " entries, e.g. "
+                              << (left.empty() ? "" : left.front());
+  }
+
+  std::vector<std::string> dds(std::vector<std::string> argv) {
+    argv.push_back("--domain");
+    argv.push_back(test_domain());
+    return argv;
+  }
+
+  // Starts world + leader + followers 1..n (each tracking the one ahead) and waits.
+  void run_convoy(ProcessGroup& g, const std::vector<std::string>& world_args,
+                  const std::vector<std::string>& leader_args,
+                  const std::vector<std::string>& follower_args, int followers,
+                  std::chrono::milliseconds timeout) {
+    std::vector<std::string> w{TWR_SIM_BIN, "--lockstep", "--start-timeout", "60"};
+    w.insert(w.end(), world_args.begin(), world_args.end());
+    g.start("world", dds(w));
+    std::vector<std::string> l{TWR_LEADER_BIN};
+    l.insert(l.end(), leader_args.begin(), leader_args.end());
+    g.start("leader", dds(l));
+    for (int i = 1; i <= followers; ++i) {
+      std::vector<std::string> f{TWR_FOLLOWER_BIN, "--id", std::to_string(i)};
+      f.insert(f.end(), follower_args.begin(), follower_args.end());
+      g.start("follower-" + std::to_string(i), dds(f));
+    }
+    ASSERT_TRUE(g.wait_all(timeout)) << "convoy did not finish in time\n" << g.report();
+  }
+
+  std::vector<std::string> shm_before_;
+};
+
+TEST_F(Lockstep, PaperRunEqualsOfflineByteForByteTwice) {
+  const auto dir = test_dir("lockstep_paper");
+  {
+    ProcessGroup offline(dir / "offline");
+    offline.start("offline", {TWR_SIM_BIN, "--offline", "--scenario", "paper", "--controller",
+                              "2c", "--csv", (dir / "offline.csv").string()});
+    ASSERT_TRUE(offline.wait_all(60s));
+    ASSERT_EQ(offline.exit_code("offline"), 0) << offline.report();
+  }
+  const std::string expected = read_file(dir / "offline.csv");
+  ASSERT_GT(expected.size(), 100000u);
+  for (int run = 0; run < 2; ++run) {
+    SCOPED_TRACE("run " + std::to_string(run));
+    const auto record = dir / ("live" + std::to_string(run) + ".csv");
+    ProcessGroup g(dir / ("run" + std::to_string(run)));
+    run_convoy(g, {"--scenario", "paper", "--record", record.string()}, {"--profile", "paper"},
+               {"--controller", "2c", "--gap-s", "0", "--d0", "0"}, 1, 120s);
+    ASSERT_EQ(g.exit_code("world"), 0) << g.report();
+    EXPECT_EQ(g.exit_code("leader"), 0) << g.report();
+    EXPECT_EQ(g.exit_code("follower-1"), 0) << g.report();
+    const std::string live = read_file(record);
+    // 6284 steps (0..6283) x 2 robots + header.
+    EXPECT_EQ(std::count(live.begin(), live.end(), '\n'), 6284 * 2 + 1);
+    EXPECT_TRUE(live == expected) << "live recording differs from the offline run";
+  }
+}
+
+TEST_F(Lockstep, FiveFollowersOnACircleKeepTheirReferences) {
+  // Leader on a circle of radius 3 m at 1 m/s; followers 2c with a 1 s gap and 0.5 m
+  // standstill distance start at rest 0.5 m apart, so each must fall back to the 1 m a
+  // 1 s gap means at 1 m/s. After 10 s every follower is within 2 cm of its reference.
+  const auto dir = test_dir("lockstep_circle");
+  const auto record = dir / "live.csv";
+  ProcessGroup g(dir);
+  run_convoy(g,
+             {"--scenario", "line", "--followers", "5", "--line-spacing", "0.5", "--duration",
+              "20", "--record", record.string()},
+             {"--profile", "circle", "--radius", "3", "--speed", "1"},
+             {"--controller", "2c", "--gap-s", "1", "--d0", "0.5"}, 5, 240s);
+  ASSERT_EQ(g.exit_code("world"), 0) << g.report();  // 3 would be a collision
+  const Record rec = parse_record(read_file(record));
+  ASSERT_EQ(rec.robots.size(), 6u);
+  double min_distance = INFINITY;
+  const std::size_t steps = rec.robots.at(0).size();
+  ASSERT_EQ(steps, 20001u);
+  for (std::size_t k = 0; k < steps; ++k) {
+    for (int a = 0; a < 6; ++a) {
+      for (int b = a + 1; b < 6; ++b) {
+        const auto& p = rec.robots.at(a)[k];
+        const auto& q = rec.robots.at(b)[k];
+        min_distance = std::min(min_distance, std::hypot(p.x - q.x, p.y - q.y));
+      }
+    }
+  }
+  EXPECT_GT(min_distance, 0.3) << "two robots of radius 0.15 m touched";
+  for (int i = 1; i <= 5; ++i) {
+    double worst = 0.0;
+    for (const auto& s : rec.robots.at(i)) {
+      if (s.t >= 10.0) worst = std::max(worst, std::hypot(s.x_e, s.y_e));
+    }
+    EXPECT_LT(worst, 0.02) << "follower " << i << " strays " << worst << " m after 10 s";
+  }
+  // The chain actually drives the circle: the last follower is far from its start.
+  const auto& last = rec.robots.at(5).back();
+  EXPECT_GT(std::hypot(last.x - (-2.5), last.y), 1.0);
+}
+
+TEST_F(Lockstep, TwelveProcessesDiscoverEachOtherAndRun500Steps) {
+  // Leader + 11 followers + the world: 13 participants. The world steps only once every
+  // state and command endpoint has matched, so finishing 500 steps proves full discovery.
+  const auto dir = test_dir("lockstep_twelve");
+  const auto record = dir / "live.csv";
+  ProcessGroup g(dir);
+  run_convoy(g,
+             {"--scenario", "line", "--followers", "11", "--duration", "0.5", "--record",
+              record.string()},
+             {"--profile", "circle", "--radius", "5"}, {"--controller", "2c"}, 11, 180s);
+  ASSERT_EQ(g.exit_code("world"), 0) << g.report();
+  for (int i = 1; i <= 11; ++i) EXPECT_EQ(g.exit_code("follower-" + std::to_string(i)), 0);
+  EXPECT_EQ(g.exit_code("leader"), 0);
+  const Record rec = parse_record(read_file(record));
+  EXPECT_EQ(rec.robots.size(), 12u);
+  EXPECT_EQ(rec.rows, 501u * 12u);
+}
+
+}  // namespace
+}  // namespace twr::test

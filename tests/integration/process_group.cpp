@@ -1,0 +1,136 @@
+#include "process_group.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+extern char** environ;
+
+namespace twr::test {
+
+ProcessGroup::ProcessGroup(std::filesystem::path log_dir) : log_dir_(std::move(log_dir)) {
+  std::filesystem::create_directories(log_dir_);
+}
+
+ProcessGroup::~ProcessGroup() {
+  reap(false);
+  bool any = false;
+  for (auto& [name, c] : children_) {
+    if (c.code < 0) {
+      kill(c.pid, SIGTERM);
+      any = true;
+    }
+  }
+  if (!any) return;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  while (std::chrono::steady_clock::now() < deadline) {
+    reap(false);
+    bool running = false;
+    for (auto& [name, c] : children_) running |= c.code < 0;
+    if (!running) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  for (auto& [name, c] : children_) {
+    if (c.code < 0) kill(c.pid, SIGKILL);
+  }
+  reap(true);
+}
+
+void ProcessGroup::start(const std::string& name, const std::vector<std::string>& argv) {
+  if (children_.count(name)) throw std::invalid_argument("process name used twice: " + name);
+  const std::string log = (log_dir_ / (name + ".log")).string();
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw std::runtime_error("cannot start " + argv[0] + ": " + std::to_string(rc));
+  children_[name] = {pid, -1};
+}
+
+void ProcessGroup::reap(bool block) {
+  for (auto& [name, c] : children_) {
+    if (c.code >= 0) continue;
+    int status = 0;
+    const pid_t r = waitpid(c.pid, &status, block ? 0 : WNOHANG);
+    if (r == c.pid) {
+      c.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    }
+  }
+}
+
+bool ProcessGroup::wait_all(std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    reap(false);
+    bool running = false;
+    for (auto& [name, c] : children_) running |= c.code < 0;
+    if (!running) return true;
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+int ProcessGroup::exit_code(const std::string& name) const {
+  const auto it = children_.find(name);
+  return it == children_.end() ? -1 : it->second.code;
+}
+
+std::string ProcessGroup::log(const std::string& name) const {
+  return read_file(log_dir_ / (name + ".log"));
+}
+
+std::string ProcessGroup::report() const {
+  std::ostringstream out;
+  for (const auto& [name, c] : children_) {
+    std::string text = log(name);
+    if (text.size() > 1500) text = "..." + text.substr(text.size() - 1500);
+    out << "--- " << name << " (exit " << c.code << ")\n" << text << "\n";
+  }
+  return out.str();
+}
+
+std::vector<std::string> fastdds_shm_entries() {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator("/dev/shm")) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("fastrtps", 0) == 0) out.push_back(n);
+  }
+  return out;
+}
+
+std::string test_domain() {
+  const char* d = std::getenv("TWR_TEST_DOMAIN");
+  if (d == nullptr || *d == '\0') throw std::runtime_error("TWR_TEST_DOMAIN is not set (ctest sets it)");
+  return d;
+}
+
+std::filesystem::path test_dir(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::path(TWR_TEST_TMP) / name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace twr::test

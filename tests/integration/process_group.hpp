@@ -1,0 +1,58 @@
+#pragma once
+// Test helper: starts programs as child processes, waits for them with a bound, and
+// kills (only) the ones it started when it goes out of scope.
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace twr::test {
+
+class ProcessGroup {
+ public:
+  /// Logs go to `log_dir`/<name>.log (stdout and stderr together).
+  explicit ProcessGroup(std::filesystem::path log_dir);
+  ~ProcessGroup();  // SIGTERM, then SIGKILL after 3 s, to every child still running
+  ProcessGroup(const ProcessGroup&) = delete;
+  ProcessGroup& operator=(const ProcessGroup&) = delete;
+
+  /// Starts `argv[0]` with `argv`; `name` labels it in logs and results. Throws on failure.
+  void start(const std::string& name, const std::vector<std::string>& argv);
+
+  /// Waits until every child has exited or `timeout` passes. Returns true if all exited.
+  bool wait_all(std::chrono::milliseconds timeout);
+
+  /// Exit code of a finished child (128 + signal if killed), -1 while it runs.
+  int exit_code(const std::string& name) const;
+  /// The child's log, for failure messages.
+  std::string log(const std::string& name) const;
+  /// Every child's name, exit code and last log lines.
+  std::string report() const;
+
+ private:
+  struct Child {
+    pid_t pid = -1;
+    int code = -1;
+  };
+  void reap(bool block);
+  std::filesystem::path log_dir_;
+  std::map<std::string, Child> children_;
+};
+
+/// Entries of /dev/shm whose names start with "fastrtps" (Fast DDS segments and locks).
+std::vector<std::string> fastdds_shm_entries();
+
+/// The DDS domain CMake assigned to this test (TWR_TEST_DOMAIN), as text.
+std::string test_domain();
+
+/// A fresh directory for this test's files under the build tree's temp area.
+std::filesystem::path test_dir(const std::string& name);
+
+/// Whole file as a string.
+std::string read_file(const std::filesystem::path& path);
+
+}  // namespace twr::test
