@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -12,6 +13,15 @@
 namespace twr::robot {
 
 using Clock = std::chrono::steady_clock;
+
+namespace {
+// A duration for a message: "5", "0.25" (no trailing zeros).
+std::string seconds(double s) {
+  std::ostringstream out;
+  out << s;
+  return out.str();
+}
+}  // namespace
 
 RobotNode::RobotNode(const NodeConfig& config, ControlFn control)
     : config_(config),
@@ -134,13 +144,13 @@ int RobotNode::run() {
     if (!got_state_ && now - started > std::chrono::duration<double>(config_.start_timeout_s)) {
       throw std::runtime_error("no state from the world on domain " +
                                std::to_string(config_.domain) + " within " +
-                               std::to_string(config_.start_timeout_s) +
+                               seconds(config_.start_timeout_s) +
                                " s (is twr-sim running with this robot in its roster?)");
     }
     if (got_state_ &&
         now - last_state_ > std::chrono::duration<double>(config_.silence_timeout_s)) {
       throw std::runtime_error("the world went silent: no state for " +
-                               std::to_string(config_.silence_timeout_s) + " s");
+                               seconds(config_.silence_timeout_s) + " s");
     }
   }
 }

@@ -23,6 +23,13 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// A duration for a message: "5", "0.25" (no trailing zeros).
+std::string seconds(double s) {
+  std::ostringstream out;
+  out << s;
+  return out.str();
+}
+
 // Commands answering the current step, filled on the DDS listener thread.
 struct Inbox {
   std::mutex mutex;
@@ -137,7 +144,7 @@ LiveSummary run_lockstep_world(const LiveConfig& c) {
     if (missing.str().empty()) break;
     if (cli::shutdown_requested()) return {0, 0.0, 0, {}, false, true};
     if (Clock::now() > start_deadline) {
-      throw std::runtime_error("discovery incomplete after " + std::to_string(c.start_timeout_s) +
+      throw std::runtime_error("discovery incomplete after " + seconds(c.start_timeout_s) +
                                " s on domain " + std::to_string(c.domain) + ":" +
                                missing.str());
     }
@@ -188,7 +195,7 @@ LiveSummary run_lockstep_world(const LiveConfig& c) {
       for (std::size_t i = 0; i < n; ++i) {
         if (!inbox.answer[i] && Clock::now() - std::max(inbox.last_heard[i], step_start) > silence) {
           abort_reason = robot_label(c.robots[i]) + " answered no state for " +
-                         std::to_string(c.silence_timeout_s) + " s (step " + std::to_string(k) + ")";
+                         seconds(c.silence_timeout_s) + " s (step " + std::to_string(k) + ")";
         }
       }
       if (!abort_reason.empty()) break;
