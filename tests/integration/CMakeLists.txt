@@ -1,7 +1,7 @@
 # Multi-process integration tests. Each test gets its own DDS domain id (100-199 are the
 # tests'; this directory uses 120-139), a TIMEOUT, and the "dds" resource lock so that its
 # /dev/shm check sees only its own processes.
-add_executable(twr_integration_test lockstep_test.cpp process_group.cpp)
+add_executable(twr_integration_test cli_test.cpp lockstep_test.cpp process_group.cpp)
 target_link_libraries(twr_integration_test PRIVATE GTest::gtest_main)
 target_compile_definitions(twr_integration_test PRIVATE
   TWR_SIM_BIN="$<TARGET_FILE:twr-sim>"
@@ -28,3 +28,6 @@ twr_integration_test_case(lockstep.five_followers_circle
   Lockstep.FiveFollowersOnACircleKeepTheirReferences 121 300)
 twr_integration_test_case(lockstep.twelve_processes
   Lockstep.TwelveProcessesDiscoverEachOtherAndRun500Steps 122 240)
+
+add_test(NAME cli.command_lines COMMAND twr_integration_test --gtest_filter=CommandLine.*)
+set_tests_properties(cli.command_lines PROPERTIES TIMEOUT 120 LABELS "integration")
