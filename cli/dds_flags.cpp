@@ -16,4 +16,20 @@ void add_dds_flags(CLI::App& app, DdsFlags& f) {
       ->group(group);
 }
 
+void add_loop_flags(CLI::App& app, LoopFlags& f) {
+  const std::string group = "Control loop";
+  app.add_option("--rate", f.rate,
+                 "run the controller at this rate on the newest states [Hz] (real-time worlds; "
+                 "default 0: answer every state)")
+      ->check(CLI::Range(0.0, 10000.0))
+      ->capture_default_str()
+      ->group(group);
+  app.add_option("--executor", f.executor,
+                 "where the controller answers each state: on the DDS 'listener' thread, or a "
+                 "'thread' of its own woken by the listener")
+      ->check(CLI::IsMember({"listener", "thread"}))
+      ->capture_default_str()
+      ->group(group);
+}
+
 }  // namespace twr::cli

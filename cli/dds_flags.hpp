@@ -14,4 +14,13 @@ struct DdsFlags {
 /// Adds --domain (0..232) and --transport. The domain defaults to $TWR_DOMAIN when set.
 void add_dds_flags(CLI::App& app, DdsFlags& flags);
 
+/// When a robot's controller runs.
+struct LoopFlags {
+  double rate = 0.0;                ///< [Hz]; 0 = answer every state
+  std::string executor = "listener";  ///< listener | thread
+};
+
+/// Adds --rate and --executor.
+void add_loop_flags(CLI::App& app, LoopFlags& flags);
+
 }  // namespace twr::cli

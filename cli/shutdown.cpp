@@ -16,6 +16,9 @@ extern "C" void on_signal(int sig) { g_signal.store(sig); }
 void install_shutdown_handlers() {
   struct sigaction sa {};
   sa.sa_handler = on_signal;
+  // Restart interrupted system calls: Fast DDS's shared-memory waits do not expect EINTR
+  // (boost::interprocess throws on it, which would end the process).
+  sa.sa_flags = SA_RESTART;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);

@@ -8,6 +8,8 @@
 #include <netinet/in.h>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/reader/ReaderDiscoveryInfo.h>
+#include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
 #include <sstream>
 #include <stdexcept>
 
@@ -207,6 +209,70 @@ void ParticipantCore::on_participant_discovery(fdds::DomainParticipant* /*partic
   peers_cv_.notify_all();
 }
 
+namespace {
+
+template <class Locators>
+void add_locators(const Locators& list, std::vector<std::string>& out) {
+  for (const auto& l : list) out.push_back(to_text(l));
+}
+
+// Records a discovered (or changed) endpoint, or forgets a removed one.
+template <class ProxyData>
+void update_endpoint(std::map<std::string, RemoteEndpoint>& endpoints, const ProxyData& data,
+                     bool writer, bool removed) {
+  std::ostringstream guid;
+  guid << data.guid();
+  if (removed) {
+    endpoints.erase(guid.str());
+    return;
+  }
+  RemoteEndpoint e;
+  e.guid = guid.str();
+  e.topic = data.topicName().to_string();
+  e.writer = writer;
+  const auto& sharing = data.m_qos.data_sharing;
+  e.data_sharing = sharing.kind() != fdds::OFF;
+  e.data_sharing_domains = sharing.domain_ids();
+  add_locators(data.remote_locators().unicast, e.locators);
+  add_locators(data.remote_locators().multicast, e.locators);
+  endpoints[e.guid] = std::move(e);
+}
+
+}  // namespace
+
+void ParticipantCore::on_publisher_discovery(fdds::DomainParticipant* /*participant*/,
+                                             frtps::WriterDiscoveryInfo&& info) {
+  const std::lock_guard lock(peers_mutex_);
+  update_endpoint(endpoints_, info.info, true,
+                  info.status == frtps::WriterDiscoveryInfo::REMOVED_WRITER);
+  peers_cv_.notify_all();
+}
+
+void ParticipantCore::on_subscriber_discovery(fdds::DomainParticipant* /*participant*/,
+                                              frtps::ReaderDiscoveryInfo&& info) {
+  const std::lock_guard lock(peers_mutex_);
+  update_endpoint(endpoints_, info.info, false,
+                  info.status == frtps::ReaderDiscoveryInfo::REMOVED_READER);
+  peers_cv_.notify_all();
+}
+
+std::vector<RemoteEndpoint> ParticipantCore::remote_endpoints() const {
+  const std::lock_guard lock(peers_mutex_);
+  std::vector<RemoteEndpoint> out;
+  for (const auto& [key, e] : endpoints_) out.push_back(e);
+  return out;
+}
+
+bool ParticipantCore::wait_for_remote_endpoints(const std::string& topic, std::size_t n,
+                                                std::chrono::milliseconds timeout) const {
+  std::unique_lock lock(peers_mutex_);
+  return peers_cv_.wait_for(lock, timeout, [&] {
+    std::size_t count = 0;
+    for (const auto& [key, e] : endpoints_) count += e.topic == topic ? 1 : 0;
+    return count >= n;
+  });
+}
+
 std::vector<PeerInfo> ParticipantCore::peers() const {
   const std::lock_guard lock(peers_mutex_);
   std::vector<PeerInfo> out;
@@ -238,6 +304,23 @@ std::vector<PeerInfo> Participant::peers() const { return core_->peers(); }
 std::size_t Participant::peer_count() const { return core_->peer_count(); }
 bool Participant::wait_for_peers(std::size_t n, std::chrono::milliseconds timeout) const {
   return core_->wait_for_peers(n, timeout);
+}
+std::vector<RemoteEndpoint> Participant::remote_endpoints() const {
+  return core_->remote_endpoints();
+}
+bool Participant::wait_for_remote_endpoints(const std::string& topic, std::size_t n,
+                                            std::chrono::milliseconds timeout) const {
+  return core_->wait_for_remote_endpoints(topic, n, timeout);
+}
+
+bool shares_data(const RemoteEndpoint& a, const RemoteEndpoint& b) {
+  if (a.writer == b.writer || !a.data_sharing || !b.data_sharing) return false;
+  for (std::uint64_t id : a.data_sharing_domains) {
+    for (std::uint64_t other : b.data_sharing_domains) {
+      if (id == other) return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace twr::comm

@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,6 +30,25 @@ struct PeerInfo {
   std::vector<std::string> metatraffic_locators;  // discovery (unicast and multicast)
   std::vector<std::string> user_locators;         // user data (unicast and multicast)
 };
+
+// A remote DataWriter or DataReader as discovered (EDP): what it announced, which is
+// what this participant's endpoints decide their delivery path from.
+struct RemoteEndpoint {
+  std::string guid;   // e.g. "01.0f.a3.7c.2e.5d.00.00.01.00.00.00|0.0.1.3"
+  std::string topic;  // "twr/1/state"
+  bool writer = false;  // false: a reader
+  // Its DataSharingQosPolicy kind is not OFF, with these data-sharing domain ids.
+  // Fast DDS delivers a sample by data-sharing only if writer and reader both have
+  // it on and share a domain id (see shares_data()).
+  bool data_sharing = false;
+  std::vector<std::uint64_t> data_sharing_domains;
+  // User-data locators it can be reached at (its own, else its participant's), as
+  // text: "UDPv4:[127.0.0.1]:7413", "SHM:[...]:...".
+  std::vector<std::string> locators;
+};
+
+// True if a writer and a reader (as announced) would use data-sharing between them.
+bool shares_data(const RemoteEndpoint& a, const RemoteEndpoint& b);
 
 namespace detail {
 class ParticipantCore;  // comm/participant_core.hpp; Fast DDS types live there
@@ -57,6 +77,12 @@ class Participant {
   std::size_t peer_count() const;
   // Waits until at least n remote participants are discovered; false on timeout.
   bool wait_for_peers(std::size_t n, std::chrono::milliseconds timeout) const;
+
+  // Remote writers and readers currently discovered (same domain). Thread-safe.
+  std::vector<RemoteEndpoint> remote_endpoints() const;
+  // Waits until at least n remote endpoints on `topic` are discovered; false on timeout.
+  bool wait_for_remote_endpoints(const std::string& topic, std::size_t n,
+                                 std::chrono::milliseconds timeout) const;
 
   // For Writer/Reader only.
   const std::shared_ptr<detail::ParticipantCore>& core() const { return core_; }

@@ -48,8 +48,16 @@ class ParticipantCore : public fdds::DomainParticipantListener {
   std::size_t peer_count() const;
   bool wait_for_peers(std::size_t n, std::chrono::milliseconds timeout) const;
 
+  std::vector<RemoteEndpoint> remote_endpoints() const;
+  bool wait_for_remote_endpoints(const std::string& topic, std::size_t n,
+                                 std::chrono::milliseconds timeout) const;
+
   void on_participant_discovery(fdds::DomainParticipant* participant,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+  void on_publisher_discovery(fdds::DomainParticipant* participant,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
+  void on_subscriber_discovery(fdds::DomainParticipant* participant,
+                               eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override;
 
  private:
   int domain_id_;
@@ -65,6 +73,7 @@ class ParticipantCore : public fdds::DomainParticipantListener {
   mutable std::mutex peers_mutex_;
   mutable std::condition_variable peers_cv_;
   std::map<std::string, PeerInfo> peers_;  // keyed by GUID prefix text
+  std::map<std::string, RemoteEndpoint> endpoints_;  // keyed by GUID text; peers_mutex_
 };
 
 // The Fast DDS type support of a twr type.

@@ -6,5 +6,6 @@ std::string state_topic(std::uint32_t id) { return "twr/" + std::to_string(id) +
 std::string cmd_topic(std::uint32_t id) { return "twr/" + std::to_string(id) + "/cmd"; }
 std::string status_topic(std::uint32_t id) { return "twr/" + std::to_string(id) + "/status"; }
 std::string roster_topic() { return "twr/roster"; }
+std::string world_status_topic() { return "twr/world/status"; }
 
 }  // namespace twr::comm

@@ -16,6 +16,8 @@ std::string cmd_topic(std::uint32_t id);
 std::string status_topic(std::uint32_t id);
 // "twr/roster": twr::Roster, written by sim_world.
 std::string roster_topic();
+// "twr/world/status": twr::WorldStatus, written by sim_world (profile "status").
+std::string world_status_topic();
 
 // QoS profile names in qos_profiles.xml (same name for writer and reader).
 inline constexpr const char* kStateProfile = "state";

@@ -44,4 +44,6 @@ const char* participant_profile(TransportKind kind) {
   return "twr-loopback";
 }
 
+bool allows_data_sharing(TransportKind kind) { return kind == TransportKind::kLoopback; }
+
 }  // namespace twr::comm

@@ -9,11 +9,18 @@
 
 namespace twr::comm {
 
+// What carries user data (state, cmd, status, roster) between processes of this host:
+//   kLoopback     data-sharing where Fast DDS can use it (plain, bounded types with
+//                 PREALLOCATED history: state and cmd), else the SHM transport
+//   kShm          the SHM transport; data-sharing off
+//   kUdp*         UDP datagrams; data-sharing off, no SHM transport
+// (Two participants in one process use Fast DDS's intra-process delivery whatever
+// the transport.)
 enum class TransportKind {
-  kLoopback,      // default: UDPv4 127.0.0.1 discovery, user data over SHM only
-  kShm,           // shared memory only (discovery and data)
-  kUdpLoopback,   // UDPv4 on 127.0.0.1 only (discovery and data)
-  kUdpInterface,  // UDPv4 on one named interface (discovery and data)
+  kLoopback,      // default: UDPv4 127.0.0.1 discovery, user data by data-sharing / SHM
+  kShm,           // shared memory transport only (discovery and data), no data-sharing
+  kUdpLoopback,   // UDPv4 on 127.0.0.1 only (discovery and data), no data-sharing
+  kUdpInterface,  // UDPv4 on one named interface (discovery and data), no data-sharing
 };
 
 struct Transport {
@@ -46,5 +53,11 @@ std::string to_string(const Transport& transport);
 
 // The XML participant profile a transport starts from (see qos_profiles.xml).
 const char* participant_profile(TransportKind kind);
+
+// Whether endpoints on this transport may use Fast DDS data-sharing (its
+// DataSharingQosPolicy stays AUTO) or have it switched off (OFF). Only kLoopback
+// allows it: data-sharing bypasses every transport, so with it on, "shm" or "udp"
+// would not be what carries the data.
+bool allows_data_sharing(TransportKind kind);
 
 }  // namespace twr::comm

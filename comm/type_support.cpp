@@ -14,6 +14,8 @@ fdds::TypeSupport make_type_support(TypeId type) {
       return fdds::TypeSupport(new twr::TrackerStatusPubSubType());
     case TypeId::kRoster:
       return fdds::TypeSupport(new twr::RosterPubSubType());
+    case TypeId::kWorldStatus:
+      return fdds::TypeSupport(new twr::WorldStatusPubSubType());
   }
   return fdds::TypeSupport(new twr::RobotStatePubSubType());
 }

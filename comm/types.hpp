@@ -5,7 +5,7 @@
 
 namespace twr::comm {
 
-enum class TypeId { kRobotState, kVelocityCommand, kTrackerStatus, kRoster };
+enum class TypeId { kRobotState, kVelocityCommand, kTrackerStatus, kRoster, kWorldStatus };
 
 template <class T>
 struct TopicTypeOf;  // defined only for the topic types below
@@ -24,6 +24,11 @@ struct TopicTypeOf<twr::TrackerStatus> {
 template <>
 struct TopicTypeOf<twr::Roster> {
   static constexpr TypeId kId = TypeId::kRoster;
+};
+
+template <>
+struct TopicTypeOf<twr::WorldStatus> {
+  static constexpr TypeId kId = TypeId::kWorldStatus;
 };
 
 template <class T>

@@ -3,6 +3,7 @@ add_library(twr_core
   controllers.cpp
   envelope.cpp
   follower.cpp
+  latency.cpp
   metrics.cpp
   pole_design.cpp
   posture.cpp

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "cli/controller_flags.hpp"
 #include "cli/convoy_flags.hpp"
@@ -14,10 +15,9 @@
 
 namespace {
 
+// The target's history gets every state (on_target); the step uses it up to the newest.
 twr::robot::Decision decide(twr::core::Follower& f, const twr::RobotState& own,
                             const twr::RobotState& target) {
-  f.observe_target({target.sim_time(), {target.x(), target.y(), target.psi()},
-                    {target.u(), target.r()}});
   const auto step = f.step({own.x(), own.y(), own.psi()});
   twr::robot::Decision d;
   d.gap = std::hypot(target.x() - own.x(), target.y() - own.y());
@@ -47,13 +47,19 @@ int main(int argc, char** argv) {
   std::optional<unsigned> target;
   double start_timeout = 60.0;
   double silence_timeout = 5.0;
+  double silent_after = std::numeric_limits<double>::infinity();
   app.add_option("--id", id, "robot id (>= 1)")->required()->check(CLI::PositiveNumber);
   app.add_option("--target", target, "robot to track (default: id - 1)");
   app.add_option("--start-timeout", start_timeout, "wait this long for the world's first state [s]")
       ->capture_default_str();
   app.add_option("--silence-timeout", silence_timeout, "exit if states stop for this long [s]")
       ->capture_default_str();
+  app.add_option("--silent-after", silent_after,
+                 "fault injection: send no command from this sim time on [s]")
+      ->group("Faults");
   twr::cli::add_dds_flags(app, dds);
+  twr::cli::LoopFlags loop;
+  twr::cli::add_loop_flags(app, loop);
   twr::cli::add_controller_flags(app, controller);
   twr::cli::add_spacing_flags(app, spacing);
   try {
@@ -77,10 +83,17 @@ int main(int argc, char** argv) {
     node.controller = follower.tracker().name();
     node.start_timeout_s = start_timeout;
     node.silence_timeout_s = silence_timeout;
+    node.rate_hz = loop.rate;
+    node.silent_after_s = silent_after;
+    node.executor = loop.executor == "thread" ? twr::robot::Executor::kThread
+                                              : twr::robot::Executor::kListener;
     twr::robot::RobotNode robot(node, [&follower](const twr::RobotState& own,
                                                   const twr::RobotState* tgt) {
-      return decide(follower, own, *tgt);
-    });
+          return decide(follower, own, *tgt);
+        },
+        [&follower](const twr::RobotState& t) {
+          follower.observe_target({t.sim_time(), {t.x(), t.y(), t.psi()}, {t.u(), t.r()}});
+        });
     return robot.run();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "twr-follower: error: %s\n", e.what());

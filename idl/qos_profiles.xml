@@ -4,17 +4,22 @@
   Loaded explicitly by twr::comm (env TWR_QOS_PROFILES, else the path compiled in);
   never picked up implicitly. Every endpoint is created from a named profile here;
   comm/ sets in code only what follows from run-time settings: deadline periods
-  (from the world rate), the participant name and, for "udp-interface", the
-  interface address chosen by a flag.
+  (from the world rate), the participant name, for "udp-interface" the interface
+  address chosen by a flag, and data-sharing: every endpoint profile below leaves
+  DataSharingQosPolicy at Fast DDS's default (AUTO), and comm/ turns it OFF on every
+  endpoint unless the transport is "loopback" (data-sharing bypasses the transports,
+  so that "shm" and "udp-loopback" are what carries the data when chosen).
 
-  Participant profiles (pick one with twr::comm::Transport):
+  Participant profiles (pick one with twr::comm::Transport, i.e. the transport flag):
     twr-loopback       default: discovery over UDPv4 on 127.0.0.1 only (unicast
-                       initial peers, no multicast), user data over shared memory
-                       (and data-sharing for plain types). See "loopback" below.
-    twr-shm            shared memory only: discovery and data.
-    twr-udp-loopback   UDPv4 on 127.0.0.1 only: discovery and data.
+                       initial peers, no multicast), user data by data-sharing where
+                       Fast DDS can use it (state, cmd: plain bounded types with
+                       PREALLOCATED history), else over the SHM transport.
+    twr-shm            SHM transport only: discovery and data; data-sharing off.
+    twr-udp-loopback   UDPv4 on 127.0.0.1 only: discovery and data; data-sharing off.
     twr-udp-interface  UDPv4 on one named interface; comm/ builds the transport and
-                       locators from the flag. Leaves this host: an explicit choice.
+                       locators from the flag; data-sharing off. Leaves this host:
+                       an explicit choice.
 
   Endpoint profiles (same name for the data_writer and the data_reader):
     state   twr/<id>/state   best-effort, keep-last 1, volatile
@@ -143,7 +148,8 @@
   <!-- state: the world's per-step output. Best-effort, keep-last 1: a late state is
        worth nothing once the next exists; lockstep re-sends state k until answered.
        PREALLOCATED history + a plain, bounded type lets data-sharing (AUTO) deliver
-       it between processes of this host. Deadline is set in code (~3 world periods). -->
+       it between processes of this host on the loopback transport (comm/ sets it OFF
+       on the others). Deadline is set in code (~3 world periods). -->
   <data_writer profile_name="state">
     <topic>
       <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>

@@ -28,6 +28,8 @@ int main(int argc, char** argv) {
   app.add_option("--silence-timeout", silence_timeout, "exit if states stop for this long [s]")
       ->capture_default_str();
   twr::cli::add_dds_flags(app, dds);
+  twr::cli::LoopFlags loop;
+  twr::cli::add_loop_flags(app, loop);
   twr::cli::add_profile_flags(app, profile);
   try {
     app.parse(argc, argv);
@@ -52,6 +54,9 @@ int main(int argc, char** argv) {
     node.controller = "profile " + leader.name();
     node.start_timeout_s = start_timeout;
     node.silence_timeout_s = silence_timeout;
+    node.rate_hz = loop.rate;
+    node.executor = loop.executor == "thread" ? twr::robot::Executor::kThread
+                                              : twr::robot::Executor::kListener;
     twr::robot::RobotNode robot(node, [&](const twr::RobotState& own, const twr::RobotState*) {
       if (!planned) {  // the first state is the start pose (nothing here throws: validated)
         leader = twr::core::LeaderProfile(shape, {own.x(), own.y(), own.psi()}, run_for, ramp);

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <time.h>
 
 #include "cli/shutdown.hpp"
 #include "comm/clock.hpp"
@@ -23,12 +24,21 @@ std::string seconds(double s) {
 }
 }  // namespace
 
-RobotNode::RobotNode(const NodeConfig& config, ControlFn control)
+RobotNode::RobotNode(const NodeConfig& config, ControlFn control, TargetFn on_target)
     : config_(config),
       control_(std::move(control)),
+      on_target_(std::move(on_target)),
       participant_(config.domain, config.process_name, config.transport),
       cmd_writer_(participant_, comm::cmd_topic(config.id), comm::kCmdProfile),
       status_writer_(participant_, comm::status_topic(config.id), comm::kStatusProfile) {
+  if (!(config.rate_hz >= 0.0) || !std::isfinite(config.rate_hz)) {
+    throw std::invalid_argument("control rate must be >= 0 Hz (got " + seconds(config.rate_hz) + ")");
+  }
+  if (config.rate_hz > 0.0) {
+    thread_ = std::thread([this] { timer_loop(); });
+  } else if (config.executor == Executor::kThread) {
+    thread_ = std::thread([this] { worker_loop(); });
+  }
   roster_reader_ = std::make_unique<comm::Reader<twr::Roster>>(
       participant_, comm::roster_topic(), comm::kRosterProfile, comm::ReaderOptions{},
       [this](const twr::Roster& r) { on_roster(r); });
@@ -43,10 +53,16 @@ RobotNode::RobotNode(const NodeConfig& config, ControlFn control)
 }
 
 RobotNode::~RobotNode() {
-  // Stop the callbacks before the state they use goes away.
+  // Stop the callbacks before the state they use goes away, then the node's thread.
   target_reader_.reset();
   own_reader_.reset();
   roster_reader_.reset();
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  work_cv_.notify_all();
+  if (thread_.joinable()) thread_.join();
 }
 
 void RobotNode::on_roster(const twr::Roster& roster) {
@@ -76,30 +92,78 @@ void RobotNode::on_state(bool own, const twr::RobotState& state) {
   last_state_ = Clock::now();
   got_state_ = true;
   auto& slot = own ? own_ : target_;
-  if (!slot || state.seq() >= slot->seq()) slot = state;
+  const bool newer = !slot || state.seq() > slot->seq();
+  if (newer || state.seq() == slot->seq()) slot = state;
+  if (!own && newer && on_target_) on_target_(state);
+  if (config_.rate_hz > 0.0) return;  // the timer thread runs the controller
+  // A repeated own state asks for the answer again (the world lost it).
+  const bool resend = own && !newer;
+  if (config_.executor == Executor::kThread) {
+    work_ = true;
+    resend_ = resend_ || resend;
+    work_cv_.notify_one();
+    return;
+  }
+  answer_locked(resend);
+}
+
+void RobotNode::answer_locked(bool resend) {
   if (!own_ || (config_.target && (!target_ || target_->seq() != own_->seq()))) return;
   const std::uint64_t k = own_->seq();
   if (answered_ && k < *answered_) return;
-  if (answered_ && k == *answered_) {  // the world re-sent state k: our answer was lost
-    if (own) cmd_writer_.write(last_command_);
+  if (answered_ && k == *answered_) {
+    if (resend && own_->sim_time() < config_.silent_after_s) cmd_writer_.write(last_command_);
     return;
   }
+  compute_locked();
+}
+
+void RobotNode::compute_locked() {
   const std::int64_t t0 = comm::monotonic_ns();
   Decision d = control_(*own_, config_.target ? &*target_ : nullptr);
   const double loop_us = static_cast<double>(comm::monotonic_ns() - t0) * 1e-3;
   twr::VelocityCommand& cmd = d.command;
   cmd.id(config_.id);
   cmd.seq(commands_sent_);
-  cmd.state_seq(k);
+  cmd.state_seq(own_->seq());
   cmd.state_stamp_ns(own_->stamp_ns());
   cmd.stamp_ns(comm::monotonic_ns());
-  cmd_writer_.write(cmd);
+  if (own_->sim_time() < config_.silent_after_s) cmd_writer_.write(cmd);
   ++commands_sent_;
-  answered_ = k;
+  answered_ = own_->seq();
   last_command_ = cmd;
   loop_sum_us_ += loop_us;
   loop_max_us_ = std::max(loop_max_us_, loop_us);
   publish_status(*own_, d);
+}
+
+void RobotNode::worker_loop() {
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    work_cv_.wait(lock, [this] { return work_ || stop_; });
+    if (stop_) return;
+    work_ = false;
+    const bool resend = resend_;
+    resend_ = false;
+    answer_locked(resend);
+  }
+}
+
+void RobotNode::timer_loop() {
+  const auto period = static_cast<std::int64_t>(std::llround(1e9 / config_.rate_hz));
+  std::int64_t due = comm::monotonic_ns() + period;
+  std::unique_lock lock(mutex_);
+  while (!stop_) {
+    lock.unlock();
+    timespec ts{static_cast<time_t>(due / 1'000'000'000), static_cast<long>(due % 1'000'000'000)};
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+    due += period;
+    lock.lock();
+    // The newest states, whatever their steps; only when the world has moved on.
+    if (own_ && (!config_.target || target_) && (!answered_ || own_->seq() > *answered_)) {
+      compute_locked();
+    }
+  }
 }
 
 void RobotNode::publish_status(const twr::RobotState& own, const Decision& d) {

@@ -1,22 +1,27 @@
 #pragma once
-// What the leader and follower processes share: one robot's DDS endpoints and the
-// lockstep answer rule.
+// What the leader and follower processes share: one robot's DDS endpoints and when the
+// controller runs.
 //
-// The node reads its own state (and, for a follower, its target's), and when it holds
-// both for the same world step k it calls the robot's control function once and writes
-// the command answering k. A state k that arrives again (the world re-sends when an
-// answer is missing) gets the same command again; older steps are ignored. Control runs
-// on the DDS listener thread: no hand-off to another thread on the hot path.
+// The node reads its own state (and, for a follower, its target's: every new target
+// state goes to on_target first, in order). By default, when it holds both for the same
+// world step k it calls the robot's control function once and writes the command
+// answering k; a state k that arrives again (the lockstep world re-sends when an answer
+// is missing) gets the same command again; older steps are ignored. This runs on the DDS
+// listener thread (Executor::kListener) or on a thread of the node's own woken by the
+// listener (kThread). With rate_hz > 0 a timer thread of the node's own runs the
+// controller at that rate on the newest states instead (real-time worlds only).
 
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 
 #include "comm/participant.hpp"
 #include "comm/reader.hpp"
@@ -30,6 +35,12 @@ struct Decision {
   double gap = 0.0;              ///< distance to the target [m]
 };
 
+/// Where the controller runs when it answers every state.
+enum class Executor {
+  kListener,  ///< on the DDS listener thread, no hand-off
+  kThread,    ///< on the node's own thread, woken by the listener
+};
+
 struct NodeConfig {
   std::string process_name;         ///< participant name, e.g. "twr-follower-3"
   int domain = 0;
@@ -39,16 +50,23 @@ struct NodeConfig {
   std::string controller;           ///< for the status topic
   double start_timeout_s = 60.0;    ///< no state at all for this long: exit with an error [s]
   double silence_timeout_s = 5.0;   ///< states stop for this long after the first: error [s]
+  Executor executor = Executor::kListener;
+  double rate_hz = 0.0;             ///< > 0: run the controller at this rate [Hz]
+  /// Fault injection: from this sim time on, write no command (the robot goes silent but
+  /// keeps running) [s]. Infinity: never.
+  double silent_after_s = std::numeric_limits<double>::infinity();
 };
 
 /// Own state, the target's state (followers; null for the leader) -> decision.
 /// Called at most once per world step, on the listener thread. Must not throw.
 using ControlFn = std::function<Decision(const twr::RobotState& own, const twr::RobotState* target)>;
+/// Each new target state, in seq order, before any control call that uses it.
+using TargetFn = std::function<void(const twr::RobotState& target)>;
 
 class RobotNode {
  public:
   /// Creates the participant and endpoints; throws std::runtime_error naming what failed.
-  RobotNode(const NodeConfig& config, ControlFn control);
+  RobotNode(const NodeConfig& config, ControlFn control, TargetFn on_target = {});
   ~RobotNode();
 
   /// Blocks until the world reports the run finished (returns 0) or aborted (returns 2),
@@ -59,10 +77,17 @@ class RobotNode {
  private:
   void on_state(bool own, const twr::RobotState& state);
   void on_roster(const twr::Roster& roster);
+  // With mutex_ held: answer the paired step if it is new, re-send if asked to.
+  void answer_locked(bool resend);
+  // With mutex_ held: run the controller on own_ (and target_) and write the command.
+  void compute_locked();
   void publish_status(const twr::RobotState& own, const Decision& d);
+  void worker_loop();
+  void timer_loop();
 
   NodeConfig config_;
   ControlFn control_;
+  TargetFn on_target_;
   comm::Participant participant_;
   comm::Writer<twr::VelocityCommand> cmd_writer_;
   comm::Writer<twr::TrackerStatus> status_writer_;
@@ -79,6 +104,9 @@ class RobotNode {
   bool got_state_ = false;
   int run_end_ = -1;  // 0 finished, 2 aborted
   std::string end_detail_, roster_error_;
+  std::condition_variable work_cv_;  // kThread: wakes the worker
+  bool work_ = false, resend_ = false, stop_ = false;
+  std::thread thread_;  // kThread worker or rate timer
 
   // Readers last: their callbacks use the members above and stop when they are destroyed.
   std::unique_ptr<comm::Reader<twr::Roster>> roster_reader_;

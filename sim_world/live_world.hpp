@@ -1,13 +1,20 @@
 #pragma once
 // The live world process: owns physics for every robot, publishes the roster and every
-// state over DDS, and steps in lockstep with the robots' commands.
+// state over DDS, and steps either in lockstep with the robots or on the wall clock.
 //
-// Lockstep protocol (DESIGN.md "Time"): the roster is fixed before step 0, and stepping
-// starts once every endpoint has matched. State k goes to every robot; a command answers
-// it only if it carries state_seq k, duplicates are ignored. The world re-sends state k
-// every resend period until every answer is in, so a lost best-effort sample only costs
-// time. No wall-clock timeout changes a result; a robot silent for silence_timeout
-// aborts the run, named.
+// Lockstep (DESIGN.md "Time"): the roster is fixed before step 0, and stepping starts
+// once every endpoint has matched. State k goes to every robot; a command answers it only
+// if it carries state_seq k, duplicates are ignored. The world re-sends state k every
+// resend period until every answer is in, so a lost best-effort sample only costs time.
+// No wall-clock timeout changes a result; a robot silent for silence_timeout aborts the
+// run, named.
+//
+// Real-time: step k + 1 is due at t0 + (k + 1) / rate on CLOCK_MONOTONIC (absolute
+// deadlines, clock_nanosleep TIMER_ABSTIME). Each robot moves with its newest command
+// (zero-order hold); a command for state k not in by the time step k + 1 is due counts
+// as a late step; a command older than cmd_timeout brakes its robot at the wheels'
+// acceleration limit. A step that starts after its deadline is an overrun: counted and
+// reported, and the schedule is kept (no silent stretching).
 
 #include <cstdint>
 #include <optional>
@@ -25,19 +32,30 @@ struct LiveConfig {
   std::vector<ScenarioRobot> robots;  ///< the roster; robots[i].target = -1 for a leader
   WheelLimits limits;
   double robot_radius = 0.15;       ///< collision if two centres are closer than twice this [m]
-  double dt = 0.001;                ///< [s]
+  double dt = 0.001;                ///< [s]; real-time: 1 / rate_hz
   std::uint64_t steps = 0;          ///< run states 0..steps; 0 = until SIGINT/SIGTERM
   std::string record_path;          ///< CSV recording; empty = none
   double start_timeout_s = 60.0;    ///< for discovery of every endpoint [s]
-  double silence_timeout_s = 5.0;   ///< a robot that answers nothing for this long aborts [s]
-  double resend_period_s = 0.02;    ///< re-send state k if answers are missing [s]
+  double silence_timeout_s = 5.0;   ///< lockstep: a robot answering nothing this long aborts [s]
+  double resend_period_s = 0.02;    ///< lockstep: re-send state k if answers are missing [s]
+  double rate_hz = 200.0;           ///< real-time step rate [Hz]
+  double cmd_timeout_s = 0.5;       ///< real-time: older commands brake the robot [s]
+  double noise_pos_m = 0.0;         ///< std dev of the published x, y [m]
+  double noise_psi_rad = 0.0;       ///< std dev of the published psi [rad]
+  std::uint64_t seed = 1;           ///< for the noise
   bool progress = true;             ///< a progress line on stderr every few seconds
 };
 
 struct LiveSummary {
-  std::uint64_t steps = 0;          ///< steps completed
+  std::uint64_t steps = 0;          ///< last step reached
   double wall_s = 0.0;              ///< wall time of the stepping loop [s]
-  std::uint64_t resends = 0;        ///< states published again for a missing answer
+  std::uint64_t resends = 0;        ///< lockstep: states published again for a missing answer
+  std::uint64_t late_steps = 0;     ///< real-time, over every robot
+  std::uint64_t overruns = 0;       ///< real-time: steps started after their deadline
+  double max_lateness_us = 0.0;     ///< real-time: worst step start after its deadline [us]
+  std::uint64_t braking_steps = 0;  ///< real-time: robot-steps braked for a stale command
+  double loop_p50_us = 0.0, loop_p99_us = 0.0, loop_max_us = 0.0;  ///< state -> command [us]
+  std::vector<std::uint64_t> late_per_robot;  ///< real-time, in roster order
   Proximity proximity;
   bool collision = false;
   bool interrupted = false;         ///< SIGINT/SIGTERM
@@ -46,5 +64,14 @@ struct LiveSummary {
 /// Runs the lockstep world. Throws std::runtime_error naming what failed (discovery
 /// timeout: which robot's endpoints are missing; a silent robot: which one).
 LiveSummary run_lockstep_world(const LiveConfig& config);
+
+/// Runs the real-time world (see above). Throws std::runtime_error naming what failed.
+LiveSummary run_realtime_world(const LiveConfig& config);
+
+/// The real-time recording's columns: the offline runner's, then per robot and step the
+/// state seq its applied command answered (empty before any command), whether that
+/// command was late (1) and whether the robot was braking for a stale command (1).
+inline constexpr const char* kRealtimeCsvHeader =
+    "t,robot,target,x,y,psi,u,r,x_e,y_e,psi_e,answered_seq,late,braking";
 
 }  // namespace twr::sim

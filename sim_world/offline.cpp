@@ -112,16 +112,21 @@ Proximity run_offline(const Scenario& scenario, const core::ControllerSpec& cont
   return proximity;
 }
 
-void write_csv_row(std::FILE* out, const Row& row) {
+void write_csv_row(std::FILE* out, const Row& row, std::string_view extra) {
   std::fprintf(out, "%.17g,%d,", row.t, row.robot);
   if (row.target >= 0) std::fprintf(out, "%d", row.target);
   std::fprintf(out, ",%.17g,%.17g,%.17g,%.17g,%.17g,", row.pose.x, row.pose.y, row.pose.psi,
                row.velocity.u, row.velocity.r);
   if (row.error) {
-    std::fprintf(out, "%.17g,%.17g,%.17g\n", row.error->x_e, row.error->y_e, row.error->psi_e);
+    std::fprintf(out, "%.17g,%.17g,%.17g", row.error->x_e, row.error->y_e, row.error->psi_e);
   } else {
-    std::fputs(",,\n", out);
+    std::fputs(",,", out);
   }
+  if (!extra.empty()) {
+    std::fputc(',', out);
+    std::fwrite(extra.data(), 1, extra.size(), out);
+  }
+  std::fputc('\n', out);
 }
 
 }  // namespace twr::sim

@@ -6,6 +6,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/controllers.hpp"
@@ -82,7 +83,8 @@ void track_proximity(std::span<const BodyState> states, double t, Proximity& p);
 inline constexpr const char* kCsvHeader = "t,robot,target,x,y,psi,u,r,x_e,y_e,psi_e";
 
 /// Writes one row in the recording format: numbers with %.17g (round-trip exact), the
-/// three error fields empty for the leader.
-void write_csv_row(std::FILE* out, const Row& row);
+/// three error fields empty for the leader; `extra`, when not empty, is appended as
+/// further columns (",extra").
+void write_csv_row(std::FILE* out, const Row& row, std::string_view extra = {});
 
 }  // namespace twr::sim

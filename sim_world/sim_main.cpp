@@ -1,5 +1,6 @@
-// twr-sim: the world. --lockstep runs the live world over DDS in lockstep with the robot
-// processes; --offline runs the same scenario with leader and followers in this process.
+// twr-sim: the world. By default the live world over DDS in real time; --lockstep steps
+// in lockstep with the robot processes; --offline runs the same scenario with leader and
+// followers in this process.
 
 #include <CLI/CLI.hpp>
 #include <cmath>
@@ -34,6 +35,12 @@ struct Flags {
   std::string record;
   double start_timeout = 60.0;
   double silence_timeout = 5.0;
+  double rate = 200.0;
+  double cmd_timeout = 0.5;
+  double noise_pos = 0.0;
+  double noise_psi = 0.0;
+  std::uint64_t seed = 1;
+  bool dt_given = false;
   twr::cli::DdsFlags dds;
   twr::cli::ControllerFlags controller;
   twr::cli::ProfileFlags profile;
@@ -74,6 +81,7 @@ twr::sim::Scenario make_scenario(const Flags& f) {
 }
 
 int report_proximity(const twr::sim::Proximity& near, double radius) {
+  if (near.a < 0) return 0;  // fewer than two robots, or no step was run
   std::fprintf(stderr, "twr-sim: closest approach %.3f m (robots %d and %d at t = %.3f s)\n",
                near.min_distance, near.a, near.b, near.t);
   if (near.min_distance < 2.0 * radius) {
@@ -116,26 +124,52 @@ int run_offline_command(const Flags& f, const twr::sim::Scenario& scenario) {
 
 int run_live_command(const Flags& f, const twr::sim::Scenario& scenario) {
   twr::cli::install_shutdown_handlers();
+  const bool realtime = !f.lockstep;
+  if (realtime && f.dt_given) {
+    throw std::invalid_argument("--dt is for --lockstep and --offline; real time steps at --rate");
+  }
+  const double dt = realtime ? 1.0 / f.rate : f.dt;
   twr::sim::LiveConfig c;
   c.domain = f.dds.domain;
   c.transport = twr::comm::parse_transport(f.dds.transport);
   c.robots = scenario.robots;
   c.limits = scenario.limits;
   c.robot_radius = scenario.robot_radius;
-  c.dt = f.dt;
-  c.steps = f.forever ? 0 : static_cast<std::uint64_t>(std::floor(scenario.duration / f.dt + 1e-9));
+  c.dt = dt;
+  c.steps = f.forever ? 0 : static_cast<std::uint64_t>(std::floor(scenario.duration / dt + 1e-9));
   c.record_path = f.record;
   c.start_timeout_s = f.start_timeout;
   c.silence_timeout_s = f.silence_timeout;
-  std::fprintf(stderr, "twr-sim: %s, %zu robots, lockstep, dt %g s, %s, domain %d\n",
-               scenario.name.c_str(), scenario.robots.size(), f.dt,
-               f.forever ? "until stopped" : (std::to_string(c.steps) + " steps").c_str(),
+  c.rate_hz = f.rate;
+  c.cmd_timeout_s = f.cmd_timeout;
+  c.noise_pos_m = f.noise_pos;
+  c.noise_psi_rad = f.noise_psi;
+  c.seed = f.seed;
+  std::fprintf(stderr, "twr-sim: %s, %zu robots, %s, dt %g s, %s, domain %d\n",
+               scenario.name.c_str(), scenario.robots.size(),
+               realtime ? ("real time at " + std::to_string(static_cast<int>(f.rate)) + " Hz").c_str()
+                        : "lockstep",
+               dt, f.forever ? "until stopped" : (std::to_string(c.steps) + " steps").c_str(),
                f.dds.domain);
-  const twr::sim::LiveSummary s = twr::sim::run_lockstep_world(c);
-  std::fprintf(stderr, "twr-sim: %llu steps in %.3f s: %.0f steps/s, %llu re-sends\n",
+  const twr::sim::LiveSummary s =
+      realtime ? twr::sim::run_realtime_world(c) : twr::sim::run_lockstep_world(c);
+  std::fprintf(stderr, "twr-sim: %llu steps in %.3f s: %.0f steps/s",
                static_cast<unsigned long long>(s.steps), s.wall_s,
-               s.wall_s > 0 ? static_cast<double>(s.steps) / s.wall_s : 0.0,
-               static_cast<unsigned long long>(s.resends));
+               s.wall_s > 0 ? static_cast<double>(s.steps) / s.wall_s : 0.0);
+  if (realtime) {
+    std::fprintf(stderr, ", %llu late steps (", static_cast<unsigned long long>(s.late_steps));
+    for (std::size_t i = 0; i < s.late_per_robot.size(); ++i) {
+      std::fprintf(stderr, "%s%d: %llu", i ? ", " : "", c.robots[i].id,
+                   static_cast<unsigned long long>(s.late_per_robot[i]));
+    }
+    std::fprintf(stderr, "), %llu overruns (worst %.0f us late), %llu braked robot-steps\n",
+                 static_cast<unsigned long long>(s.overruns), s.max_lateness_us,
+                 static_cast<unsigned long long>(s.braking_steps));
+  } else {
+    std::fprintf(stderr, ", %llu re-sends\n", static_cast<unsigned long long>(s.resends));
+  }
+  std::fprintf(stderr, "twr-sim: loop latency (state published -> command received) p50 %.0f us, "
+               "p99 %.0f us, max %.0f us\n", s.loop_p50_us, s.loop_p99_us, s.loop_max_us);
   const int prox = report_proximity(s.proximity, c.robot_radius);
   if (s.interrupted) return 128 + twr::cli::shutdown_signal();
   return prox;
@@ -150,8 +184,21 @@ int main(int argc, char** argv) {
                                "run the scenario in this process (leader, followers and world), "
                                "no DDS");
   app.add_flag("--lockstep", f.lockstep,
-               "live world over DDS, stepping once every robot has answered (deterministic)")
+               "live world over DDS, stepping once every robot has answered (deterministic); "
+               "without it (and without --offline) the world runs in real time at --rate")
       ->excludes(offline);
+  app.add_option("--rate", f.rate, "real time: world steps per second [Hz]")
+      ->check(CLI::Range(1.0, 10000.0))
+      ->capture_default_str();
+  app.add_option("--cmd-timeout", f.cmd_timeout,
+                 "real time: a robot whose newest command is older than this brakes [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--noise-pos", f.noise_pos, "live: std dev of the published x and y [m]")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--noise-psi", f.noise_psi, "live: std dev of the published heading [rad]")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--seed", f.seed, "live: seed of the state noise")->capture_default_str();
   app.add_option("--scenario", f.scenario,
                  "paper: section IV of the paper (no limits, no spacing unless given); line: a "
                  "chain at rest in a line behind the leader")
@@ -181,7 +228,7 @@ int main(int argc, char** argv) {
   app.add_option("--start-timeout", f.start_timeout, "live: wait this long for discovery [s]")
       ->capture_default_str();
   app.add_option("--silence-timeout", f.silence_timeout,
-                 "live: abort when a robot answers nothing for this long [s]")
+                 "lockstep: abort when a robot answers nothing for this long [s]")
       ->capture_default_str();
   twr::cli::add_dds_flags(app, f.dds);
   twr::cli::add_controller_flags(app, f.controller);
@@ -200,11 +247,8 @@ int main(int argc, char** argv) {
   }
   f.spacing_given = app.count("--gap-s") + app.count("--d0") + app.count("--gap-m") > 0;
   f.wheel_speed_given = app.count("--max-wheel-speed") > 0;
+  f.dt_given = app.count("--dt") > 0;
   try {
-    if (!f.offline && !f.lockstep) {
-      throw std::invalid_argument(
-          "choose --offline or --lockstep (real-time pacing is not in this build)");
-    }
     const twr::sim::Scenario scenario = make_scenario(f);
     return f.offline ? run_offline_command(f, scenario) : run_live_command(f, scenario);
   } catch (const std::exception& e) {

@@ -2,6 +2,13 @@
 // participants in 6 processes on the default loopback-only profile. Every process
 // must discover all 5 others (with Fast DDS's default maxInitialPeersRange of 4,
 // participants 5+ were never discovered: DESIGN.md) and every sample must arrive.
+//
+// Data paths: one helper writes state from another process (in-process pairs use
+// Fast DDS's intra-process delivery, which proves nothing about transports), and
+// this process checks what carried it: the writer's announced data-sharing QoS and
+// locators, and which /dev/shm files this process mapped while receiving (a reader
+// maps a data-sharing writer's pool to read samples from it; the SHM transport maps
+// segments named fastrtps_*).
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -10,8 +17,11 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <atomic>
 #include <cstdlib>
+#include <fstream>
 #include <map>
+#include <optional>
 #include <mutex>
 #include <set>
 #include <string>
@@ -21,6 +31,7 @@
 #include "comm/participant.hpp"
 #include "comm/reader.hpp"
 #include "comm/topics.hpp"
+#include "comm/transport.hpp"
 
 extern char** environ;
 
@@ -156,6 +167,128 @@ TEST(MultiProcess, SixParticipantsDiscoverEachOtherOnLoopbackAndDeliverAll) {
     for (const auto& l : peer.metatraffic_locators) {
       EXPECT_EQ(l.rfind("UDPv4:[127.0.0.1]:", 0), 0u) << peer.name << ": " << l;
     }
+  }
+}
+
+// The /dev/shm files this process has mapped now (names, from /proc/self/maps).
+std::set<std::string> shm_mappings() {
+  std::set<std::string> out;
+  std::ifstream maps("/proc/self/maps");
+  std::string line;
+  const std::string dir = "/dev/shm/";
+  while (std::getline(maps, line)) {
+    const auto at = line.find(dir);
+    if (at == std::string::npos) continue;
+    std::string name = line.substr(at + dir.size());
+    if (const auto sp = name.find(' '); sp != std::string::npos) name.resize(sp);
+    out.insert(name);
+  }
+  return out;
+}
+
+bool starts_with(const std::string& text, const std::string& prefix) {
+  return text.rfind(prefix, 0) == 0;
+}
+
+// What carried state samples from a helper process to this one.
+struct DataPath {
+  std::size_t received = 0;
+  std::optional<RemoteEndpoint> writer;  // the helper's state writer, as announced
+  std::set<std::string> mapped;          // /dev/shm files mapped here while receiving
+  int helper_exit = -1;
+};
+
+// Given a helper process writing state (profile "state", best-effort) on
+// `transport`, when this process reads it on the same transport, then report the path.
+DataPath observe_state_path(int domain, const Transport& transport) {
+  constexpr std::uint32_t kId = 1;
+  constexpr int kStateSamples = 300;  // 2 ms apart: ~0.6 s of traffic
+  DataPath path;
+  Participant participant(domain, "twr-test-path-reader", transport);
+  std::atomic<std::size_t> received{0};
+  Reader<twr::RobotState> reader(participant, state_topic(kId), kStateProfile, ReaderOptions{},
+                                 [&](const twr::RobotState&) { ++received; });
+  Helpers helpers;
+  EXPECT_TRUE(helpers.spawn({TWR_COMM_TEST_WRITER, std::to_string(domain), std::to_string(kId),
+                             std::to_string(kStateSamples), "2", to_string(transport),
+                             kStateProfile}));
+  const auto end = std::chrono::steady_clock::now() + 20s;
+  while (received < 50 && std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(10ms);
+  }
+  path.mapped = shm_mappings();  // while the writer is still matched
+  path.received = received;
+  for (const auto& e : participant.remote_endpoints()) {
+    if (e.writer && e.topic == state_topic(kId)) path.writer = e;
+  }
+  helpers.close_stdin();
+  path.helper_exit = helpers.wait_all(15s).at(0);
+  return path;
+}
+
+// "fast_datasharing_<guid prefix>_<entity id>": a data-sharing writer's pool.
+std::string data_sharing_segment(const RemoteEndpoint& writer) {
+  std::string name = writer.guid;
+  if (const auto bar = name.find('|'); bar != std::string::npos) name[bar] = '_';
+  return "fast_datasharing_" + name;
+}
+
+std::string joined(const std::set<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out.empty() ? "(none)" : out;
+}
+
+// Default transport: state between processes goes by data-sharing (the reader maps
+// the writer's pool), and the writer announces SHM as its only user-data locator.
+TEST(DataPath, DefaultDeliversStateByDataSharing) {
+  const DataPath path = observe_state_path(TWR_TEST_DOMAIN_MULTIPROCESS, Transport::loopback());
+  EXPECT_EQ(path.helper_exit, 0);
+  EXPECT_GE(path.received, 50u);
+  ASSERT_TRUE(path.writer.has_value()) << "helper's state writer not discovered";
+  EXPECT_TRUE(path.writer->data_sharing);
+  EXPECT_FALSE(path.writer->data_sharing_domains.empty());
+  EXPECT_EQ(path.mapped.count(data_sharing_segment(*path.writer)), 1u)
+      << "expected " << data_sharing_segment(*path.writer) << " mapped; mapped: "
+      << joined(path.mapped);
+  for (const auto& l : path.writer->locators) EXPECT_TRUE(starts_with(l, "SHM:")) << l;
+}
+
+// --transport shm: state goes over the SHM transport only; data-sharing is off, so no
+// data-sharing pool is mapped.
+TEST(DataPath, ShmDeliversStateOverShmTransportWithoutDataSharing) {
+  const DataPath path = observe_state_path(TWR_TEST_DOMAIN_SHM, Transport::shm());
+  EXPECT_EQ(path.helper_exit, 0);
+  EXPECT_GE(path.received, 50u);
+  ASSERT_TRUE(path.writer.has_value()) << "helper's state writer not discovered";
+  EXPECT_FALSE(path.writer->data_sharing);
+  ASSERT_FALSE(path.writer->locators.empty());
+  for (const auto& l : path.writer->locators) EXPECT_TRUE(starts_with(l, "SHM:")) << l;
+  bool shm_transport = false;
+  for (const auto& name : path.mapped) {
+    EXPECT_FALSE(starts_with(name, "fast_datasharing_")) << name;
+    shm_transport = shm_transport || starts_with(name, "fastrtps_");
+  }
+  EXPECT_TRUE(shm_transport) << "no SHM transport segment mapped: " << joined(path.mapped);
+}
+
+// --transport udp-loopback: state goes by UDP on 127.0.0.1 only. The writer announces
+// data-sharing off and UDPv4 127.0.0.1 locators only, and this process maps no
+// shared memory of Fast DDS at all (no data-sharing pool, no SHM transport segment).
+TEST(DataPath, UdpLoopbackDeliversStateByUdpOnly) {
+  const DataPath path =
+      observe_state_path(TWR_TEST_DOMAIN_UDP_LOOPBACK, Transport::udp_loopback());
+  EXPECT_EQ(path.helper_exit, 0);
+  EXPECT_GE(path.received, 50u);
+  ASSERT_TRUE(path.writer.has_value()) << "helper's state writer not discovered";
+  EXPECT_FALSE(path.writer->data_sharing);
+  ASSERT_FALSE(path.writer->locators.empty());
+  for (const auto& l : path.writer->locators) {
+    EXPECT_TRUE(starts_with(l, "UDPv4:[127.0.0.1]:")) << l;
+  }
+  for (const auto& name : path.mapped) {
+    EXPECT_FALSE(starts_with(name, "fast_datasharing_") || starts_with(name, "fastrtps_"))
+        << "mapped " << name;
   }
 }
 

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "comm/participant.hpp"
 #include "comm/reader.hpp"
@@ -100,6 +101,64 @@ TEST(Transport, DefaultIsLoopbackDiscoveryAndShmData) {
     }
   }
   EXPECT_EQ(a.peers()[0].name, "twr-test-locators-b");
+}
+
+// Given a writer in `a` and a reader in `b` on `topic` (same transport), the writer as
+// `b` discovered it and the reader as `a` discovered it.
+template <class T>
+std::pair<RemoteEndpoint, RemoteEndpoint> announced_pair(Participant& a, Participant& b,
+                                                         const std::string& topic,
+                                                         const char* profile) {
+  Writer<T> writer(a, topic, profile);
+  Reader<T> reader(b, topic, profile);
+  EXPECT_TRUE(a.wait_for_remote_endpoints(topic, 1, 10s)) << topic;
+  EXPECT_TRUE(b.wait_for_remote_endpoints(topic, 1, 10s)) << topic;
+  std::pair<RemoteEndpoint, RemoteEndpoint> out;
+  for (const auto& e : b.remote_endpoints()) {
+    if (e.topic == topic && e.writer) out.first = e;
+  }
+  for (const auto& e : a.remote_endpoints()) {
+    if (e.topic == topic && !e.writer) out.second = e;
+  }
+  EXPECT_TRUE(out.first.writer) << topic << ": writer not discovered";
+  EXPECT_FALSE(out.second.guid.empty()) << topic << ": reader not discovered";
+  return out;
+}
+
+// The data-sharing choice follows the transport: only the default (loopback) lets the
+// hot topics (state, cmd) pair up for data-sharing; shm and udp-loopback announce
+// data-sharing off on every endpoint, and their user-data locators are of their
+// transport only. (What actually carries samples between processes: multiprocess_test.)
+TEST(Transport, DataSharingOnlyOnLoopback) {
+  struct Case {
+    int domain;
+    Transport transport;
+    const char* locator_prefix;
+  };
+  for (const Case& c : {Case{TWR_TEST_DOMAIN_LOCATORS, Transport::loopback(), "SHM:"},
+                        Case{TWR_TEST_DOMAIN_SHM, Transport::shm(), "SHM:"},
+                        Case{TWR_TEST_DOMAIN_UDP_LOOPBACK, Transport::udp_loopback(),
+                             "UDPv4:[127.0.0.1]:"}}) {
+    SCOPED_TRACE(to_string(c.transport));
+    const bool loopback = c.transport.kind == TransportKind::kLoopback;
+    EXPECT_EQ(allows_data_sharing(c.transport.kind), loopback);
+    Participant a(c.domain, "twr-test-ds-a", c.transport);
+    Participant b(c.domain, "twr-test-ds-b", c.transport);
+    const auto state = announced_pair<twr::RobotState>(a, b, state_topic(1), kStateProfile);
+    const auto cmd = announced_pair<twr::VelocityCommand>(a, b, cmd_topic(1), kCmdProfile);
+    const auto roster = announced_pair<twr::Roster>(a, b, roster_topic(), kRosterProfile);
+    EXPECT_EQ(shares_data(state.first, state.second), loopback);
+    EXPECT_EQ(shares_data(cmd.first, cmd.second), loopback);
+    for (const auto* pair : {&state, &cmd, &roster}) {
+      for (const RemoteEndpoint* e : {&pair->first, &pair->second}) {
+        if (!loopback) EXPECT_FALSE(e->data_sharing) << e->topic;
+        ASSERT_FALSE(e->locators.empty()) << e->topic;
+        for (const auto& l : e->locators) {
+          EXPECT_TRUE(starts_with(l, c.locator_prefix)) << e->topic << ": " << l;
+        }
+      }
+    }
+  }
 }
 
 }  // namespace

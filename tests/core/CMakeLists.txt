@@ -1,4 +1,5 @@
 add_executable(twr_core_test
+  latency_test.cpp
   leader_profile_test.cpp
   metrics_test.cpp
   pole_design_test.cpp

@@ -1,7 +1,8 @@
 # Multi-process integration tests. Each test gets its own DDS domain id (100-199 are the
 # tests'; this directory uses 120-139), a TIMEOUT, and the "dds" resource lock so that its
 # /dev/shm check sees only its own processes.
-add_executable(twr_integration_test cli_test.cpp lockstep_test.cpp process_group.cpp)
+add_executable(twr_integration_test cli_test.cpp lockstep_test.cpp process_group.cpp
+  realtime_test.cpp)
 target_link_libraries(twr_integration_test PRIVATE GTest::gtest_main)
 target_compile_definitions(twr_integration_test PRIVATE
   TWR_SIM_BIN="$<TARGET_FILE:twr-sim>"
@@ -12,13 +13,13 @@ target_compile_definitions(twr_integration_test PRIVATE
 add_dependencies(twr_integration_test twr-sim twr-leader twr-follower)
 twr_warnings(twr_integration_test)
 
-# twr_integration_test_case(NAME FILTER DOMAIN TIMEOUT)
+# twr_integration_test_case(NAME FILTER DOMAIN TIMEOUT [LOCKS...])
 function(twr_integration_test_case name filter domain timeout)
   add_test(NAME ${name} COMMAND twr_integration_test --gtest_filter=${filter})
   set_tests_properties(${name} PROPERTIES
     ENVIRONMENT "TWR_TEST_DOMAIN=${domain}"
     TIMEOUT ${timeout}
-    RESOURCE_LOCK dds
+    RESOURCE_LOCK "dds;${ARGN}"
     LABELS "integration")
 endfunction()
 
@@ -28,6 +29,13 @@ twr_integration_test_case(lockstep.five_followers_circle
   Lockstep.FiveFollowersOnACircleKeepTheirReferences 121 300)
 twr_integration_test_case(lockstep.twelve_processes
   Lockstep.TwelveProcessesDiscoverEachOtherAndRun500Steps 122 240)
+# Real-time tests also take the "realtime" lock (never two at once).
+twr_integration_test_case(realtime.paper_chain_of_three
+  RealTime.ChainOfThreeConvergesOnThePaperScenario 123 120 realtime)
+twr_integration_test_case(realtime.control_50hz_world_200hz
+  RealTime.FiftyHertzControlAgainstA200HzWorldConverges 124 120 realtime)
+twr_integration_test_case(realtime.silent_follower_brakes
+  RealTime.ASilentFollowerIsBrakedWithinTheTimeoutPlusOneStep 125 120 realtime)
 
 add_test(NAME cli.command_lines COMMAND twr_integration_test --gtest_filter=CommandLine.*)
 set_tests_properties(cli.command_lines PROPERTIES TIMEOUT 120 LABELS "integration")

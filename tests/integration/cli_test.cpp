@@ -40,7 +40,7 @@ TEST(CommandLine, BadInputIsNamedAndExitsNonZero) {
     std::string needle;
   };
   const std::vector<Case> cases{
-      {{TWR_SIM_BIN}, "choose --offline or --lockstep"},
+      {{TWR_SIM_BIN, "--dt", "0.01"}, "--dt is for --lockstep and --offline"},
       {{TWR_SIM_BIN, "--offline", "--controller", "9z"}, "unknown controller '9z'"},
       {{TWR_SIM_BIN, "--offline", "--tau", "-1"}, "k11 > 0 fails: k11 = -1"},
       {{TWR_SIM_BIN, "--offline", "--dt", "0"}, "--dt"},

@@ -12,81 +12,24 @@
 #include <string>
 #include <vector>
 
-#include "process_group.hpp"
+#include "convoy_fixture.hpp"
 
 namespace twr::test {
 namespace {
 
 using namespace std::chrono_literals;
 
-struct Record {
-  // Per robot: t, x, y, and (followers) the error to the reference.
-  struct Sample {
-    double t, x, y, x_e, y_e;
-  };
-  std::map<int, std::vector<Sample>> robots;
-  std::size_t rows = 0;
-};
-
-Record parse_record(const std::string& text) {
-  Record rec;
-  std::istringstream in(text);
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) f.push_back(cell);
-    while (f.size() < 11) f.emplace_back();
-    const auto num = [](const std::string& s) { return s.empty() ? NAN : std::stod(s); };
-    rec.robots[std::stoi(f[1])].push_back({num(f[0]), num(f[3]), num(f[4]), num(f[8]), num(f[9])});
-    ++rec.rows;
-  }
-  return rec;
-}
-
-class Lockstep : public ::testing::Test {
+class Lockstep : public ConvoyTest {
  protected:
-  void SetUp() override { shm_before_ = fastdds_shm_entries(); }
-  void TearDown() override {
-    // Every process this test started has exited (ProcessGroup reaped it): their shared
-    // memory must be gone too.
-    const auto after = fastdds_shm_entries();
-    std::vector<std::string> left;
-    for (const auto& e : after) {
-      if (std::find(shm_before_.begin(), shm_before_.end(), e) == shm_before_.end()) left.push_back(e);
-    }
-    EXPECT_TRUE(left.empty()) << "left in /dev/shm: " << left.size() << " entries, e.g. "
-                              << (left.empty() ? "" : left.front());
-  }
-
-  std::vector<std::string> dds(std::vector<std::string> argv) {
-    argv.push_back("--domain");
-    argv.push_back(test_domain());
-    return argv;
-  }
-
-  // Starts world + leader + followers 1..n (each tracking the one ahead) and waits.
-  void run_convoy(ProcessGroup& g, const std::vector<std::string>& world_args,
+  // Starts a lockstep convoy and waits for it.
+  void run_convoy(ProcessGroup& g, std::vector<std::string> world_args,
                   const std::vector<std::string>& leader_args,
                   const std::vector<std::string>& follower_args, int followers,
                   std::chrono::milliseconds timeout) {
-    std::vector<std::string> w{TWR_SIM_BIN, "--lockstep", "--start-timeout", "60"};
-    w.insert(w.end(), world_args.begin(), world_args.end());
-    g.start("world", dds(w));
-    std::vector<std::string> l{TWR_LEADER_BIN};
-    l.insert(l.end(), leader_args.begin(), leader_args.end());
-    g.start("leader", dds(l));
-    for (int i = 1; i <= followers; ++i) {
-      std::vector<std::string> f{TWR_FOLLOWER_BIN, "--id", std::to_string(i)};
-      f.insert(f.end(), follower_args.begin(), follower_args.end());
-      g.start("follower-" + std::to_string(i), dds(f));
-    }
+    world_args.insert(world_args.begin(), "--lockstep");
+    start_convoy(g, world_args, leader_args, follower_args, followers);
     ASSERT_TRUE(g.wait_all(timeout)) << "convoy did not finish in time\n" << g.report();
   }
-
-  std::vector<std::string> shm_before_;
 };
 
 TEST_F(Lockstep, PaperRunEqualsOfflineByteForByteTwice) {

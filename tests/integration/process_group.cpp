@@ -25,6 +25,7 @@ ProcessGroup::~ProcessGroup() {
   bool any = false;
   for (auto& [name, c] : children_) {
     if (c.code < 0) {
+      kill(c.pid, SIGCONT);  // a test may have stopped it
       kill(c.pid, SIGTERM);
       any = true;
     }
@@ -80,6 +81,22 @@ bool ProcessGroup::wait_all(std::chrono::milliseconds timeout) {
     bool running = false;
     for (auto& [name, c] : children_) running |= c.code < 0;
     if (!running) return true;
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+void ProcessGroup::signal(const std::string& name, int sig) {
+  reap(false);
+  const auto it = children_.find(name);
+  if (it != children_.end() && it->second.code < 0) kill(it->second.pid, sig);
+}
+
+bool ProcessGroup::wait_for(const std::string& name, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    reap(false);
+    if (exit_code(name) >= 0) return true;
     if (std::chrono::steady_clock::now() > deadline) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }

@@ -23,8 +23,13 @@ class ProcessGroup {
   /// Starts `argv[0]` with `argv`; `name` labels it in logs and results. Throws on failure.
   void start(const std::string& name, const std::vector<std::string>& argv);
 
+  /// Sends `sig` to the named child if it is still running.
+  void signal(const std::string& name, int sig);
+
   /// Waits until every child has exited or `timeout` passes. Returns true if all exited.
   bool wait_all(std::chrono::milliseconds timeout);
+  /// Waits until the named child has exited or `timeout` passes.
+  bool wait_for(const std::string& name, std::chrono::milliseconds timeout);
 
   /// Exit code of a finished child (128 + signal if killed), -1 while it runs.
   int exit_code(const std::string& name) const;

@@ -1,0 +1,160 @@
+#include "sim_world/world_link.hpp"
+
+#include <chrono>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "cli/shutdown.hpp"
+#include "comm/clock.hpp"
+#include "comm/topics.hpp"
+
+namespace twr::sim {
+namespace {
+
+std::string seconds(double s) {
+  std::ostringstream out;
+  out << s;
+  return out.str();
+}
+
+}  // namespace
+
+WorldLink::WorldLink(const LiveConfig& c, bool lockstep, CommandSink sink)
+    : config_(c),
+      lockstep_(lockstep),
+      rng_(c.seed),
+      participant_(c.domain, "twr-sim", c.transport),
+      roster_(participant_, comm::roster_topic(), comm::kRosterProfile),
+      status_(participant_, comm::world_status_topic(), comm::kStatusProfile) {
+  std::map<int, std::size_t> index;
+  for (std::size_t i = 0; i < c.robots.size(); ++i) index[c.robots[i].id] = i;
+  // Readers expected on each state topic: the robot itself and every follower of it.
+  state_readers_.assign(c.robots.size(), 1);
+  for (const ScenarioRobot& r : c.robots) {
+    if (r.target < 0) continue;
+    const auto it = index.find(r.target);
+    if (it == index.end()) {
+      throw std::invalid_argument("robot " + std::to_string(r.id) + " tracks unknown robot " +
+                                  std::to_string(r.target));
+    }
+    ++state_readers_[it->second];
+  }
+  if (!c.record_path.empty()) {
+    record_.reset(std::fopen(c.record_path.c_str(), "w"));
+    if (!record_) throw std::runtime_error("--record: cannot open '" + c.record_path + "'");
+    std::fprintf(record_.get(), "%s\n", lockstep ? kCsvHeader : kRealtimeCsvHeader);
+  }
+  states_.reserve(c.robots.size());
+  commands_.reserve(c.robots.size());
+  for (std::size_t i = 0; i < c.robots.size(); ++i) {
+    const auto id = static_cast<std::uint32_t>(c.robots[i].id);
+    states_.emplace_back(participant_, comm::state_topic(id), comm::kStateProfile);
+    commands_.emplace_back(participant_, comm::cmd_topic(id), comm::kCmdProfile,
+                           comm::ReaderOptions{}, [sink, i](const twr::VelocityCommand& cmd) {
+                             sink(i, cmd, comm::monotonic_ns());
+                           });
+  }
+}
+
+WorldLink::~WorldLink() { commands_.clear(); }
+
+std::string WorldLink::robot_label(std::size_t i) const {
+  const ScenarioRobot& r = config_.robots[i];
+  return r.target < 0 ? "robot " + std::to_string(r.id) + " (leader)"
+                      : "robot " + std::to_string(r.id) + " (follower of " +
+                            std::to_string(r.target) + ")";
+}
+
+void WorldLink::publish_roster(twr::RunState state, const std::string& detail) {
+  twr::Roster roster;
+  for (const ScenarioRobot& r : config_.robots) {
+    twr::RosterEntry e;
+    e.id(static_cast<std::uint32_t>(r.id));
+    e.role(r.target < 0 ? twr::LEADER : twr::FOLLOWER);
+    e.target(r.target);
+    roster.robots().push_back(e);
+  }
+  roster.dt(config_.dt);
+  roster.lockstep(lockstep_);
+  roster.epoch(1);
+  roster.state(state);
+  roster.final_seq(config_.steps);
+  roster.detail(detail.substr(0, 128));
+  roster_.write(roster);
+}
+
+bool WorldLink::wait_for_discovery() {
+  using Clock = std::chrono::steady_clock;
+  const auto deadline = Clock::now() + std::chrono::duration<double>(config_.start_timeout_s);
+  for (;;) {
+    std::ostringstream missing;
+    for (std::size_t i = 0; i < size(); ++i) {
+      if (commands_[i].matched() < 1) {
+        missing << "\n  " << robot_label(i) << ": no writer on " << commands_[i].topic();
+      }
+      if (states_[i].matched() < state_readers_[i]) {
+        missing << "\n  " << robot_label(i) << ": " << states_[i].matched() << " of "
+                << state_readers_[i] << " readers on " << states_[i].topic();
+      }
+    }
+    if (missing.str().empty()) return true;
+    if (cli::shutdown_requested()) return false;
+    if (Clock::now() > deadline) {
+      throw std::runtime_error("discovery incomplete after " + seconds(config_.start_timeout_s) +
+                               " s on domain " + std::to_string(config_.domain) + ":" +
+                               missing.str());
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+void WorldLink::publish_states(const World& world, std::uint64_t k) {
+  std::normal_distribution<double> noise(0.0, 1.0);
+  const bool noisy = config_.noise_pos_m > 0.0 || config_.noise_psi_rad > 0.0;
+  const auto s = world.states();
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    twr::RobotState msg;
+    msg.id(static_cast<std::uint32_t>(s[i].id));
+    msg.seq(k);
+    msg.sim_time(world.time());
+    core::Posture p = s[i].pose;
+    if (noisy) {
+      p.x += config_.noise_pos_m * noise(rng_);
+      p.y += config_.noise_pos_m * noise(rng_);
+      p.psi = core::wrap_angle(p.psi + config_.noise_psi_rad * noise(rng_));
+    }
+    msg.x(p.x);
+    msg.y(p.y);
+    msg.psi(p.psi);
+    msg.u(s[i].velocity.u);
+    msg.r(s[i].velocity.r);
+    msg.stamp_ns(comm::monotonic_ns());
+    states_[i].write(msg);
+  }
+}
+
+void WorldLink::publish_world_status(const twr::WorldStatus& status) { status_.write(status); }
+
+void WorldLink::record(const World& world,
+                       const std::vector<std::optional<core::PostureError>>& errors,
+                       const std::function<std::string(std::size_t)>& extra) {
+  if (!record_) return;
+  const auto s = world.states();
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const Row row{world.time(), s[i].id, config_.robots[i].target, s[i].pose, s[i].velocity,
+                  errors[i]};
+    write_csv_row(record_.get(), row, extra ? extra(i) : std::string());
+  }
+}
+
+void WorldLink::finish() {
+  roster_.wait_for_acknowledgments(std::chrono::seconds(2));
+  status_.wait_for_acknowledgments(std::chrono::milliseconds(500));
+  if (record_ && std::fflush(record_.get()) != 0) {
+    throw std::runtime_error("--record: writing '" + config_.record_path + "' failed");
+  }
+}
+
+}  // namespace twr::sim

@@ -1,0 +1,65 @@
+#pragma once
+// The live world's DDS side, shared by the lockstep and real-time loops: the roster, one
+// state writer and one command reader per robot, the world status, the discovery gate and
+// the recording.
+
+#include <cstdint>
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "comm/participant.hpp"
+#include "comm/reader.hpp"
+#include "comm/writer.hpp"
+#include "sim_world/live_world.hpp"
+
+namespace twr::sim {
+
+class WorldLink {
+ public:
+  /// Called on the DDS listener thread for each command of robot index i, with its
+  /// CLOCK_MONOTONIC receive time [ns].
+  using CommandSink = std::function<void(std::size_t i, const twr::VelocityCommand&, std::int64_t)>;
+
+  /// Creates every endpoint and opens the recording. Throws std::runtime_error naming
+  /// what failed.
+  WorldLink(const LiveConfig& config, bool lockstep, CommandSink sink);
+  ~WorldLink();
+
+  /// Publishes the roster in `state`, with `detail` (truncated to the IDL bound).
+  void publish_roster(twr::RunState state, const std::string& detail);
+  /// Blocks until every state and command endpoint of every robot has matched. Returns
+  /// false on SIGINT/SIGTERM; throws std::runtime_error naming the missing endpoints on
+  /// timeout.
+  bool wait_for_discovery();
+  /// Publishes every robot's state at step k (with the configured noise, if any).
+  void publish_states(const World& world, std::uint64_t k);
+  void publish_world_status(const twr::WorldStatus& status);
+  /// Appends the rows of step k; `extra(i)` gives robot i's extra columns (real-time).
+  void record(const World& world, const std::vector<std::optional<core::PostureError>>& errors,
+              const std::function<std::string(std::size_t)>& extra = {});
+  /// Waits (bounded) until the final roster has reached every robot; flushes the record.
+  void finish();
+
+  std::size_t size() const noexcept { return config_.robots.size(); }
+  std::string robot_label(std::size_t i) const;
+
+ private:
+  LiveConfig config_;
+  bool lockstep_;
+  std::vector<int> state_readers_;  // expected readers per state topic
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> record_{nullptr, &std::fclose};
+  std::mt19937_64 rng_;
+  comm::Participant participant_;
+  comm::Writer<twr::Roster> roster_;
+  comm::Writer<twr::WorldStatus> status_;
+  std::vector<comm::Writer<twr::RobotState>> states_;
+  std::vector<comm::Reader<twr::VelocityCommand>> commands_;  // last: they call the sink
+};
+
+}  // namespace twr::sim

@@ -1,0 +1,96 @@
+#pragma once
+// Shared by the multi-process convoy tests: starting a convoy on this test's own DDS
+// domain, reading the world's recording, and checking that /dev/shm is left clean.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "process_group.hpp"
+
+namespace twr::test {
+
+/// One row of a world recording (offline columns, plus the real-time ones when present).
+struct Sample {
+  double t, x, y, psi, u, r, x_e, y_e, psi_e;
+  long long answered_seq = -1;  // real time: state seq the applied command answered
+  int late = 0, braking = 0;
+};
+
+struct Record {
+  std::map<int, std::vector<Sample>> robots;
+  std::size_t rows = 0;
+};
+
+inline Record parse_record(const std::string& text) {
+  Record rec;
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) f.push_back(cell);
+    while (f.size() < 14) f.emplace_back();
+    const auto num = [](const std::string& s) { return s.empty() ? NAN : std::stod(s); };
+    Sample s{num(f[0]), num(f[3]), num(f[4]), num(f[5]), num(f[6]),
+             num(f[7]), num(f[8]), num(f[9]), num(f[10])};
+    s.answered_seq = f[11].empty() ? -1 : std::stoll(f[11]);
+    s.late = f[12] == "1";
+    s.braking = f[13] == "1";
+    rec.robots[std::stoi(f[1])].push_back(s);
+    ++rec.rows;
+  }
+  return rec;
+}
+
+class ConvoyTest : public ::testing::Test {
+ protected:
+  void SetUp() override { shm_before_ = fastdds_shm_entries(); }
+  void TearDown() override {
+    // Every process this test started has exited (ProcessGroup reaped it): their shared
+    // memory must be gone too.
+    std::vector<std::string> left;
+    for (const auto& e : fastdds_shm_entries()) {
+      if (std::find(shm_before_.begin(), shm_before_.end(), e) == shm_before_.end()) {
+        left.push_back(e);
+      }
+    }
+    EXPECT_TRUE(left.empty()) << "left in /dev/shm: " << left.size() << " entries, e.g. "
+                              << (left.empty() ? "" : left.front());
+  }
+
+  static std::vector<std::string> with_domain(std::vector<std::string> argv) {
+    argv.push_back("--domain");
+    argv.push_back(test_domain());
+    return argv;
+  }
+
+  /// Starts the world (with `world_args`), the leader and followers 1..n (each tracking
+  /// the one ahead) as "world", "leader", "follower-<i>".
+  static void start_convoy(ProcessGroup& g, const std::vector<std::string>& world_args,
+                           const std::vector<std::string>& leader_args,
+                           const std::vector<std::string>& follower_args, int followers) {
+    std::vector<std::string> w{TWR_SIM_BIN, "--start-timeout", "60"};
+    w.insert(w.end(), world_args.begin(), world_args.end());
+    g.start("world", with_domain(w));
+    std::vector<std::string> l{TWR_LEADER_BIN};
+    l.insert(l.end(), leader_args.begin(), leader_args.end());
+    g.start("leader", with_domain(l));
+    for (int i = 1; i <= followers; ++i) {
+      std::vector<std::string> f{TWR_FOLLOWER_BIN, "--id", std::to_string(i)};
+      f.insert(f.end(), follower_args.begin(), follower_args.end());
+      g.start("follower-" + std::to_string(i), with_domain(f));
+    }
+  }
+
+  std::vector<std::string> shm_before_;
+};
+
+}  // namespace twr::test

@@ -1,0 +1,112 @@
+// Real-time convoys: the world paced on the wall clock at 200 Hz, robots as separate
+// processes. Judged from the world's sim-time recording (with its answered_seq, late and
+// braking columns), never from sleeps.
+
+#include <cmath>
+#include <string>
+
+#include "convoy_fixture.hpp"
+
+namespace twr::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+// Final body-frame error of every follower in a recording.
+void expect_converged(const Record& rec, int followers, double tolerance) {
+  for (int i = 1; i <= followers; ++i) {
+    const Sample& last = rec.robots.at(i).back();
+    EXPECT_LT(std::abs(last.x_e), tolerance) << "follower " << i;
+    EXPECT_LT(std::abs(last.y_e), tolerance) << "follower " << i;
+    EXPECT_LT(std::abs(last.psi_e), tolerance) << "follower " << i;
+  }
+}
+
+class RealTime : public ConvoyTest {
+ protected:
+  // The paper scenario at 200 Hz with a chain of three (leader + 2 followers, gap 0).
+  Record run_paper_chain(const std::string& name, const std::vector<std::string>& follower_extra) {
+    const auto dir = test_dir(name);
+    const auto record = dir / "live.csv";
+    ProcessGroup g(dir);
+    std::vector<std::string> f{"--gap-s", "0", "--d0", "0"};
+    f.insert(f.end(), follower_extra.begin(), follower_extra.end());
+    start_convoy(g, {"--scenario", "paper", "--followers", "2", "--rate", "200", "--record",
+                     record.string()},
+                 {"--profile", "paper"}, f, 2);
+    EXPECT_TRUE(g.wait_all(120s)) << g.report();
+    EXPECT_EQ(g.exit_code("world"), 0) << g.report();
+    const std::string log = g.log("world");
+    // The world reports its late steps per robot; show them in the test output.
+    const auto at = log.find("late steps");
+    EXPECT_NE(at, std::string::npos) << log;
+    if (at != std::string::npos) {
+      const auto line_start = log.rfind('\n', at) + 1;
+      std::printf("%s\n", log.substr(line_start, log.find('\n', at) - line_start).c_str());
+    }
+    return parse_record(read_file(record));
+  }
+};
+
+TEST_F(RealTime, ChainOfThreeConvergesOnThePaperScenario) {
+  const Record rec = run_paper_chain("rt_paper", {});
+  ASSERT_EQ(rec.robots.size(), 3u);
+  // 2 pi s at 200 Hz: steps 0..1256.
+  EXPECT_EQ(rec.robots.at(0).size(), 1257u);
+  expect_converged(rec, 2, 1e-3);
+  // Every step's applied command answers a state no older than that step.
+  for (const auto& [id, samples] : rec.robots) {
+    for (std::size_t k = 1; k < samples.size(); ++k) {
+      ASSERT_LE(samples[k].answered_seq, static_cast<long long>(k)) << "robot " << id;
+    }
+  }
+}
+
+TEST_F(RealTime, FiftyHertzControlAgainstA200HzWorldConverges) {
+  const Record rec = run_paper_chain("rt_50hz", {"--rate", "50"});
+  expect_converged(rec, 2, 1e-3);
+  // At 50 Hz a follower answers about one state in four: most of its steps are late.
+  std::size_t late = 0;
+  for (const Sample& s : rec.robots.at(1)) late += static_cast<std::size_t>(s.late);
+  EXPECT_GT(late, rec.robots.at(1).size() / 2);
+}
+
+TEST_F(RealTime, ASilentFollowerIsBrakedWithinTheTimeoutPlusOneStep) {
+  // Two followers on a circle at 200 Hz; follower 2 goes silent at sim time 4 s (it keeps
+  // running but sends no command). Its robot must start braking within cmd_timeout
+  // (0.5 s = 100 steps) plus one step of the last command arriving, and come to rest.
+  const auto dir = test_dir("rt_brake");
+  const auto record = dir / "live.csv";
+  ProcessGroup g(dir);
+  start_convoy(g, {"--scenario", "line", "--followers", "2", "--rate", "200", "--duration", "8",
+                   "--record", record.string()},
+               {"--profile", "circle", "--radius", "3"}, {}, 1);
+  g.start("follower-2", with_domain({TWR_FOLLOWER_BIN, "--id", "2", "--silent-after", "4"}));
+  ASSERT_TRUE(g.wait_all(60s)) << g.report();
+  EXPECT_EQ(g.exit_code("world"), 0) << g.report();
+  EXPECT_EQ(g.exit_code("follower-2"), 0) << g.report();
+
+  const Record rec = parse_record(read_file(record));
+  const auto& r2 = rec.robots.at(2);
+  // The step at which the last command of follower 2 was first applied.
+  const long long final_seq = r2.back().answered_seq;
+  std::size_t k_last = 0;
+  while (k_last < r2.size() && r2[k_last].answered_seq != final_seq) ++k_last;
+  ASSERT_LT(k_last, r2.size());
+  // Silent from sim time 4 s: the last command answers state 799 (t = 3.995 s).
+  EXPECT_EQ(final_seq, 799);
+  ASSERT_LT(k_last + 150, r2.size()) << "follower 2 never stopped answering";
+  std::size_t k_brake = k_last;
+  while (k_brake < r2.size() && !r2[k_brake].braking) ++k_brake;
+  ASSERT_LT(k_brake, r2.size()) << "robot 2 never braked";
+  EXPECT_LE(k_brake - k_last, 100u + 1u) << "braking began " << (k_brake - k_last) << " steps late";
+  EXPECT_GE(k_brake - k_last, 99u) << "braking began before the timeout";
+  // It slows down at the wheels' 3 m/s^2 (about 1 m/s in 0.33 s) and stays stopped.
+  EXPECT_GT(std::abs(r2[k_brake].u), 0.5);
+  EXPECT_LT(std::abs(r2.back().u), 1e-9);
+  // Follower 1 kept going.
+  EXPECT_GT(std::abs(rec.robots.at(1).back().u), 0.5);
+}
+
+}  // namespace
+}  // namespace twr::test
