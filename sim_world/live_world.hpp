@@ -32,6 +32,7 @@ struct LiveConfig {
   std::vector<ScenarioRobot> robots;  ///< the roster; robots[i].target = -1 for a leader
   WheelLimits limits;
   double robot_radius = 0.15;       ///< collision if two centres are closer than twice this [m]
+  int monitors = 0;                 ///< step only once this many monitors read every state
   double dt = 0.001;                ///< [s]; real-time: 1 / rate_hz
   std::uint64_t steps = 0;          ///< run states 0..steps; 0 = until SIGINT/SIGTERM
   std::string record_path;          ///< CSV recording; empty = none

@@ -36,6 +36,7 @@ struct Flags {
   double start_timeout = 60.0;
   double silence_timeout = 5.0;
   double rate = 200.0;
+  int monitors = 0;
   double cmd_timeout = 0.5;
   double noise_pos = 0.0;
   double noise_psi = 0.0;
@@ -141,6 +142,7 @@ int run_live_command(const Flags& f, const twr::sim::Scenario& scenario) {
   c.start_timeout_s = f.start_timeout;
   c.silence_timeout_s = f.silence_timeout;
   c.rate_hz = f.rate;
+  c.monitors = f.monitors;
   c.cmd_timeout_s = f.cmd_timeout;
   c.noise_pos_m = f.noise_pos;
   c.noise_psi_rad = f.noise_psi;
@@ -199,6 +201,10 @@ int main(int argc, char** argv) {
   app.add_option("--noise-psi", f.noise_psi, "live: std dev of the published heading [rad]")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--seed", f.seed, "live: seed of the state noise")->capture_default_str();
+  app.add_option("--monitors", f.monitors,
+                 "live: start stepping only once this many monitors read every robot's state")
+      ->check(CLI::Range(0, 16))
+      ->capture_default_str();
   app.add_option("--scenario", f.scenario,
                  "paper: section IV of the paper (no limits, no spacing unless given); line: a "
                  "chain at rest in a line behind the leader")

@@ -30,8 +30,9 @@ WorldLink::WorldLink(const LiveConfig& c, bool lockstep, CommandSink sink)
       status_(participant_, comm::world_status_topic(), comm::kStatusProfile) {
   std::map<int, std::size_t> index;
   for (std::size_t i = 0; i < c.robots.size(); ++i) index[c.robots[i].id] = i;
-  // Readers expected on each state topic: the robot itself and every follower of it.
-  state_readers_.assign(c.robots.size(), 1);
+  // Readers expected on each state topic: the robot itself, every follower of it, and
+  // the monitors the run was told to wait for.
+  state_readers_.assign(c.robots.size(), 1 + c.monitors);
   for (const ScenarioRobot& r : c.robots) {
     if (r.target < 0) continue;
     const auto it = index.find(r.target);

@@ -1,16 +1,17 @@
 # Multi-process integration tests. Each test gets its own DDS domain id (100-199 are the
 # tests'; this directory uses 120-139), a TIMEOUT, and the "dds" resource lock so that its
 # /dev/shm check sees only its own processes.
-add_executable(twr_integration_test cli_test.cpp lockstep_test.cpp process_group.cpp
-  realtime_test.cpp)
-target_link_libraries(twr_integration_test PRIVATE GTest::gtest_main)
+add_executable(twr_integration_test cli_test.cpp lockstep_test.cpp monitor_test.cpp
+  process_group.cpp realtime_test.cpp)
+target_link_libraries(twr_integration_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(twr_integration_test PRIVATE
   TWR_SIM_BIN="$<TARGET_FILE:twr-sim>"
   TWR_LEADER_BIN="$<TARGET_FILE:twr-leader>"
   TWR_FOLLOWER_BIN="$<TARGET_FILE:twr-follower>"
+  TWR_MONITOR_BIN="$<TARGET_FILE:twr-monitor>"
   TWR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
 )
-add_dependencies(twr_integration_test twr-sim twr-leader twr-follower)
+add_dependencies(twr_integration_test twr-sim twr-leader twr-follower twr-monitor)
 twr_warnings(twr_integration_test)
 
 # twr_integration_test_case(NAME FILTER DOMAIN TIMEOUT [LOCKS...])
@@ -36,6 +37,10 @@ twr_integration_test_case(realtime.control_50hz_world_200hz
   RealTime.FiftyHertzControlAgainstA200HzWorldConverges 124 120 realtime)
 twr_integration_test_case(realtime.silent_follower_brakes
   RealTime.ASilentFollowerIsBrakedWithinTheTimeoutPlusOneStep 125 120 realtime)
+twr_integration_test_case(monitor.headless_json
+  Monitor.HeadlessJsonMatchesTheWorldsRecording 126 120)
+twr_integration_test_case(monitor.dashboard_tmux
+  Monitor.DashboardInTmuxShowsRobotsAndMapAndQuitsCleanly 127 180 realtime)
 
 add_test(NAME cli.command_lines COMMAND twr_integration_test --gtest_filter=CommandLine.*)
 set_tests_properties(cli.command_lines PROPERTIES TIMEOUT 120 LABELS "integration")

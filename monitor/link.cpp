@@ -1,0 +1,89 @@
+#include "monitor/link.hpp"
+
+#include <stdexcept>
+
+#include "comm/clock.hpp"
+#include "comm/topics.hpp"
+
+namespace twr::monitor {
+
+SampleLog::SampleLog(const std::string& path) : path_(path) {
+  file_.reset(std::fopen(path.c_str(), "w"));
+  if (!file_) throw std::runtime_error("--csv: cannot open '" + path + "' for writing");
+  std::fprintf(file_.get(), "%s\n", kHeader);
+}
+
+void SampleLog::state(const twr::RobotState& s, std::int64_t recv_ns) {
+  std::lock_guard lock(mutex_);
+  std::fprintf(file_.get(), "state,%u,%llu,,%.17g,%lld,,%lld,%.17g,%.17g,%.17g,%.17g,%.17g,,,\n",
+               s.id(), static_cast<unsigned long long>(s.seq()), s.sim_time(),
+               static_cast<long long>(s.stamp_ns()), static_cast<long long>(recv_ns), s.x(), s.y(),
+               s.psi(), s.u(), s.r());
+}
+
+void SampleLog::command(const twr::VelocityCommand& c, std::int64_t recv_ns) {
+  std::lock_guard lock(mutex_);
+  std::fprintf(file_.get(), "cmd,%u,%llu,%llu,,%lld,%lld,%lld,,,,%.17g,%.17g,", c.id(),
+               static_cast<unsigned long long>(c.seq()),
+               static_cast<unsigned long long>(c.state_seq()), static_cast<long long>(c.stamp_ns()),
+               static_cast<long long>(c.state_stamp_ns()), static_cast<long long>(recv_ns), c.u(),
+               c.r());
+  if (c.has_error()) {
+    std::fprintf(file_.get(), "%.17g,%.17g,%.17g\n", c.x_e(), c.y_e(), c.psi_e());
+  } else {
+    std::fputs(",,\n", file_.get());
+  }
+}
+
+void SampleLog::close() {
+  std::lock_guard lock(mutex_);
+  if (!file_) return;
+  const bool bad = std::ferror(file_.get()) != 0;
+  if (std::fclose(file_.release()) != 0 || bad) {
+    throw std::runtime_error("--csv: writing '" + path_ + "' failed");
+  }
+}
+
+Link::Link(int domain, const comm::Transport& transport, Model& model, SampleLog* log)
+    : model_(model), log_(log), participant_(domain, "twr-monitor", transport) {
+  roster_ = std::make_unique<comm::Reader<twr::Roster>>(
+      participant_, comm::roster_topic(), comm::kRosterProfile, comm::ReaderOptions{},
+      [this](const twr::Roster& r) { model_.on_roster(r); });
+  world_ = std::make_unique<comm::Reader<twr::WorldStatus>>(
+      participant_, comm::world_status_topic(), comm::kStatusProfile, comm::ReaderOptions{},
+      [this](const twr::WorldStatus& w) { model_.on_world(w); });
+}
+
+Link::~Link() {
+  // Callbacks stop before the model and log they use can go away.
+  statuses_.clear();
+  commands_.clear();
+  states_.clear();
+  world_.reset();
+  roster_.reset();
+}
+
+void Link::sync() {
+  for (std::uint32_t id : model_.roster_ids()) {
+    if (!subscribed_.insert(id).second) continue;
+    states_.push_back(std::make_unique<comm::Reader<twr::RobotState>>(
+        participant_, comm::state_topic(id), comm::kStateProfile, comm::ReaderOptions{},
+        [this](const twr::RobotState& s) {
+          const std::int64_t t = comm::monotonic_ns();
+          model_.on_state(s, t);
+          if (log_) log_->state(s, t);
+        }));
+    commands_.push_back(std::make_unique<comm::Reader<twr::VelocityCommand>>(
+        participant_, comm::cmd_topic(id), comm::kCmdProfile, comm::ReaderOptions{},
+        [this](const twr::VelocityCommand& c) {
+          const std::int64_t t = comm::monotonic_ns();
+          model_.on_command(c, t);
+          if (log_) log_->command(c, t);
+        }));
+    statuses_.push_back(std::make_unique<comm::Reader<twr::TrackerStatus>>(
+        participant_, comm::status_topic(id), comm::kStatusProfile, comm::ReaderOptions{},
+        [this](const twr::TrackerStatus& s) { model_.on_status(s); }));
+  }
+}
+
+}  // namespace twr::monitor

@@ -1,0 +1,59 @@
+#pragma once
+// The monitor's DDS side: it reads every topic of the convoy and writes none. Readers
+// for a robot's state, command and status are created (on the main thread) once the
+// robot appears in the roster.
+
+#include <cstdio>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "comm/participant.hpp"
+#include "comm/reader.hpp"
+#include "monitor/model.hpp"
+
+namespace twr::monitor {
+
+/// Every state and command with its receive stamp, as CSV (thread-safe).
+class SampleLog {
+ public:
+  /// Columns of the file.
+  static constexpr const char* kHeader =
+      "kind,robot,seq,answers_seq,sim_time,stamp_ns,answers_stamp_ns,recv_ns,x,y,psi,u,r,x_e,y_e,"
+      "psi_e";
+  /// Opens `path` for writing; throws std::runtime_error naming it.
+  explicit SampleLog(const std::string& path);
+  void state(const twr::RobotState& s, std::int64_t recv_ns);
+  void command(const twr::VelocityCommand& c, std::int64_t recv_ns);
+  /// Flushes; throws std::runtime_error if writing failed.
+  void close();
+
+ private:
+  std::mutex mutex_;
+  std::string path_;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_{nullptr, &std::fclose};
+};
+
+class Link {
+ public:
+  /// Throws std::runtime_error naming what failed.
+  Link(int domain, const comm::Transport& transport, Model& model, SampleLog* log);
+  ~Link();
+  /// Creates the readers of robots that joined the roster. Call from the main thread.
+  void sync();
+
+ private:
+  Model& model_;
+  SampleLog* log_;
+  comm::Participant participant_;
+  std::set<std::uint32_t> subscribed_;
+  std::unique_ptr<comm::Reader<twr::Roster>> roster_;
+  std::unique_ptr<comm::Reader<twr::WorldStatus>> world_;
+  std::vector<std::unique_ptr<comm::Reader<twr::RobotState>>> states_;
+  std::vector<std::unique_ptr<comm::Reader<twr::VelocityCommand>>> commands_;
+  std::vector<std::unique_ptr<comm::Reader<twr::TrackerStatus>>> statuses_;
+};
+
+}  // namespace twr::monitor

@@ -1,0 +1,210 @@
+#include "monitor/model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace twr::monitor {
+namespace {
+
+constexpr std::size_t kTrail = 80;     // points of 0.1 s
+constexpr std::size_t kHistory = 200;  // points of 0.1 s
+constexpr std::size_t kAlerts = 100;
+
+bool finite_state(const twr::RobotState& s) {
+  return std::isfinite(s.x()) && std::isfinite(s.y()) && std::isfinite(s.psi()) &&
+         std::isfinite(s.u()) && std::isfinite(s.r()) && std::isfinite(s.sim_time());
+}
+
+template <typename T>
+void push_bounded(std::deque<T>& q, T v, std::size_t n) {
+  q.push_back(v);
+  while (q.size() > n) q.pop_front();
+}
+
+}  // namespace
+
+const char* health_name(Health h) {
+  switch (h) {
+    case Health::kOk: return "OK";
+    case Health::kStale: return "STALE";
+    case Health::kLost: return "LOST";
+    case Health::kStopped: return "STOPPED";
+    case Health::kWaiting: return "WAITING";
+  }
+  return "?";
+}
+
+Model::Model(Thresholds thresholds) : th_(thresholds) {}
+
+RobotView* Model::find(std::uint32_t id) {
+  const auto it = robots_.find(id);
+  return it == robots_.end() ? nullptr : &it->second;
+}
+
+void Model::alert(std::int64_t now_ns, std::string text) {
+  alerts_.push_back({now_ns, std::move(text)});
+  while (alerts_.size() > kAlerts) alerts_.pop_front();
+}
+
+void Model::on_roster(const twr::Roster& roster) {
+  std::lock_guard lock(mutex_);
+  const bool changed = !roster_ || roster_->epoch() != roster.epoch() ||
+                       roster_->robots().size() != roster.robots().size();
+  const int old_state = roster_ ? static_cast<int>(roster_->state()) : -1;
+  roster_ = roster;
+  order_.clear();
+  for (const twr::RosterEntry& e : roster.robots()) {
+    RobotView& v = robots_[e.id()];
+    v.id = e.id();
+    v.leader = e.role() == twr::LEADER;
+    v.target = e.target();
+    order_.push_back(e.id());
+  }
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  const std::int64_t now = ts.tv_sec * 1'000'000'000LL + ts.tv_nsec;
+  if (changed) alert(now, "roster: " + std::to_string(order_.size()) + " robots");
+  if (static_cast<int>(roster.state()) != old_state) {
+    if (roster.state() == twr::RUN_FINISHED) alert(now, "run finished: " + roster.detail().to_string());
+    if (roster.state() == twr::RUN_ABORTED) alert(now, "run ABORTED: " + roster.detail().to_string());
+  }
+}
+
+void Model::on_state(const twr::RobotState& s, std::int64_t recv_ns) {
+  std::lock_guard lock(mutex_);
+  RobotView* v = find(s.id());
+  if (v == nullptr) return;  // not (yet) in the roster
+  if (!finite_state(s)) {
+    ++v->bad_samples;
+    alert(recv_ns, "robot " + std::to_string(s.id()) + ": bad state sample dropped");
+    return;
+  }
+  if (v->state && s.seq() <= v->state->seq()) return;  // a re-send or out of order
+  if (v->state_recv_ns != 0) {
+    const double dt_us = static_cast<double>(recv_ns - v->state_recv_ns) * 1e-3;
+    v->interarrival.add(dt_us);
+    // Average the period, not its inverse: bursts (dt ~ 0) would dominate a mean of 1/dt.
+    v->mean_period_us = v->mean_period_us == 0.0 ? dt_us : 0.95 * v->mean_period_us + 0.05 * dt_us;
+    v->state_rate_hz = v->mean_period_us > 0.0 ? 1e6 / v->mean_period_us : 0.0;
+  }
+  v->state_hop.add(static_cast<double>(recv_ns - s.stamp_ns()) * 1e-3);
+  const bool new_tick = !v->state || std::floor(s.sim_time() * 10.0) != std::floor(v->state->sim_time() * 10.0);
+  v->state = s;
+  v->state_recv_ns = recv_ns;
+  ++v->states;
+  if (new_tick) push_bounded(v->trail, TrailPoint{s.x(), s.y()}, kTrail);
+  // Gap to the target and proximity alerts.
+  if (v->target >= 0) {
+    if (RobotView* t = find(static_cast<std::uint32_t>(v->target)); t && t->state) {
+      v->gap_m = std::hypot(t->state->x() - s.x(), t->state->y() - s.y());
+    }
+  }
+  for (auto& [id, other] : robots_) {
+    if (id == s.id() || !other.state) continue;
+    const double d = std::hypot(other.state->x() - s.x(), other.state->y() - s.y());
+    const std::uint32_t me = s.id();
+    const std::pair<std::uint32_t, std::uint32_t> key{std::min(id, me), std::max(id, me)};
+    bool& close = close_pairs_[key];
+    if (d < th_.close_m && !close) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "robots %u and %u closer than %.2f m (%.3f m)", key.first,
+                    key.second, th_.close_m, d);
+      alert(recv_ns, buf);
+    }
+    close = d < th_.close_m;
+  }
+}
+
+void Model::on_command(const twr::VelocityCommand& c, std::int64_t recv_ns) {
+  std::lock_guard lock(mutex_);
+  RobotView* v = find(c.id());
+  if (v == nullptr) return;
+  if (v->cmd && c.seq() <= v->cmd->seq() && c.state_seq() <= v->cmd->state_seq()) return;
+  v->cmd_hop.add(static_cast<double>(recv_ns - c.stamp_ns()) * 1e-3);
+  v->loop.add(static_cast<double>(recv_ns - c.state_stamp_ns()) * 1e-3);
+  v->cmd = c;
+  v->cmd_recv_ns = recv_ns;
+  ++v->commands;
+  if (c.has_error()) {
+    const double e = std::hypot(c.x_e(), c.y_e());
+    v->max_error_m = std::max(v->max_error_m, e);
+    const auto tick = v->state ? static_cast<std::int64_t>(std::floor(v->state->sim_time() * 10.0)) : -1;
+    if (tick != v->error_tick) {
+      push_bounded(v->error_history, e, kHistory);
+      v->error_tick = tick;
+    }
+  }
+}
+
+void Model::on_status(const twr::TrackerStatus& s) {
+  std::lock_guard lock(mutex_);
+  if (RobotView* v = find(s.id())) v->status = s;
+}
+
+void Model::on_world(const twr::WorldStatus& w) {
+  std::lock_guard lock(mutex_);
+  world_ = w;
+  for (const twr::RobotLink& l : w.robots()) {
+    if (RobotView* v = find(l.id())) v->link = l;
+  }
+}
+
+void Model::tick(std::int64_t now_ns) {
+  std::lock_guard lock(mutex_);
+  const double period_s = roster_ && roster_->dt() > 0.0 ? roster_->dt() : 0.01;
+  const bool ended = roster_ && (roster_->state() == twr::RUN_FINISHED ||
+                                 roster_->state() == twr::RUN_ABORTED);
+  for (std::uint32_t id : order_) {
+    RobotView& v = robots_[id];
+    Health h = Health::kWaiting;
+    if (ended) {
+      h = Health::kStopped;
+    } else if (v.state) {
+      const double age = static_cast<double>(now_ns - v.state_recv_ns) * 1e-9;
+      const double cmd_age = v.cmd ? static_cast<double>(now_ns - v.cmd_recv_ns) * 1e-9 : 1e9;
+      const bool braking = v.link && v.link->braking();
+      // Lockstep worlds wait as long as a robot needs: no wall-clock staleness there.
+      const bool lockstep = roster_ && roster_->lockstep();
+      if (!lockstep && age > th_.lost_s) {
+        h = Health::kLost;
+      } else if (braking) {
+        h = Health::kStopped;
+      } else if (!lockstep && (age > th_.stale_periods * std::max(period_s, 0.005) ||
+                               cmd_age > th_.cmd_stale_s)) {
+        h = Health::kStale;
+      } else {
+        h = Health::kOk;
+      }
+    }
+    if (h != v.health && (h == Health::kStale || h == Health::kLost)) {
+      ++v.stale_events;
+      alert(now_ns, "robot " + std::to_string(id) + ": " + health_name(h) +
+                        (h == Health::kLost ? " (no state)" : " (data stale, deadline missed)"));
+    }
+    v.health = h;
+  }
+}
+
+Snapshot Model::snapshot(std::int64_t now_ns) const {
+  std::lock_guard lock(mutex_);
+  Snapshot s;
+  s.now_ns = now_ns;
+  s.roster = roster_;
+  s.world = world_;
+  for (std::uint32_t id : order_) s.robots.push_back(robots_.at(id));
+  s.alerts.assign(alerts_.begin(), alerts_.end());
+  return s;
+}
+
+std::vector<std::uint32_t> Model::roster_ids() const {
+  std::lock_guard lock(mutex_);
+  return order_;
+}
+
+int Model::run_state() const {
+  std::lock_guard lock(mutex_);
+  return roster_ ? static_cast<int>(roster_->state()) : -1;
+}
+
+}  // namespace twr::monitor

@@ -1,0 +1,122 @@
+// twr-monitor: watches a convoy on a DDS domain. A full-screen dashboard by default;
+// --headless for scripts and tests (statistics as JSON at the end, every sample as CSV).
+
+#include <CLI/CLI.hpp>
+#include <clocale>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <optional>
+#include <thread>
+
+#include "cli/dds_flags.hpp"
+#include "cli/shutdown.hpp"
+#include "comm/clock.hpp"
+#include "comm/transport.hpp"
+#include "monitor/dashboard.hpp"
+#include "monitor/link.hpp"
+#include "monitor/model.hpp"
+#include "monitor/report.hpp"
+
+namespace {
+
+bool run_ended(const twr::monitor::Model& m) {
+  const int s = m.run_state();
+  return s == twr::RUN_FINISHED || s == twr::RUN_ABORTED;
+}
+
+bool utf8_terminal() {
+  const char* cs = std::setlocale(LC_CTYPE, "");
+  return cs != nullptr && (std::strstr(cs, "UTF-8") || std::strstr(cs, "utf8"));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"twr-monitor: watch a convoy (every robot on the domain); writes nothing to it"};
+  twr::cli::DdsFlags dds;
+  bool headless = false, until_finished = false, ascii = false;
+  std::optional<double> duration;
+  std::string json_path, csv_path;
+  twr::monitor::Thresholds th;
+  app.add_flag("--headless", headless, "no dashboard: collect, then report (see --json)");
+  app.add_option("--duration", duration, "stop after this many seconds (wall clock)")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--until-finished", until_finished, "stop once the world reports the run ended");
+  app.add_option("--json", json_path, "write per-robot statistics as JSON at the end");
+  app.add_option("--csv", csv_path, "write every state and command with its receive stamp");
+  app.add_flag("--ascii", ascii, "ASCII glyphs only (default: Unicode in a UTF-8 locale)");
+  app.add_option("--close-distance", th.close_m, "alert when robots are closer than this [m]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--lost-after", th.lost_s, "a robot with no state for this long is LOST [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  twr::cli::add_dds_flags(app, dds);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (!headless && !isatty(STDOUT_FILENO)) {
+    std::fprintf(stderr, "twr-monitor: error: stdout is not a terminal; use --headless\n");
+    return 1;
+  }
+  if (headless && !duration && !until_finished) {
+    std::fprintf(stderr, "twr-monitor: error: --headless needs --duration S or --until-finished\n");
+    return 1;
+  }
+  try {
+    twr::cli::install_shutdown_handlers();
+    const bool unicode = !ascii && utf8_terminal();
+    twr::monitor::Model model(th);
+    std::optional<twr::monitor::SampleLog> log;
+    if (!csv_path.empty()) log.emplace(csv_path);
+    twr::monitor::Link link(dds.domain, twr::comm::parse_transport(dds.transport), model,
+                            log ? &*log : nullptr);
+    const std::int64_t start = twr::comm::monotonic_ns();
+    auto elapsed = [&] { return static_cast<double>(twr::comm::monotonic_ns() - start) * 1e-9; };
+    std::optional<double> ended_at;
+    auto done = [&] {
+      if (twr::cli::shutdown_requested()) return true;
+      if (duration && elapsed() >= *duration) return true;
+      if (until_finished && run_ended(model)) {
+        if (!ended_at) ended_at = elapsed();
+        return elapsed() - *ended_at > 0.5;  // the last samples are still arriving
+      }
+      return false;
+    };
+    if (headless) {
+      while (!done()) {
+        link.sync();
+        model.tick(twr::comm::monotonic_ns());
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+    } else {
+      twr::monitor::Dashboard dash(dds.domain, !unicode);
+      twr::monitor::Snapshot shown;
+      while (!done()) {
+        link.sync();
+        const std::int64_t now = twr::comm::monotonic_ns();
+        model.tick(now);
+        if (!dash.paused()) shown = model.snapshot(now);
+        dash.draw(shown);
+        if (!dash.handle_keys(100)) break;
+      }
+    }
+    model.tick(twr::comm::monotonic_ns());
+    if (log) log->close();
+    if (!json_path.empty()) {
+      std::ofstream out(json_path);
+      out << twr::monitor::json_report(model.snapshot(twr::comm::monotonic_ns()), dds.domain,
+                                       elapsed())
+          << "\n";
+      if (!out) throw std::runtime_error("--json: writing '" + json_path + "' failed");
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "twr-monitor: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,77 @@
+#include "monitor/report.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+namespace twr::monitor {
+namespace {
+
+nlohmann::json latency(const core::LatencyHistogram& h) {
+  return {{"n", h.count()},           {"p50_us", h.percentile(0.5)},
+          {"p90_us", h.percentile(0.9)}, {"p99_us", h.percentile(0.99)},
+          {"p999_us", h.percentile(0.999)}, {"max_us", h.max()},
+          {"mean_us", h.mean()}};
+}
+
+// NaN is not JSON: null instead.
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+}  // namespace
+
+std::string json_report(const Snapshot& s, int domain, double duration_s) {
+  nlohmann::json out;
+  out["domain"] = domain;
+  out["duration_s"] = duration_s;
+  if (s.roster) {
+    out["run_state"] = static_cast<int>(s.roster->state());
+    out["lockstep"] = s.roster->lockstep();
+    out["dt_s"] = s.roster->dt();
+  }
+  if (s.world) {
+    out["world"] = {{"seq", s.world->seq()},
+                    {"sim_time_s", s.world->sim_time()},
+                    {"rate_hz", s.world->rate_hz()},
+                    {"late_steps", s.world->late_steps()},
+                    {"overruns", s.world->overruns()},
+                    {"loop_p50_us", s.world->loop_p50_us()},
+                    {"loop_p99_us", s.world->loop_p99_us()}};
+  }
+  nlohmann::json robots = nlohmann::json::array();
+  for (const RobotView& v : s.robots) {
+    nlohmann::json r{{"id", v.id},
+                     {"role", v.leader ? "leader" : "follower"},
+                     {"target", v.target},
+                     {"states", v.states},
+                     {"commands", v.commands},
+                     {"bad_samples", v.bad_samples},
+                     {"state_rate_hz", v.state_rate_hz},
+                     {"state_hop", latency(v.state_hop)},
+                     {"cmd_hop", latency(v.cmd_hop)},
+                     {"loop", latency(v.loop)},
+                     {"jitter_us",
+                      {{"stddev", v.interarrival.stddev()},
+                       {"p99_minus_p50", v.interarrival.percentile(0.99) - v.interarrival.percentile(0.5)}}},
+                     {"max_error_m", v.max_error_m},
+                     {"gap_m", number(v.gap_m)},
+                     {"health", health_name(v.health)}};
+    if (v.state) {
+      r["last_state"] = {{"seq", v.state->seq()}, {"sim_time", v.state->sim_time()},
+                         {"x", v.state->x()},     {"y", v.state->y()},
+                         {"psi", v.state->psi()}, {"u", v.state->u()},
+                         {"r", v.state->r()}};
+    }
+    if (v.cmd && v.cmd->has_error()) {
+      r["last_error"] = {{"x_e", v.cmd->x_e()}, {"y_e", v.cmd->y_e()}, {"psi_e", v.cmd->psi_e()}};
+    }
+    if (v.link) r["late_steps"] = v.link->late_steps();
+    if (v.status) r["controller"] = v.status->controller().to_string();
+    robots.push_back(r);
+  }
+  out["robots"] = robots;
+  nlohmann::json alerts = nlohmann::json::array();
+  for (const Alert& a : s.alerts) alerts.push_back(a.text);
+  out["alerts"] = alerts;
+  return out.dump(2);
+}
+
+}  // namespace twr::monitor

@@ -1,0 +1,60 @@
+#include "plot/recording.hpp"
+
+#include <algorithm>
+#include <map>
+#include <stdexcept>
+
+#include "plot/csv.hpp"
+#include "sim_world/offline.hpp"
+
+namespace twr::plot {
+
+Recording read_recording(const std::string& path) {
+  std::ifstream in = open_input(path);
+  Recording rec;
+  rec.path = path;
+  std::string line;
+  if (!std::getline(in, line)) throw std::runtime_error(path + ": empty file, expected a world recording");
+  const std::vector<std::string_view> header = split_fields(line);
+  const std::vector<std::string_view> expected = split_fields(sim::kCsvHeader);
+  const bool is_recording =
+      header.size() >= expected.size() &&
+      std::equal(expected.begin(), expected.end(), header.begin());
+  if (!is_recording) {
+    throw std::runtime_error(path + ":1: not a world recording: expected a header beginning '" +
+                             std::string(sim::kCsvHeader) + "' (a real-time recording adds "
+                             "answered_seq,late,braking), found '" + join_fields(header) + "'");
+  }
+  for (std::size_t i = expected.size(); i < header.size(); ++i) {
+    rec.extra_columns.emplace_back(header[i]);
+  }
+
+  std::map<int, std::size_t> index;  // robot id -> rec.robots
+  std::size_t line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line == "\r") continue;
+    const std::vector<std::string_view> f = split_fields(line);
+    if (f.size() != header.size()) {
+      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": " +
+                               std::to_string(f.size()) + " fields, expected " +
+                               std::to_string(header.size()) + " (as in the header)");
+    }
+    auto num = [&](std::size_t c) { return number_field(f[c], expected[c], path, line_no); };
+    const long long id = integer_field(f[1], "robot", path, line_no, -2);
+    if (id < 0 || id > 1'000'000) {
+      throw std::runtime_error(path + ":" + std::to_string(line_no) +
+                               ": column 'robot' must be an id >= 0 (got '" + std::string(f[1]) +
+                               "')");
+    }
+    const long long target = integer_field(f[2], "target", path, line_no, -1);
+    auto [it, added] = index.try_emplace(static_cast<int>(id), rec.robots.size());
+    if (added) rec.robots.push_back({static_cast<int>(id), static_cast<int>(target), {}});
+    rec.robots[it->second].samples.push_back(
+        {num(0), num(3), num(4), num(5), num(8), num(9), num(10)});
+  }
+  if (rec.robots.empty()) throw std::runtime_error(path + ": a header but no rows");
+  return rec;
+}
+
+}  // namespace twr::plot

@@ -1,0 +1,41 @@
+#pragma once
+// A world recording read back for plotting: the offline runner's CSV (`twr-sim --offline
+// --csv`), a lockstep `--record`, or a real-time `--record` (three further columns).
+
+#include <string>
+#include <vector>
+
+namespace twr::plot {
+
+/// One robot at one step.
+struct Sample {
+  double t = 0.0;    ///< [s]
+  double x = 0.0;    ///< [m]
+  double y = 0.0;    ///< [m]
+  double psi = 0.0;  ///< [rad]
+  double x_e = 0.0;    ///< body-frame error to the reference [m]; NaN when the row has none
+  double y_e = 0.0;    ///< [m]; NaN when the row has none
+  double psi_e = 0.0;  ///< [rad]; NaN when the row has none
+};
+
+/// Every row of one robot, in file order.
+struct RobotTrack {
+  int id = 0;
+  int target = -1;  ///< the robot it tracks; -1 for a leader (empty target column)
+  std::vector<Sample> samples;
+};
+
+struct Recording {
+  std::string path;
+  std::vector<std::string> extra_columns;  ///< after psi_e, e.g. answered_seq,late,braking
+  std::vector<RobotTrack> robots;          ///< in order of first appearance
+};
+
+/// Reads a recording. The header must begin with the columns of twr::sim::kCsvHeader; any
+/// further columns (the real-time world's) are accepted and ignored. Throws
+/// std::runtime_error naming the file, and the line for a bad row: a missing file, a
+/// header that is not a recording (expected and found), a row whose field count differs
+/// from the header's, a field that is not a number, or a file with no rows.
+Recording read_recording(const std::string& path);
+
+}  // namespace twr::plot

@@ -1,0 +1,136 @@
+// The monitor's model, fed by hand (no DDS, no terminal).
+
+#include "monitor/model.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "monitor/report.hpp"
+
+namespace twr::monitor {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+
+twr::Roster roster(bool lockstep, twr::RunState state = twr::RUN_ACTIVE) {
+  twr::Roster r;
+  for (int i = 0; i < 3; ++i) {
+    twr::RosterEntry e;
+    e.id(static_cast<std::uint32_t>(i));
+    e.role(i == 0 ? twr::LEADER : twr::FOLLOWER);
+    e.target(i - 1);
+    r.robots().push_back(e);
+  }
+  r.dt(0.01);
+  r.lockstep(lockstep);
+  r.epoch(1);
+  r.state(state);
+  return r;
+}
+
+twr::RobotState state(std::uint32_t id, std::uint64_t seq, double x, double y, std::int64_t stamp) {
+  twr::RobotState s;
+  s.id(id);
+  s.seq(seq);
+  s.sim_time(0.01 * static_cast<double>(seq));
+  s.x(x);
+  s.y(y);
+  s.stamp_ns(stamp);
+  return s;
+}
+
+TEST(MonitorModel, GapHopLatencyAndRate) {
+  // Robot 1 at (0, 0) follows robot 0 at (3, 4): gap 5 m. States every 10 ms, each
+  // received 100 us after its stamp: hop 100 us, rate 100 Hz.
+  Model m;
+  m.on_roster(roster(false));
+  for (int k = 0; k < 50; ++k) {
+    const std::int64_t t = 1000 * kMs + k * 10 * kMs;
+    m.on_state(state(0, k, 3.0, 4.0, t), t + 100'000);
+    m.on_state(state(1, k, 0.0, 0.0, t), t + 100'000);
+  }
+  m.tick(1000 * kMs + 49 * 10 * kMs + kMs);
+  const Snapshot s = m.snapshot(0);
+  ASSERT_EQ(s.robots.size(), 3u);
+  const RobotView& r1 = s.robots[1];
+  EXPECT_NEAR(r1.gap_m, 5.0, 1e-12);
+  EXPECT_NEAR(r1.state_rate_hz, 100.0, 1e-6);
+  EXPECT_EQ(r1.states, 50u);
+  EXPECT_NEAR(r1.state_hop.percentile(0.5), 101.0, 0.0);  // the 1 us bin [100, 101)
+  EXPECT_EQ(r1.health, Health::kStale);  // no command yet (real time): stale
+  EXPECT_EQ(s.robots[2].health, Health::kWaiting);  // robot 2 never sent a state
+}
+
+TEST(MonitorModel, HealthFollowsTheAgeOfTheData) {
+  Model m;
+  m.on_roster(roster(false));
+  const std::int64_t t0 = 5000 * kMs;
+  m.on_state(state(1, 1, 0, 0, t0), t0);
+  twr::VelocityCommand c;
+  c.id(1);
+  c.seq(1);
+  c.state_seq(1);
+  c.state_stamp_ns(t0);
+  c.stamp_ns(t0);
+  m.on_command(c, t0);
+  m.tick(t0 + 10 * kMs);  // 10 ms < 3 periods of 10 ms
+  EXPECT_EQ(m.snapshot(0).robots[1].health, Health::kOk);
+  m.tick(t0 + 50 * kMs);  // 50 ms > 30 ms
+  EXPECT_EQ(m.snapshot(0).robots[1].health, Health::kStale);
+  m.tick(t0 + 2500 * kMs);  // > 2 s
+  EXPECT_EQ(m.snapshot(0).robots[1].health, Health::kLost);
+  const Snapshot s = m.snapshot(0);
+  bool alerted = false;
+  for (const Alert& a : s.alerts) alerted |= a.text.find("robot 1: LOST") != std::string::npos;
+  EXPECT_TRUE(alerted);
+  m.on_roster(roster(false, twr::RUN_FINISHED));
+  m.tick(t0 + 2600 * kMs);
+  EXPECT_EQ(m.snapshot(0).robots[1].health, Health::kStopped);
+}
+
+TEST(MonitorModel, LockstepIsNeverStale) {
+  // A lockstep world waits for the slowest robot: wall-clock age means nothing there.
+  Model m;
+  m.on_roster(roster(true));
+  m.on_state(state(1, 1, 0, 0, 0), 0);
+  m.tick(10'000 * kMs);
+  EXPECT_EQ(m.snapshot(0).robots[1].health, Health::kOk);
+}
+
+TEST(MonitorModel, AlertsOnCloseRobotsAndBadSamples) {
+  Model m(Thresholds{3.0, 2.0, 0.5, 0.3});
+  m.on_roster(roster(false));
+  m.on_state(state(0, 1, 0.0, 0.0, 0), 0);
+  m.on_state(state(1, 1, 0.2, 0.0, 0), 0);  // 0.2 m < 0.3 m
+  m.on_state(state(2, 1, NAN, 0.0, 0), 0);
+  const Snapshot s = m.snapshot(0);
+  int close = 0, bad = 0;
+  for (const Alert& a : s.alerts) {
+    close += a.text.find("robots 0 and 1 closer than 0.30 m") != std::string::npos;
+    bad += a.text.find("robot 2: bad state sample dropped") != std::string::npos;
+  }
+  EXPECT_EQ(close, 1);
+  EXPECT_EQ(bad, 1);
+  EXPECT_EQ(s.robots[2].bad_samples, 1u);
+  EXPECT_FALSE(s.robots[2].state);
+}
+
+TEST(MonitorReport, JsonCarriesThePerRobotFigures) {
+  Model m;
+  m.on_roster(roster(true));
+  m.on_state(state(0, 7, 1.5, -2.0, 0), 250'000);  // hop 250 us
+  const nlohmann::json j = nlohmann::json::parse(json_report(m.snapshot(0), 42, 1.0));
+  EXPECT_EQ(j["domain"], 42);
+  ASSERT_EQ(j["robots"].size(), 3u);
+  EXPECT_EQ(j["robots"][0]["role"], "leader");
+  EXPECT_EQ(j["robots"][0]["last_state"]["seq"], 7);
+  EXPECT_EQ(j["robots"][0]["last_state"]["x"], 1.5);
+  EXPECT_EQ(j["robots"][0]["state_hop"]["n"], 1);
+  EXPECT_EQ(j["robots"][0]["state_hop"]["p50_us"], 251.0);
+  EXPECT_TRUE(j["robots"][1]["gap_m"].is_null());
+}
+
+}  // namespace
+}  // namespace twr::monitor
