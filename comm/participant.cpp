@@ -219,7 +219,8 @@ void add_locators(const Locators& list, std::vector<std::string>& out) {
 // Records a discovered (or changed) endpoint, or forgets a removed one.
 template <class ProxyData>
 void update_endpoint(std::map<std::string, RemoteEndpoint>& endpoints, const ProxyData& data,
-                     bool writer, bool removed) {
+                     bool writer, bool removed, const frtps::GuidPrefix_t& own) {
+  if (data.guid().guidPrefix == own) return;  // a participant also "discovers" its own
   std::ostringstream guid;
   guid << data.guid();
   if (removed) {
@@ -231,7 +232,11 @@ void update_endpoint(std::map<std::string, RemoteEndpoint>& endpoints, const Pro
   e.topic = data.topicName().to_string();
   e.writer = writer;
   const auto& sharing = data.m_qos.data_sharing;
-  e.data_sharing = sharing.kind() != fdds::OFF;
+  // A writer or reader with data-sharing OFF announces no data-sharing parameter, and
+  // the receiving side then defaults the policy to AUTO with no domain ids: only a
+  // domain id means the endpoint takes part (Fast DDS's compatibility check loops
+  // over them).
+  e.data_sharing = sharing.kind() != fdds::OFF && !sharing.domain_ids().empty();
   e.data_sharing_domains = sharing.domain_ids();
   add_locators(data.remote_locators().unicast, e.locators);
   add_locators(data.remote_locators().multicast, e.locators);
@@ -240,19 +245,21 @@ void update_endpoint(std::map<std::string, RemoteEndpoint>& endpoints, const Pro
 
 }  // namespace
 
-void ParticipantCore::on_publisher_discovery(fdds::DomainParticipant* /*participant*/,
+void ParticipantCore::on_publisher_discovery(fdds::DomainParticipant* participant,
                                              frtps::WriterDiscoveryInfo&& info) {
   const std::lock_guard lock(peers_mutex_);
   update_endpoint(endpoints_, info.info, true,
-                  info.status == frtps::WriterDiscoveryInfo::REMOVED_WRITER);
+                  info.status == frtps::WriterDiscoveryInfo::REMOVED_WRITER,
+                  participant->guid().guidPrefix);
   peers_cv_.notify_all();
 }
 
-void ParticipantCore::on_subscriber_discovery(fdds::DomainParticipant* /*participant*/,
+void ParticipantCore::on_subscriber_discovery(fdds::DomainParticipant* participant,
                                               frtps::ReaderDiscoveryInfo&& info) {
   const std::lock_guard lock(peers_mutex_);
   update_endpoint(endpoints_, info.info, false,
-                  info.status == frtps::ReaderDiscoveryInfo::REMOVED_READER);
+                  info.status == frtps::ReaderDiscoveryInfo::REMOVED_READER,
+                  participant->guid().guidPrefix);
   peers_cv_.notify_all();
 }
 

@@ -37,7 +37,7 @@ struct RemoteEndpoint {
   std::string guid;   // e.g. "01.0f.a3.7c.2e.5d.00.00.01.00.00.00|0.0.1.3"
   std::string topic;  // "twr/1/state"
   bool writer = false;  // false: a reader
-  // Its DataSharingQosPolicy kind is not OFF, with these data-sharing domain ids.
+  // It announced data-sharing (kind not OFF, at least one data-sharing domain id).
   // Fast DDS delivers a sample by data-sharing only if writer and reader both have
   // it on and share a domain id (see shares_data()).
   bool data_sharing = false;
@@ -78,7 +78,8 @@ class Participant {
   // Waits until at least n remote participants are discovered; false on timeout.
   bool wait_for_peers(std::size_t n, std::chrono::milliseconds timeout) const;
 
-  // Remote writers and readers currently discovered (same domain). Thread-safe.
+  // Writers and readers of other participants currently discovered (same domain;
+  // this participant's own are left out). Thread-safe.
   std::vector<RemoteEndpoint> remote_endpoints() const;
   // Waits until at least n remote endpoints on `topic` are discovered; false on timeout.
   bool wait_for_remote_endpoints(const std::string& topic, std::size_t n,

@@ -53,7 +53,8 @@ std::string json_report(const Snapshot& s, int domain, double duration_s) {
                        {"p99_minus_p50", v.interarrival.percentile(0.99) - v.interarrival.percentile(0.5)}}},
                      {"max_error_m", v.max_error_m},
                      {"gap_m", number(v.gap_m)},
-                     {"health", health_name(v.health)}};
+                     {"health", health_name(v.health)},
+                     {"stale_events", v.stale_events}};
     if (v.state) {
       r["last_state"] = {{"seq", v.state->seq()}, {"sim_time", v.state->sim_time()},
                          {"x", v.state->x()},     {"y", v.state->y()},
@@ -64,7 +65,12 @@ std::string json_report(const Snapshot& s, int domain, double duration_s) {
       r["last_error"] = {{"x_e", v.cmd->x_e()}, {"y_e", v.cmd->y_e()}, {"psi_e", v.cmd->psi_e()}};
     }
     if (v.link) r["late_steps"] = v.link->late_steps();
-    if (v.status) r["controller"] = v.status->controller().to_string();
+    if (v.status) {
+      r["controller"] = v.status->controller().to_string();
+      r["commands_sent"] = v.status->commands_sent();
+      r["tracker_loop_mean_us"] = v.status->loop_mean_us();
+      r["tracker_loop_max_us"] = v.status->loop_max_us();
+    }
     robots.push_back(r);
   }
   out["robots"] = robots;

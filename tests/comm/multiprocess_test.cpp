@@ -194,7 +194,7 @@ bool starts_with(const std::string& text, const std::string& prefix) {
 struct DataPath {
   std::size_t received = 0;
   std::optional<RemoteEndpoint> writer;  // the helper's state writer, as announced
-  std::set<std::string> mapped;          // /dev/shm files mapped here while receiving
+  std::set<std::string> mapped;          // /dev/shm files newly mapped here while receiving
   int helper_exit = -1;
 };
 
@@ -204,6 +204,9 @@ DataPath observe_state_path(int domain, const Transport& transport) {
   constexpr std::uint32_t kId = 1;
   constexpr int kStateSamples = 300;  // 2 ms apart: ~0.6 s of traffic
   DataPath path;
+  // Fast DDS keeps some segments of earlier (deleted) participants of this process
+  // mapped: count only what this participant maps.
+  const std::set<std::string> before = shm_mappings();
   Participant participant(domain, "twr-test-path-reader", transport);
   std::atomic<std::size_t> received{0};
   Reader<twr::RobotState> reader(participant, state_topic(kId), kStateProfile, ReaderOptions{},
@@ -216,7 +219,9 @@ DataPath observe_state_path(int domain, const Transport& transport) {
   while (received < 50 && std::chrono::steady_clock::now() < end) {
     std::this_thread::sleep_for(10ms);
   }
-  path.mapped = shm_mappings();  // while the writer is still matched
+  for (const auto& name : shm_mappings()) {  // while the writer is still matched
+    if (before.count(name) == 0) path.mapped.insert(name);
+  }
   path.received = received;
   for (const auto& e : participant.remote_endpoints()) {
     if (e.writer && e.topic == state_topic(kId)) path.writer = e;

@@ -151,7 +151,9 @@ TEST(Transport, DataSharingOnlyOnLoopback) {
     EXPECT_EQ(shares_data(cmd.first, cmd.second), loopback);
     for (const auto* pair : {&state, &cmd, &roster}) {
       for (const RemoteEndpoint* e : {&pair->first, &pair->second}) {
-        if (!loopback) EXPECT_FALSE(e->data_sharing) << e->topic;
+        if (!loopback) {
+          EXPECT_FALSE(e->data_sharing) << e->topic;
+        }
         ASSERT_FALSE(e->locators.empty()) << e->topic;
         for (const auto& l : e->locators) {
           EXPECT_TRUE(starts_with(l, c.locator_prefix)) << e->topic << ": " << l;

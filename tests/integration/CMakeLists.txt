@@ -1,17 +1,18 @@
 # Multi-process integration tests. Each test gets its own DDS domain id (100-199 are the
 # tests'; this directory uses 120-139), a TIMEOUT, and the "dds" resource lock so that its
 # /dev/shm check sees only its own processes.
-add_executable(twr_integration_test cli_test.cpp lockstep_test.cpp monitor_test.cpp
-  process_group.cpp realtime_test.cpp)
+add_executable(twr_integration_test cli_test.cpp launcher_test.cpp lockstep_test.cpp
+  monitor_test.cpp process_group.cpp realtime_test.cpp)
 target_link_libraries(twr_integration_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(twr_integration_test PRIVATE
   TWR_SIM_BIN="$<TARGET_FILE:twr-sim>"
   TWR_LEADER_BIN="$<TARGET_FILE:twr-leader>"
   TWR_FOLLOWER_BIN="$<TARGET_FILE:twr-follower>"
   TWR_MONITOR_BIN="$<TARGET_FILE:twr-monitor>"
+  TWR_CONVOY_BIN="$<TARGET_FILE:twr-convoy>"
   TWR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
 )
-add_dependencies(twr_integration_test twr-sim twr-leader twr-follower twr-monitor)
+add_dependencies(twr_integration_test twr-sim twr-leader twr-follower twr-monitor twr-convoy)
 twr_warnings(twr_integration_test)
 
 # twr_integration_test_case(NAME FILTER DOMAIN TIMEOUT [LOCKS...])
@@ -41,6 +42,14 @@ twr_integration_test_case(monitor.headless_json
   Monitor.HeadlessJsonMatchesTheWorldsRecording 126 120)
 twr_integration_test_case(monitor.dashboard_tmux
   Monitor.DashboardInTmuxShowsRobotsAndMapAndQuitsCleanly 127 180 realtime)
+twr_integration_test_case(launcher.yaml_lockstep_summary
+  Launcher.YamlRunInLockstepWithItsSummary 128 240)
+twr_integration_test_case(launcher.sigint
+  Launcher.SigintStopsEveryChildAndLeavesNoSegment 129 120 realtime)
+twr_integration_test_case(launcher.failing_child
+  Launcher.AFailingChildFailsTheLaunchAndIsNamed 130 120)
+twr_integration_test_case(launcher.bad_yaml Launcher.BadYamlNamesFileLineAndColumn 131 60)
+twr_integration_test_case(launcher.busy_domain Launcher.RefusesABusyDomainUnlessForced 132 90)
 
 add_test(NAME cli.command_lines COMMAND twr_integration_test --gtest_filter=CommandLine.*)
 set_tests_properties(cli.command_lines PROPERTIES TIMEOUT 120 LABELS "integration")

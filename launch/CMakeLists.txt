@@ -1,0 +1,17 @@
+# twr_launch: the launch file, the child-process supervisor and the run summary;
+# twr-convoy: the launcher.
+add_library(twr_launch launch_config.cpp summary.cpp supervisor.cpp)
+target_include_directories(twr_launch PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(twr_launch PUBLIC twr_core twr_plot yaml-cpp nlohmann_json::nlohmann_json)
+twr_warnings(twr_launch)
+
+add_executable(twr-convoy convoy_main.cpp)
+target_link_libraries(twr-convoy PRIVATE twr_launch twr_comm twr_cli)
+target_compile_definitions(twr-convoy PRIVATE
+  TWR_SIM_BIN="$<TARGET_FILE:twr-sim>"
+  TWR_LEADER_BIN="$<TARGET_FILE:twr-leader>"
+  TWR_FOLLOWER_BIN="$<TARGET_FILE:twr-follower>"
+  TWR_MONITOR_BIN="$<TARGET_FILE:twr-monitor>"
+)
+add_dependencies(twr-convoy twr-sim twr-leader twr-follower twr-monitor)
+twr_warnings(twr-convoy)

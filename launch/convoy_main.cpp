@@ -1,0 +1,237 @@
+// twr-convoy: launches a whole convoy (world, leader, followers, monitor) from one YAML
+// file or flags, supervises it, stops it cleanly and prints a summary.
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "cli/shutdown.hpp"
+#include "comm/participant.hpp"
+#include "comm/transport.hpp"
+#include "launch/launch_config.hpp"
+#include "launch/summary.hpp"
+#include "launch/supervisor.hpp"
+
+namespace {
+
+using twr::launch::LaunchConfig;
+namespace fs = std::filesystem;
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+// Refuses a domain on which participants are already talking (another convoy).
+void check_domain_free(const LaunchConfig& c) {
+  twr::comm::Participant probe(c.domain, "twr-convoy-probe", twr::comm::parse_transport(c.transport));
+  probe.wait_for_peers(1, std::chrono::milliseconds(1500));
+  const auto peers = probe.peers();
+  if (peers.empty()) return;
+  std::string names;
+  for (const auto& p : peers) names += (names.empty() ? "" : ", ") + p.name;
+  throw std::runtime_error("domain " + std::to_string(c.domain) + " is in use by " +
+                           std::to_string(peers.size()) + " participant(s): " + names +
+                           "; pick another --domain, or --force");
+}
+
+// The world's robots for a line start, with the followers' targets as configured.
+std::string write_world_file(const LaunchConfig& c, const fs::path& dir) {
+  const fs::path path = dir / "world.yaml";
+  std::ofstream out(path);
+  out << "# written by twr-convoy for this run\nrobots:\n  - {id: 0, pose: [0, 0, 0]}\n";
+  int i = 0;
+  for (const auto& f : twr::launch::followers_of(c)) {
+    ++i;
+    out << "  - {id: " << f.id << ", target: " << f.target.value_or(f.id - 1) << ", pose: ["
+        << num(-c.line_spacing_m * i) << ", 0, 0]}\n";
+  }
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+  return path.string();
+}
+
+std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::path& dir) {
+  using twr::launch::ChildSpec;
+  const std::vector<std::string> dds{"--domain", std::to_string(c.domain), "--transport", c.transport};
+  const auto followers = twr::launch::followers_of(c);
+  std::vector<ChildSpec> out;
+
+  ChildSpec world{"world", {TWR_SIM_BIN}, c.world_restart, false};
+  if (c.lockstep) {
+    world.argv.insert(world.argv.end(), {"--lockstep", "--dt", num(c.dt)});
+  } else {
+    world.argv.insert(world.argv.end(), {"--rate", num(c.rate_hz)});
+  }
+  if (c.scenario == "paper") {
+    world.argv.insert(world.argv.end(), {"--scenario", "paper", "--followers", std::to_string(followers.size())});
+  } else {
+    world.argv.insert(world.argv.end(), {"--robots", write_world_file(c, dir)});
+  }
+  world.argv.insert(world.argv.end(), {"--duration", num(c.duration_s), "--monitors", "1", "--record",
+                                       (dir / "world.csv").string()});
+  world.argv.insert(world.argv.end(), dds.begin(), dds.end());
+  world.argv.insert(world.argv.end(), c.world_args.begin(), c.world_args.end());
+  out.push_back(world);
+
+  ChildSpec leader{"leader", {TWR_LEADER_BIN, "--profile", c.profile, "--speed", num(c.speed),
+                              "--radius", num(c.radius)}, c.leader_restart, false};
+  if (!c.waypoints_file.empty()) leader.argv.insert(leader.argv.end(), {"--waypoints", c.waypoints_file});
+  leader.argv.insert(leader.argv.end(), dds.begin(), dds.end());
+  leader.argv.insert(leader.argv.end(), c.leader_args.begin(), c.leader_args.end());
+  out.push_back(leader);
+
+  for (const auto& f : followers) {
+    ChildSpec child{"follower-" + std::to_string(f.id),
+                    {TWR_FOLLOWER_BIN, "--id", std::to_string(f.id), "--target",
+                     std::to_string(f.target.value_or(f.id - 1)), "--controller",
+                     f.controller.value_or(c.controller), "--gap-s", num(f.gap_s.value_or(c.gap_s)),
+                     "--d0", num(f.d0.value_or(c.d0))},
+                    f.restart, false};
+    if (f.rate_hz) child.argv.insert(child.argv.end(), {"--rate", num(*f.rate_hz)});
+    child.argv.insert(child.argv.end(), dds.begin(), dds.end());
+    child.argv.insert(child.argv.end(), f.extra_args.begin(), f.extra_args.end());
+    out.push_back(child);
+  }
+
+  ChildSpec monitor{"monitor", {TWR_MONITOR_BIN, "--json", (dir / "monitor.json").string()},
+                    twr::launch::Restart::kNever, c.dashboard};
+  if (!c.dashboard) {
+    monitor.argv.insert(monitor.argv.end(), {"--headless", "--until-finished", "--csv", (dir / "samples.csv").string()});
+  }
+  monitor.argv.insert(monitor.argv.end(), dds.begin(), dds.end());
+  out.push_back(monitor);
+  return out;
+}
+
+int run(const LaunchConfig& c) {
+  twr::launch::validate(c);
+  if (!c.force) check_domain_free(c);
+  const fs::path dir = c.out_dir;
+  fs::create_directories(dir);
+  fs::remove(dir / "world.csv");
+  fs::remove(dir / "monitor.json");
+  twr::cli::install_shutdown_handlers();
+  const auto specs = children(c, dir);
+  std::printf("twr-convoy: %zu processes on domain %d (%s, %s); logs in %s\n", specs.size(), c.domain,
+              c.lockstep ? "lockstep" : "real time", c.source.c_str(), (dir / "logs").c_str());
+  std::fflush(stdout);
+  twr::launch::Supervisor sup((dir / "logs").string(), !c.dashboard);
+  for (const auto& s : specs) sup.start(s);
+
+  const auto grace = std::chrono::milliseconds(static_cast<long>(c.grace_s * 1000));
+  std::string failure;
+  bool world_done = false;
+  auto world_end = std::chrono::steady_clock::now();
+  for (;;) {
+    for (const std::string& name : sup.poll(100)) {
+      const auto& e = sup.exit_of(name);
+      if (name == "world") {
+        world_done = true;
+        world_end = std::chrono::steady_clock::now();
+        if (e.failed()) failure = "world " + e.describe() + " (see " + (dir / "logs/world.log").string() + ")";
+      } else if (name == "monitor" && c.dashboard) {
+        if (!world_done && !twr::cli::shutdown_requested()) break;  // the user quit the dashboard
+      } else if (e.failed() && !twr::cli::shutdown_requested()) {
+        failure = name + " " + e.describe() + " (see " + (dir / "logs" / (name + ".log")).string() + ")";
+      }
+    }
+    if (!failure.empty() || twr::cli::shutdown_requested()) break;
+    bool others = false;
+    for (const std::string& n : sup.names()) others |= sup.running(n);
+    if (!others) break;
+    if (c.dashboard && !sup.running("monitor")) break;
+    // After the world ends, the robots leave on their own; the headless monitor too.
+    if (world_done && !c.dashboard && std::chrono::steady_clock::now() - world_end > grace + std::chrono::seconds(2)) break;
+  }
+  const bool killed = sup.stop_all(grace);
+  if (killed) {
+    // Killed processes leave their shared-memory segments: remove the unused ones.
+    std::system("fastdds shm clean >/dev/null 2>&1");
+  }
+  std::fflush(stdout);
+  if (fs::exists(dir / "world.csv") && fs::file_size(dir / "world.csv") > 100) {
+    try {
+      const auto summary = twr::launch::summarize({(dir / "world.csv").string(), (dir / "monitor.json").string()});
+      std::printf("\n%s", summary.table.c_str());
+      const std::string path = c.summary_path.empty() ? (dir / "summary.json").string() : c.summary_path;
+      std::ofstream(path) << summary.json << "\n";
+      std::printf("twr-convoy: summary in %s\n", path.c_str());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "twr-convoy: no summary: %s\n", e.what());
+    }
+  }
+  if (!failure.empty()) {
+    std::fprintf(stderr, "twr-convoy: error: %s\n", failure.c_str());
+    return 1;
+  }
+  if (twr::cli::shutdown_requested()) return 128 + twr::cli::shutdown_signal();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"twr-convoy: launch a multi-process convoy from one YAML file or flags"};
+  app.require_subcommand(1);
+  CLI::App* run_cmd = app.add_subcommand("run", "start the convoy, supervise it, print a summary");
+  std::string file;
+  LaunchConfig flags;
+  run_cmd->add_option("file", file, "launch file (YAML; see launch/*.yaml)")->check(CLI::ExistingFile);
+  run_cmd->add_option("--followers", flags.followers, "followers in the chain")->check(CLI::Range(1, 200));
+  run_cmd->add_option("--controller", flags.controller, "1a 1b 1c 2a 2b 2c 3a 3b 3c");
+  run_cmd->add_option("--gap-s", flags.gap_s, "followers' time gap [s]")->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--d0", flags.d0, "followers' standstill distance [m]")->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--profile", flags.profile, "leader: paper circle figure8 stop-and-go waypoints");
+  run_cmd->add_option("--speed", flags.speed, "leader speed [m/s]")->check(CLI::PositiveNumber);
+  run_cmd->add_option("--radius", flags.radius, "leader circle / figure-eight radius [m]");
+  run_cmd->add_option("--duration", flags.duration_s, "sim time [s]")->check(CLI::PositiveNumber);
+  run_cmd->add_flag("--lockstep", flags.lockstep, "lockstep world (deterministic, as fast as it goes)");
+  run_cmd->add_option("--rate", flags.rate_hz, "real-time world rate [Hz]")->check(CLI::PositiveNumber);
+  run_cmd->add_flag("--dashboard", flags.dashboard, "show the live dashboard (q ends the run)");
+  bool no_dashboard = false;
+  run_cmd->add_flag("--no-dashboard", no_dashboard, "no dashboard even if the file asks for one");
+  run_cmd->add_option("--domain", flags.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  run_cmd->add_option("--transport", flags.transport, "loopback shm udp-loopback udp:<interface>");
+  run_cmd->add_flag("--force", flags.force, "start even if the domain is in use");
+  run_cmd->add_option("--out-dir", flags.out_dir, "recordings, logs and summary");
+  run_cmd->add_option("--summary", flags.summary_path, "summary JSON (default: OUT_DIR/summary.json)");
+  run_cmd->add_option("--grace", flags.grace_s, "SIGTERM to SIGKILL [s]")->check(CLI::PositiveNumber);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    LaunchConfig c = file.empty() ? LaunchConfig{} : twr::launch::read_launch_file(file);
+    // Flags override the file.
+    auto given = [&](const char* f) { return run_cmd->count(f) > 0; };
+    if (given("--followers")) { c.followers = flags.followers; c.follower_specs.clear(); }
+    if (given("--controller")) c.controller = flags.controller;
+    if (given("--gap-s")) c.gap_s = flags.gap_s;
+    if (given("--d0")) c.d0 = flags.d0;
+    if (given("--profile")) c.profile = flags.profile;
+    if (given("--speed")) c.speed = flags.speed;
+    if (given("--radius")) c.radius = flags.radius;
+    if (given("--duration")) c.duration_s = flags.duration_s;
+    if (given("--lockstep")) c.lockstep = true;
+    if (given("--rate")) c.rate_hz = flags.rate_hz;
+    if (given("--dashboard")) c.dashboard = true;
+    if (no_dashboard) c.dashboard = false;
+    if (given("--domain")) c.domain = flags.domain;
+    if (given("--transport")) c.transport = flags.transport;
+    if (given("--force")) c.force = true;
+    if (given("--out-dir")) c.out_dir = flags.out_dir;
+    if (given("--summary")) c.summary_path = flags.summary_path;
+    if (given("--grace")) c.grace_s = flags.grace_s;
+    return run(c);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "twr-convoy: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,68 @@
+#pragma once
+// What twr-convoy launches: one struct, read from a YAML file and overridden by flags.
+// The schema is in the README ("Launching a convoy"); examples are in launch/*.yaml.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace twr::launch {
+
+enum class Restart { kNever, kOnFailure };
+
+/// A follower of the chain; by default id i tracks i - 1 with the convoy's controller.
+struct FollowerSpec {
+  int id = 1;
+  std::optional<int> target;              ///< default id - 1
+  std::optional<std::string> controller;  ///< default LaunchConfig::controller
+  std::optional<double> gap_s, d0;        ///< default LaunchConfig's
+  std::optional<double> rate_hz;          ///< its own control rate (real time)
+  std::vector<std::string> extra_args;    ///< passed to twr-follower as they are
+  Restart restart = Restart::kNever;
+};
+
+struct LaunchConfig {
+  std::string source = "flags";  ///< the YAML file, for messages
+  int domain = 0;
+  std::string transport = "loopback";
+  // World
+  bool lockstep = false;
+  double rate_hz = 200.0;        ///< real time [Hz]
+  double dt = 0.001;             ///< lockstep [s]
+  double duration_s = 30.0;      ///< sim time [s]
+  std::string scenario = "line"; ///< line | paper
+  double line_spacing_m = 0.5;
+  std::vector<std::string> world_args;
+  Restart world_restart = Restart::kNever;
+  // Leader
+  std::string profile = "circle";  ///< paper | circle | figure8 | stop-and-go | waypoints
+  double speed = 1.0, radius = 3.0;
+  std::string waypoints_file;
+  std::vector<std::string> leader_args;
+  Restart leader_restart = Restart::kNever;
+  // Followers (all the same unless listed one by one)
+  int followers = 3;
+  std::string controller = "2c";
+  double gap_s = 1.0, d0 = 0.5;
+  std::vector<FollowerSpec> follower_specs;  ///< empty: followers 1..N with the defaults
+  // Monitor and output
+  bool dashboard = false;
+  bool force = false;              ///< start even if another convoy is live on the domain
+  std::string out_dir = "out/convoy";
+  std::string summary_path;        ///< JSON summary; empty: <out_dir>/summary.json
+  double grace_s = 3.0;            ///< SIGTERM -> SIGKILL [s]
+};
+
+/// Reads `path` into `base` (keys present in the file replace base's values). Throws
+/// std::invalid_argument with "file:line:column: message"; unknown keys and bad values
+/// name the key and the allowed values.
+LaunchConfig read_launch_file(const std::string& path, LaunchConfig base = {});
+
+/// The followers to start: follower_specs, or 1..followers with the defaults.
+std::vector<FollowerSpec> followers_of(const LaunchConfig& c);
+
+/// Checks cross-field rules (targets exist, ids unique and > 0, paper scenario with one
+/// chain, ...). Throws std::invalid_argument naming the field and value.
+void validate(const LaunchConfig& c);
+
+}  // namespace twr::launch

@@ -1,0 +1,24 @@
+#pragma once
+// The end-of-run summary of a launch: tracking error after convergence and closest
+// approach from the world's recording; samples, deadline misses and per-hop latency from
+// the monitor's JSON report.
+
+#include <string>
+
+namespace twr::launch {
+
+struct SummaryInputs {
+  std::string recording;     ///< the world's --record CSV
+  std::string monitor_json;  ///< twr-monitor --json; may be missing (then no latency)
+  double converged_band_m = 0.05;  ///< "after convergence": from when |e| stays below this
+};
+
+/// Builds the summary as JSON text (pretty) and a human-readable table. Throws
+/// std::runtime_error naming a file that cannot be read.
+struct Summary {
+  std::string json;
+  std::string table;
+};
+Summary summarize(const SummaryInputs& in);
+
+}  // namespace twr::launch

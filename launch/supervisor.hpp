@@ -1,0 +1,74 @@
+#pragma once
+// Child processes of a launch: started with their output captured line by line (each
+// line prefixed with the child's name on our stdout, and kept in a log file per child),
+// restarted on failure when asked, stopped with SIGTERM then SIGKILL after a grace
+// period, and always reaped.
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "launch/launch_config.hpp"
+
+namespace twr::launch {
+
+struct ChildSpec {
+  std::string name;               ///< "world", "leader", "follower-3", "monitor"
+  std::vector<std::string> argv;  ///< argv[0] is the program's path
+  Restart restart = Restart::kNever;
+  bool terminal = false;          ///< keeps our terminal (the dashboard); no capture
+};
+
+/// How a child ended.
+struct Exit {
+  bool running = true;
+  int status = 0;  ///< exit status, when it exited
+  int signal = 0;  ///< the signal that ended it, when one did
+  std::string describe() const;
+  bool failed() const { return !running && (signal != 0 || status != 0); }
+};
+
+class Supervisor {
+ public:
+  /// `echo`: prefix children's lines on stdout (off while a dashboard owns the terminal).
+  Supervisor(std::string log_dir, bool echo);
+  ~Supervisor();  // stops and reaps whatever still runs
+
+  /// Throws std::runtime_error when the program cannot be started.
+  void start(const ChildSpec& spec);
+
+  /// Copies output and reaps for up to `wait_ms`; restarts children that failed and asked
+  /// for it (up to kMaxRestarts each). Returns the names of children that ended since the
+  /// last call and will not be restarted.
+  std::vector<std::string> poll(int wait_ms);
+
+  /// SIGTERM to every running child, SIGKILL to those still running after `grace`;
+  /// reaps all. Returns true if any child had to be killed.
+  bool stop_all(std::chrono::milliseconds grace);
+  /// Stops one child the same way.
+  void stop(const std::string& name, std::chrono::milliseconds grace);
+
+  const Exit& exit_of(const std::string& name) const;
+  int restarts_of(const std::string& name) const;
+  bool running(const std::string& name) const;
+  std::vector<std::string> names() const;
+
+  static constexpr int kMaxRestarts = 5;
+
+ private:
+  struct Child;
+  void spawn(Child& c);
+  void pump(Child& c, bool flush);
+  std::string log_dir_;
+  bool echo_;
+  std::map<std::string, std::unique_ptr<Child>> children_;
+  std::vector<std::string> order_;
+};
+
+}  // namespace twr::launch

@@ -1,0 +1,131 @@
+// twr-convoy end to end: a YAML run with its summary, Ctrl-C, a failing child, bad YAML,
+// and a busy domain.
+
+#include <signal.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+
+#include "convoy_fixture.hpp"
+
+namespace twr::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+class Launcher : public ConvoyTest {
+ protected:
+  std::filesystem::path write(const std::filesystem::path& dir, const std::string& text) {
+    const auto path = dir / "convoy.yaml";
+    std::ofstream(path) << text;
+    return path;
+  }
+  // Processes of this test's domain still alive (their argv has "--domain <ours>").
+  static int live_children() {
+    const std::string cmd = "pgrep -f -- 'twr-[a-z]+ .*--domain " + test_domain() + "( |$)' >/dev/null";
+    return std::system(cmd.c_str()) == 0 ? 1 : 0;
+  }
+};
+
+TEST_F(Launcher, YamlRunInLockstepWithItsSummary) {
+  const auto dir = test_dir("launch_yaml");
+  const auto yaml = write(dir, R"(# two followers on a circle, lockstep
+world: {mode: lockstep, duration_s: 8, scenario: line, line_spacing_m: 0.5}
+leader: {profile: circle, radius: 3, speed: 1}
+followers: {count: 2, controller: 2c, gap_s: 1, d0: 0.5}
+)");
+  ProcessGroup g(dir / "proc");
+  g.start("convoy", {TWR_CONVOY_BIN, "run", yaml.string(), "--domain", test_domain(), "--out-dir",
+                     (dir / "out").string()});
+  ASSERT_TRUE(g.wait_all(180s)) << g.report();
+  ASSERT_EQ(g.exit_code("convoy"), 0) << g.report();
+  const std::string out = g.log("convoy");
+  EXPECT_NE(out.find("[world] twr-sim:"), std::string::npos) << out;  // prefixed lines
+  EXPECT_NE(out.find("robot target  converged_at"), std::string::npos) << out;  // the table
+  const nlohmann::json j = nlohmann::json::parse(read_file(dir / "out" / "summary.json"));
+  EXPECT_EQ(j["steps"], 8001);
+  EXPECT_GT(j["min_distance_m"].get<double>(), 0.3);
+  ASSERT_EQ(j["robots"].size(), 3u);
+  for (const auto& r : j["robots"]) {
+    if (r["target"] == -1) continue;
+    SCOPED_TRACE(r.dump());
+    EXPECT_FALSE(r["converged_at_s"].is_null());
+    EXPECT_LT(r["max_error_after_m"].get<double>(), 0.05);
+    EXPECT_LT(r["rms_error_after_m"].get<double>(), r["max_error_after_m"].get<double>() + 1e-12);
+    EXPECT_GE(r["states_received"].get<int>(), 7990);  // the monitor saw (nearly) every state
+    EXPECT_GT(r["loop"]["n"].get<int>(), 0);
+    EXPECT_GT(r["state_hop"]["p99_us"].get<double>(), 0.0);
+  }
+  EXPECT_EQ(live_children(), 0);
+}
+
+TEST_F(Launcher, SigintStopsEveryChildAndLeavesNoSegment) {
+  const auto dir = test_dir("launch_sigint");
+  ProcessGroup g(dir / "proc");
+  g.start("convoy", {TWR_CONVOY_BIN, "run", "--followers", "3", "--duration", "600", "--domain",
+                     test_domain(), "--out-dir", (dir / "out").string()});
+  // Wait (bounded) until the world steps, then Ctrl-C the launcher only.
+  const auto end = std::chrono::steady_clock::now() + 60s;
+  while (std::chrono::steady_clock::now() < end &&
+         read_file(dir / "out" / "logs" / "world.log").find("real time at") == std::string::npos) {
+    std::this_thread::sleep_for(100ms);
+  }
+  std::this_thread::sleep_for(2s);
+  g.signal("convoy", SIGINT);
+  ASSERT_TRUE(g.wait_all(60s)) << g.report();
+  EXPECT_EQ(g.exit_code("convoy"), 130) << g.report();
+  EXPECT_EQ(live_children(), 0) << "children of the launcher still run";
+  // The partial run still gets its summary.
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "summary.json")) << g.report();
+}
+
+TEST_F(Launcher, AFailingChildFailsTheLaunchAndIsNamed) {
+  const auto dir = test_dir("launch_fail");
+  const auto yaml = write(dir, R"(world: {mode: lockstep, duration_s: 20}
+leader: {profile: circle}
+followers:
+  list:
+    - {id: 1}
+    - {id: 2, args: ["--u-floor", "-1"]}
+)");
+  ProcessGroup g(dir / "proc");
+  g.start("convoy", {TWR_CONVOY_BIN, "run", yaml.string(), "--domain", test_domain(), "--out-dir",
+                     (dir / "out").string()});
+  ASSERT_TRUE(g.wait_all(90s)) << g.report();
+  EXPECT_EQ(g.exit_code("convoy"), 1);
+  EXPECT_NE(g.log("convoy").find("follower-2 exited with status"), std::string::npos) << g.report();
+  EXPECT_EQ(live_children(), 0);
+}
+
+TEST_F(Launcher, BadYamlNamesFileLineAndColumn) {
+  const auto dir = test_dir("launch_bad");
+  const auto yaml = write(dir, "world:\n  mode: lockstep\n  rat_hz: 100\n");
+  ProcessGroup g(dir / "proc");
+  g.start("convoy", {TWR_CONVOY_BIN, "run", yaml.string(), "--domain", test_domain()});
+  ASSERT_TRUE(g.wait_all(30s));
+  EXPECT_EQ(g.exit_code("convoy"), 1);
+  EXPECT_NE(g.log("convoy").find(yaml.string() + ":3:3: unknown key 'rat_hz'"), std::string::npos)
+      << g.log("convoy");
+}
+
+TEST_F(Launcher, RefusesABusyDomainUnlessForced) {
+  const auto dir = test_dir("launch_busy");
+  ProcessGroup g(dir / "proc");
+  g.start("other", {TWR_MONITOR_BIN, "--headless", "--duration", "20", "--domain", test_domain()});
+  std::this_thread::sleep_for(500ms);
+  g.start("convoy", {TWR_CONVOY_BIN, "run", "--followers", "1", "--domain", test_domain(),
+                     "--out-dir", (dir / "out").string()});
+  ASSERT_TRUE(g.wait_for("convoy", 30s)) << g.report();
+  EXPECT_EQ(g.exit_code("convoy"), 1);
+  EXPECT_NE(g.log("convoy").find("is in use by 1 participant(s): twr-monitor"), std::string::npos)
+      << g.log("convoy");
+  g.signal("other", SIGTERM);
+  ASSERT_TRUE(g.wait_all(30s));
+}
+
+}  // namespace
+}  // namespace twr::test
