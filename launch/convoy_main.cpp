@@ -13,6 +13,7 @@
 #include "comm/participant.hpp"
 #include "comm/transport.hpp"
 #include "launch/launch_config.hpp"
+#include "launch/shm_cleanup.hpp"
 #include "launch/summary.hpp"
 #include "launch/supervisor.hpp"
 
@@ -118,6 +119,7 @@ int run(const LaunchConfig& c) {
   fs::remove(dir / "monitor.json");
   twr::cli::install_shutdown_handlers();
   const auto specs = children(c, dir);
+  const auto shm_before = twr::launch::fastdds_shm_entries();
   std::printf("twr-convoy: %zu processes on domain %d (%s, %s); logs in %s\n", specs.size(), c.domain,
               c.lockstep ? "lockstep" : "real time", c.source.c_str(), (dir / "logs").c_str());
   std::fflush(stdout);
@@ -149,10 +151,12 @@ int run(const LaunchConfig& c) {
     // After the world ends, the robots leave on their own; the headless monitor too.
     if (world_done && !c.dashboard && std::chrono::steady_clock::now() - world_end > grace + std::chrono::seconds(2)) break;
   }
-  const bool killed = sup.stop_all(grace);
+  const bool killed = sup.stop_all(grace) || sup.any_signalled();
   if (killed) {
-    // Killed processes leave their shared-memory segments: remove the unused ones.
-    std::system("fastdds shm clean >/dev/null 2>&1");
+    // A process killed (or crashed) leaves its shared-memory files: remove the ones this
+    // run made that nothing has open any more.
+    const int removed = twr::launch::remove_orphaned_segments(shm_before);
+    if (removed > 0) std::printf("twr-convoy: removed %d shared-memory files left by killed children\n", removed);
   }
   std::fflush(stdout);
   if (fs::exists(dir / "world.csv") && fs::file_size(dir / "world.csv") > 100) {

@@ -108,7 +108,9 @@ Summary summarize(const SummaryInputs& in) {
       j["states_received"] = m["states"];
       j["commands_received"] = m["commands"];
       if (m.contains("commands_sent")) j["commands_sent"] = m["commands_sent"];
-      j["state_hop"] = m["state_hop"];
+      j["state_hop_at_monitor"] = m["state_hop"];
+      if (m.contains("own_state_hop")) j["state_hop"] = m["own_state_hop"];  // at the robot
+      if (m.contains("own_jitter_us")) j["jitter_us"] = m["own_jitter_us"];
       j["cmd_hop"] = m["cmd_hop"];
       j["loop"] = m["loop"];
       j["deadline_misses"] = m.value("stale_events", 0);
@@ -117,8 +119,8 @@ Summary summarize(const SummaryInputs& in) {
       tx = (m.contains("commands_sent") ? std::to_string(m["commands_sent"].get<long long>()) : "-") +
            "/" + std::to_string(m["commands"].get<long long>());
       late = m.contains("late_steps") ? std::to_string(m["late_steps"].get<long long>()) : "-";
-      hop = fmt("%.0f", m["state_hop"]["p50_us"].get<double>()) + "/" +
-            fmt("%.0f", m["state_hop"]["p99_us"].get<double>());
+      const nlohmann::json& h = m.contains("own_state_hop") ? m["own_state_hop"] : m["state_hop"];
+      hop = fmt("%.0f", h["p50_us"].get<double>()) + "/" + fmt("%.0f", h["p99_us"].get<double>());
       loop = fmt("%.0f", m["loop"]["p50_us"].get<double>()) + "/" +
              fmt("%.0f", m["loop"]["p99_us"].get<double>());
     }

@@ -136,7 +136,10 @@ std::vector<std::string> Supervisor::poll(int wait_ms) {
     pump(c, true);
     c.exit.running = false;
     if (WIFEXITED(status)) c.exit.status = WEXITSTATUS(status);
-    if (WIFSIGNALED(status)) c.exit.signal = WTERMSIG(status);
+    if (WIFSIGNALED(status)) {
+      c.exit.signal = WTERMSIG(status);
+      signalled_ = true;
+    }
     if (c.exit.failed() && !c.stopping && c.spec.restart == Restart::kOnFailure &&
         c.restarts < kMaxRestarts) {
       ++c.restarts;

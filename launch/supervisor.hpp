@@ -58,6 +58,8 @@ class Supervisor {
   int restarts_of(const std::string& name) const;
   bool running(const std::string& name) const;
   std::vector<std::string> names() const;
+  /// True once any child (or any earlier run of a restarted one) ended by a signal.
+  bool any_signalled() const { return signalled_; }
 
   static constexpr int kMaxRestarts = 5;
 
@@ -69,6 +71,7 @@ class Supervisor {
   bool echo_;
   std::map<std::string, std::unique_ptr<Child>> children_;
   std::vector<std::string> order_;
+  bool signalled_ = false;
 };
 
 }  // namespace twr::launch

@@ -61,9 +61,13 @@ const Column kColumns[] = {
     {"x_e", 7, [](const RobotView& v, std::int64_t) { return fmt("%.3f", err_field(v, &twr::VelocityCommand::x_e)); }},
     {"y_e", 7, [](const RobotView& v, std::int64_t) { return fmt("%.3f", err_field(v, &twr::VelocityCommand::y_e)); }},
     {"psi_e", 7, [](const RobotView& v, std::int64_t) { return fmt("%.3f", err_field(v, &twr::VelocityCommand::psi_e)); }},
-    {"hop us", 10, [](const RobotView& v, std::int64_t) { return lat(v.state_hop); }},
+    // Measured by the robot where its tracker runs (from its status).
+    {"hop us", 10, [](const RobotView& v, std::int64_t) {
+       return v.status ? fmt("%.0f", v.status->hop_p50_us()) + "/" + fmt("%.0f", v.status->hop_p99_us()) : std::string("-"); }},
+    {"jit us", 7, [](const RobotView& v, std::int64_t) {
+       return v.status ? fmt("%.0f", v.status->jitter_us()) : std::string("-"); }},
+    // Measured by the monitor: the state's stamp -> the answering command here.
     {"loop us", 10, [](const RobotView& v, std::int64_t) { return lat(v.loop); }},
-    {"jit us", 7, [](const RobotView& v, std::int64_t) { return fmt("%.0f", v.interarrival.stddev()); }},
     {"cmd age", 8, [](const RobotView& v, std::int64_t now) {
        return v.cmd ? fmt("%.0fms", static_cast<double>(now - v.cmd_recv_ns) * 1e-6) : std::string("-"); }},
     {"ctrl loop us", 13, [](const RobotView& v, std::int64_t) {
@@ -304,7 +308,13 @@ void Dashboard::draw_detail(const Snapshot& s, int top, int height, int width) {
   lines.push_back("states " + std::to_string(v.states) + " at " + fmt("%.1f", v.state_rate_hz) +
                   " Hz   commands " + std::to_string(v.commands) + "   bad samples " +
                   std::to_string(v.bad_samples));
-  lines.push_back("state hop p50/p99/max " + lat(v.state_hop) + "/" + fmt("%.0f", v.state_hop.max()) +
+  if (v.status) {
+    lines.push_back("at the robot: state hop p50/p99/max " + fmt("%.0f", v.status->hop_p50_us()) + "/" +
+                    fmt("%.0f", v.status->hop_p99_us()) + "/" + fmt("%.0f", v.status->hop_max_us()) +
+                    " us, jitter " + fmt("%.0f", v.status->jitter_us()) + " us (p99-p50 " +
+                    fmt("%.0f", v.status->jitter_p99_p50_us()) + " us)");
+  }
+  lines.push_back("at the monitor: state hop p50/p99/max " + lat(v.state_hop) + "/" + fmt("%.0f", v.state_hop.max()) +
                   " us   loop " + lat(v.loop) + "/" + fmt("%.0f", v.loop.max()) + " us");
   lines.push_back("period jitter: std dev " + fmt("%.0f", v.interarrival.stddev()) + " us, p99-p50 " +
                   fmt("%.0f", v.interarrival.percentile(0.99) - v.interarrival.percentile(0.5)) + " us");
@@ -350,8 +360,9 @@ void Dashboard::draw_help(int height, int width) {
       "",
       "columns: tgt = target (L = leader); |e| = distance to its reference [m];",
       "gap = distance to its target [m]; Hz = state rate; late = late steps (world);",
-      "hop = state one-way world -> monitor p50/p99 [us]; loop = state stamp ->",
-      "monitor has the answering command; jit = std dev of the state inter-arrival;",
+      "hop = the robot's own state hop, world write -> its tracker, p50/p99 [us];",
+      "jit = std dev of its state inter-arrival [us] (both from its status);",
+      "loop = state stamp -> the monitor has the answering command, p50/p99 [us];",
       "health: OK, STALE (no state for 3 periods or command older than 0.5 s),",
       "LOST (no state for 2 s), STOPPED (braking, or the run has ended).",
   };

@@ -70,6 +70,11 @@ std::string json_report(const Snapshot& s, int domain, double duration_s) {
       r["commands_sent"] = v.status->commands_sent();
       r["tracker_loop_mean_us"] = v.status->loop_mean_us();
       r["tracker_loop_max_us"] = v.status->loop_max_us();
+      r["own_state_hop"] = {{"p50_us", v.status->hop_p50_us()},
+                            {"p99_us", v.status->hop_p99_us()},
+                            {"max_us", v.status->hop_max_us()}};
+      r["own_jitter_us"] = {{"stddev", v.status->jitter_us()},
+                            {"p99_minus_p50", v.status->jitter_p99_p50_us()}};
     }
     robots.push_back(r);
   }

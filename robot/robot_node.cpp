@@ -93,6 +93,12 @@ void RobotNode::on_state(bool own, const twr::RobotState& state) {
   got_state_ = true;
   auto& slot = own ? own_ : target_;
   const bool newer = !slot || state.seq() > slot->seq();
+  if (own && newer) {
+    const std::int64_t now = comm::monotonic_ns();
+    hop_.add(static_cast<double>(now - state.stamp_ns()) * 1e-3);
+    if (last_own_arrival_ns_ != 0) interarrival_.add(static_cast<double>(now - last_own_arrival_ns_) * 1e-3);
+    last_own_arrival_ns_ = now;
+  }
   if (newer || state.seq() == slot->seq()) slot = state;
   if (!own && newer && on_target_) on_target_(state);
   if (config_.rate_hz > 0.0) return;  // the timer thread runs the controller
@@ -184,6 +190,11 @@ void RobotNode::publish_status(const twr::RobotState& own, const Decision& d) {
   s.commands_sent(commands_sent_);
   s.loop_mean_us(commands_sent_ ? loop_sum_us_ / static_cast<double>(commands_sent_) : 0.0);
   s.loop_max_us(loop_max_us_);
+  s.hop_p50_us(hop_.percentile(0.5));
+  s.hop_p99_us(hop_.percentile(0.99));
+  s.hop_max_us(hop_.max());
+  s.jitter_us(interarrival_.stddev());
+  s.jitter_p99_p50_us(interarrival_.percentile(0.99) - interarrival_.percentile(0.5));
   s.health(d.command.mode() == twr::TRACK ? twr::OK : twr::NO_COMMAND);
   status_writer_.write(s);
 }

@@ -24,6 +24,7 @@
 #include <thread>
 
 #include "comm/participant.hpp"
+#include "core/latency.hpp"
 #include "comm/reader.hpp"
 #include "comm/writer.hpp"
 
@@ -100,6 +101,9 @@ class RobotNode {
   std::uint64_t commands_sent_ = 0;
   std::int64_t last_status_tick_ = -1;
   double loop_sum_us_ = 0.0, loop_max_us_ = 0.0;
+  // Own state, measured where the controller runs: write -> held, and inter-arrival.
+  core::LatencyHistogram hop_{50'000}, interarrival_{200'000};
+  std::int64_t last_own_arrival_ns_ = 0;
   std::chrono::steady_clock::time_point last_state_;
   bool got_state_ = false;
   int run_end_ = -1;  // 0 finished, 2 aborted

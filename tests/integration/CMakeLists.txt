@@ -48,6 +48,8 @@ twr_integration_test_case(launcher.sigint
   Launcher.SigintStopsEveryChildAndLeavesNoSegment 129 120 realtime)
 twr_integration_test_case(launcher.failing_child
   Launcher.AFailingChildFailsTheLaunchAndIsNamed 130 120)
+twr_integration_test_case(launcher.restart_killed_child
+  Launcher.AKilledChildIsRestartedAndItsSegmentsRemoved 133 180 realtime)
 twr_integration_test_case(launcher.bad_yaml Launcher.BadYamlNamesFileLineAndColumn 131 60)
 twr_integration_test_case(launcher.busy_domain Launcher.RefusesABusyDomainUnlessForced 132 90)
 

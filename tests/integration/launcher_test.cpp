@@ -58,7 +58,9 @@ followers: {count: 2, controller: 2c, gap_s: 1, d0: 0.5}
     EXPECT_LT(r["rms_error_after_m"].get<double>(), r["max_error_after_m"].get<double>() + 1e-12);
     EXPECT_GE(r["states_received"].get<int>(), 7990);  // the monitor saw (nearly) every state
     EXPECT_GT(r["loop"]["n"].get<int>(), 0);
-    EXPECT_GT(r["state_hop"]["p99_us"].get<double>(), 0.0);
+    EXPECT_GT(r["state_hop"]["p99_us"].get<double>(), 0.0);  // measured at the follower
+    EXPECT_GT(r["state_hop_at_monitor"]["n"].get<int>(), 0);
+    EXPECT_GT(r["cmd_hop"]["n"].get<int>(), 0);
   }
   EXPECT_EQ(live_children(), 0);
 }
@@ -98,6 +100,39 @@ followers:
   ASSERT_TRUE(g.wait_all(90s)) << g.report();
   EXPECT_EQ(g.exit_code("convoy"), 1);
   EXPECT_NE(g.log("convoy").find("follower-2 exited with status"), std::string::npos) << g.report();
+  EXPECT_EQ(live_children(), 0);
+}
+
+TEST_F(Launcher, AKilledChildIsRestartedAndItsSegmentsRemoved) {
+  // Follower 2 has restart: on-failure. SIGKILL it mid-run (it cannot clean up): the
+  // launcher restarts it, the run finishes, and the fixture checks that the killed
+  // process's shared-memory files are gone.
+  const auto dir = test_dir("launch_restart");
+  const auto yaml = write(dir, R"(world: {mode: realtime, rate_hz: 100, duration_s: 10}
+leader: {profile: circle, radius: 3}
+followers:
+  list:
+    - {id: 1}
+    - {id: 2, restart: on-failure}
+)");
+  ProcessGroup g(dir / "proc");
+  g.start("convoy", {TWR_CONVOY_BIN, "run", yaml.string(), "--domain", test_domain(), "--out-dir",
+                     (dir / "out").string()});
+  const std::string find = "pgrep -f -- 'twr-follower --id 2 .*--domain " + test_domain() + "( |$)'";
+  const auto end = std::chrono::steady_clock::now() + 60s;
+  while (std::chrono::steady_clock::now() < end &&
+         read_file(dir / "out" / "logs" / "world.log").find("real time at") == std::string::npos) {
+    std::this_thread::sleep_for(100ms);
+  }
+  std::this_thread::sleep_for(2s);
+  ASSERT_EQ(std::system(("pkill -KILL -f -- 'twr-follower --id 2 .*--domain " + test_domain() +
+                         "( |$)'").c_str()), 0);
+  ASSERT_TRUE(g.wait_all(120s)) << g.report();
+  EXPECT_EQ(g.exit_code("convoy"), 0) << g.report();
+  const std::string out = g.log("convoy");
+  EXPECT_NE(out.find("[follower-2] twr-convoy: restarting (1 of 5) after it was killed by signal 9"),
+            std::string::npos) << out;
+  EXPECT_NE(out.find("removed"), std::string::npos) << out;  // the killed child's files
   EXPECT_EQ(live_children(), 0);
 }
 
