@@ -47,7 +47,8 @@ std::string lat(const core::LatencyHistogram& h) {
 // In priority order: the first ones fit in 80 columns.
 const Column kColumns[] = {
     {"id", 4, [](const RobotView& v, std::int64_t) { return std::to_string(v.id); }},
-    {"tgt", 4, [](const RobotView& v, std::int64_t) { return v.leader ? std::string("L") : std::to_string(v.target); }},
+    {"role", 5, [](const RobotView& v, std::int64_t) { return std::string(v.leader ? "lead" : "foll"); }},
+    {"tgt", 4, [](const RobotView& v, std::int64_t) { return v.leader ? std::string("-") : std::to_string(v.target); }},
     {"x", 8, [](const RobotView& v, std::int64_t) { return fmt("%.2f", state_field(v, &twr::RobotState::x)); }},
     {"y", 8, [](const RobotView& v, std::int64_t) { return fmt("%.2f", state_field(v, &twr::RobotState::y)); }},
     {"psi", 6, [](const RobotView& v, std::int64_t) { return fmt("%.2f", state_field(v, &twr::RobotState::psi)); }},
@@ -358,7 +359,7 @@ void Dashboard::draw_help(int height, int width) {
       "  enter, d  detail view of the selected robot (error sparkline)",
       "  h, ?     this help; esc closes it",
       "",
-      "columns: tgt = target (L = leader); |e| = distance to its reference [m];",
+      "columns: role lead/foll; tgt = target; |e| = distance to its reference [m];",
       "gap = distance to its target [m]; Hz = state rate; late = late steps (world);",
       "hop = the robot's own state hop, world write -> its tracker, p50/p99 [us];",
       "jit = std dev of its state inter-arrival [us] (both from its status);",

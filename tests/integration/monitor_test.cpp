@@ -112,10 +112,10 @@ TEST_F(Monitor, DashboardInTmuxShowsRobotsAndMapAndQuitsCleanly) {
           "; echo MONITOR-EXIT=$?' Enter");
     ASSERT_TRUE(t.wait_for("health", 20s)) << t.capture();
     ASSERT_TRUE(t.wait_for("real time", 20s)) << t.capture();  // the roster has arrived
-    ASSERT_TRUE(t.wait_for("\n2   1", 20s)) << t.capture();
+    ASSERT_TRUE(t.wait_for("\n2   foll 1", 20s)) << t.capture();
     const std::string pane = t.capture();
-    EXPECT_NE(pane.find("\n0   L"), std::string::npos) << pane;   // leader row
-    EXPECT_NE(pane.find("\n2   1"), std::string::npos) << pane;   // follower 2 tracks 1
+    EXPECT_NE(pane.find("\n0   lead"), std::string::npos) << pane;   // leader row
+    EXPECT_NE(pane.find("\n2   foll 1"), std::string::npos) << pane;  // follower 2 tracks 1
     EXPECT_NE(pane.find("map"), std::string::npos) << pane;
     EXPECT_NE(pane.find("alerts"), std::string::npos) << pane;
     // Shrink to 80x24 and below, then grow: it keeps drawing.
