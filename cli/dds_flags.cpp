@@ -15,6 +15,11 @@ void add_dds_flags(CLI::App& app, DdsFlags& f) {
                  "udp-loopback (UDP on 127.0.0.1 only), or udp:<interface> to reach other hosts")
       ->capture_default_str()
       ->group(group);
+  app.add_option("--max-peers", f.max_peers,
+                 "UDP discovery: participant ids probed per host (default 32, enough for 29 "
+                 "robots; every process of a bigger convoy needs more, up to about 120)")
+      ->check(CLI::Range(1u, 120u))
+      ->group(group);
 }
 
 void add_loop_flags(CLI::App& app, LoopFlags& f) {

@@ -9,6 +9,7 @@ namespace twr::cli {
 struct DdsFlags {
   int domain = 0;
   std::string transport = "loopback";  ///< loopback | shm | udp-loopback | udp:<interface>
+  unsigned max_peers = 0;  ///< UDP discovery: participant ids probed per host; 0 = the XML's 32
 };
 
 /// Adds --domain (0..232) and --transport. The domain defaults to $TWR_DOMAIN when set.

@@ -78,6 +78,7 @@ int main(int argc, char** argv) {
     node.process_name = "twr-follower-" + std::to_string(id);
     node.domain = dds.domain;
     node.transport = twr::comm::parse_transport(dds.transport);
+    node.transport.max_initial_peers = dds.max_peers;
     node.id = id;
     node.target = tracked;
     node.controller = follower.tracker().name();

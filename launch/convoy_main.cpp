@@ -2,6 +2,7 @@
 // file or flags, supervises it, stops it cleanly and prints a summary.
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -31,7 +32,10 @@ std::string num(double v) {
 
 // Refuses a domain on which participants are already talking (another convoy).
 void check_domain_free(const LaunchConfig& c) {
-  twr::comm::Participant probe(c.domain, "twr-convoy-probe", twr::comm::parse_transport(c.transport));
+  twr::comm::Transport transport = twr::comm::parse_transport(c.transport);
+  transport.max_initial_peers = static_cast<unsigned>(
+      std::min<std::size_t>(120, std::max<std::size_t>(32, twr::launch::followers_of(c).size() + 6)));
+  twr::comm::Participant probe(c.domain, "twr-convoy-probe", transport);
   probe.wait_for_peers(1, std::chrono::milliseconds(1500));
   const auto peers = probe.peers();
   if (peers.empty()) return;
@@ -59,8 +63,11 @@ std::string write_world_file(const LaunchConfig& c, const fs::path& dir) {
 
 std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::path& dir) {
   using twr::launch::ChildSpec;
-  const std::vector<std::string> dds{"--domain", std::to_string(c.domain), "--transport", c.transport};
   const auto followers = twr::launch::followers_of(c);
+  // UDP discovery probes this many participant ids per host: every process, + a margin.
+  const std::size_t peers = std::min<std::size_t>(120, std::max<std::size_t>(32, followers.size() + 6));
+  const std::vector<std::string> dds{"--domain", std::to_string(c.domain), "--transport", c.transport,
+                                     "--max-peers", std::to_string(peers)};
   std::vector<ChildSpec> out;
 
   ChildSpec world{"world", {TWR_SIM_BIN}, c.world_restart, false};
@@ -187,7 +194,9 @@ int main(int argc, char** argv) {
   std::string file;
   LaunchConfig flags;
   run_cmd->add_option("file", file, "launch file (YAML; see launch/*.yaml)")->check(CLI::ExistingFile);
-  run_cmd->add_option("--followers", flags.followers, "followers in the chain")->check(CLI::Range(1, 200));
+  run_cmd->add_option("--followers", flags.followers,
+                      "followers in the chain (up to 110: a domain's UDP port map holds ~120 participants)")
+      ->check(CLI::Range(1, 110));
   run_cmd->add_option("--controller", flags.controller, "1a 1b 1c 2a 2b 2c 3a 3b 3c");
   run_cmd->add_option("--gap-s", flags.gap_s, "followers' time gap [s]")->check(CLI::NonNegativeNumber);
   run_cmd->add_option("--d0", flags.d0, "followers' standstill distance [m]")->check(CLI::NonNegativeNumber);

@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
     node.process_name = "twr-leader";
     node.domain = dds.domain;
     node.transport = twr::comm::parse_transport(dds.transport);
+    node.transport.max_initial_peers = dds.max_peers;
     node.id = id;
     node.controller = "profile " + leader.name();
     node.start_timeout_s = start_timeout;

@@ -133,6 +133,7 @@ int run_live_command(const Flags& f, const twr::sim::Scenario& scenario) {
   twr::sim::LiveConfig c;
   c.domain = f.dds.domain;
   c.transport = twr::comm::parse_transport(f.dds.transport);
+  c.transport.max_initial_peers = f.dds.max_peers;
   c.robots = scenario.robots;
   c.limits = scenario.limits;
   c.robot_radius = scenario.robot_radius;

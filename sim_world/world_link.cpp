@@ -1,6 +1,7 @@
 #include "sim_world/world_link.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -88,7 +89,8 @@ void WorldLink::publish_roster(twr::RunState state, const std::string& detail) {
 
 bool WorldLink::wait_for_discovery() {
   using Clock = std::chrono::steady_clock;
-  const auto deadline = Clock::now() + std::chrono::duration<double>(config_.start_timeout_s);
+  const auto started = Clock::now();
+  const auto deadline = started + std::chrono::duration<double>(config_.start_timeout_s);
   for (;;) {
     std::ostringstream missing;
     for (std::size_t i = 0; i < size(); ++i) {
@@ -100,7 +102,11 @@ bool WorldLink::wait_for_discovery() {
                 << state_readers_[i] << " readers on " << states_[i].topic();
       }
     }
-    if (missing.str().empty()) return true;
+    if (missing.str().empty()) {
+      const double took = std::chrono::duration<double>(Clock::now() - started).count();
+      std::fprintf(stderr, "twr-sim: every endpoint matched after %.3f s\n", took);
+      return true;
+    }
     if (cli::shutdown_requested()) return false;
     if (Clock::now() > deadline) {
       throw std::runtime_error("discovery incomplete after " + seconds(config_.start_timeout_s) +
