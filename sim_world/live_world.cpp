@@ -17,24 +17,118 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Commands answering the current step, filled on the DDS listener thread.
-struct Inbox {
-  std::mutex mutex;
-  std::condition_variable cv;
-  std::uint64_t step = 0;
-  std::vector<std::optional<twr::VelocityCommand>> answer;  // per robot index
-  std::vector<Clock::time_point> last_heard;                // per robot index
-  std::size_t answered = 0;
-  core::LatencyHistogram loop;  // state stamp -> command received [us]
+std::string seconds(double s);
+
+// The lockstep state machine. The thread that delivers the last answer of step k (a DDS
+// listener thread) records the step, integrates and publishes state k + 1 right away: no
+// hand-off to another thread per step. The main thread only re-sends a stalled step and
+// watches for silent robots.
+class Stepper {
+ public:
+  Stepper(const LiveConfig& c, World& world) : c_(c), world_(world), n_(c.robots.size()) {
+    answer_.resize(n_);
+    last_heard_.assign(n_, Clock::now());
+    applied_.resize(n_);
+    errors_.resize(n_);
+    proximity_ = {std::numeric_limits<double>::infinity(), 0.0, -1, -1};
+  }
 
   void deliver(std::size_t i, const twr::VelocityCommand& cmd, std::int64_t received_ns) {
-    std::lock_guard lock(mutex);
-    last_heard[i] = Clock::now();
-    if (cmd.state_seq() != step || answer[i]) return;  // stale or duplicate
-    answer[i] = cmd;
-    loop.add(static_cast<double>(received_ns - cmd.state_stamp_ns()) * 1e-3);
-    if (++answered == answer.size()) cv.notify_one();
+    std::lock_guard lock(mutex_);
+    last_heard_[i] = Clock::now();
+    if (link_ == nullptr || done_ || cmd.state_seq() != k_ || answer_[i]) return;  // stale or duplicate
+    answer_[i] = cmd;
+    loop_.add(static_cast<double>(received_ns - cmd.state_stamp_ns()) * 1e-3);
+    if (++answered_ == n_) advance_locked();
   }
+
+  void start(WorldLink& link) {
+    std::lock_guard lock(mutex_);
+    link_ = &link;
+    track_proximity(world_.states(), world_.time(), proximity_);
+    step_start_ = Clock::now();
+    link_->publish_states(world_, k_);
+  }
+
+  // Main thread: waits up to `period` for the run to end; re-sends a step that has not
+  // moved since the last call. Returns false once the run is over; sets `abort_reason`
+  // for a silent robot.
+  bool watch(std::chrono::duration<double> period, std::string& abort_reason, std::uint64_t& resends) {
+    std::unique_lock lock(mutex_);
+    const std::uint64_t seen = k_;
+    if (cv_.wait_for(lock, period, [&] { return done_; })) return false;
+    if (cli::shutdown_requested()) {
+      done_ = true;
+      return false;
+    }
+    if (k_ != seen) return true;  // moving
+    const auto silence = std::chrono::duration<double>(c_.silence_timeout_s);
+    for (std::size_t i = 0; i < n_; ++i) {
+      if (!answer_[i] && Clock::now() - std::max(last_heard_[i], step_start_) > silence) {
+        abort_reason = link_->robot_label(i) + " answered no state for " +
+                       seconds(c_.silence_timeout_s) + " s (step " + std::to_string(k_) + ")";
+        done_ = true;
+        return false;
+      }
+    }
+    link_->publish_states(world_, k_);  // best-effort may have lost state k somewhere
+    ++resends;
+    return true;
+  }
+
+  void fill(LiveSummary& s) {
+    std::lock_guard lock(mutex_);
+    s.steps = last_recorded_;
+    s.proximity = proximity_;
+    s.loop_p50_us = loop_.percentile(0.5);
+    s.loop_p99_us = loop_.percentile(0.99);
+    s.loop_max_us = loop_.max();
+  }
+  std::uint64_t step() {
+    std::lock_guard lock(mutex_);
+    return k_;
+  }
+
+ private:
+  void advance_locked() {
+    for (std::size_t i = 0; i < n_; ++i) {
+      const twr::VelocityCommand& cmd = *answer_[i];
+      applied_[i] = core::Velocity{cmd.u(), cmd.r()};
+      errors_[i].reset();
+      if (cmd.has_error()) errors_[i] = core::PostureError{cmd.x_e(), cmd.y_e(), cmd.psi_e()};
+      answer_[i].reset();
+    }
+    answered_ = 0;
+    link_->record(world_, errors_);
+    last_recorded_ = k_;
+    if (c_.steps != 0 && k_ == c_.steps) {
+      done_ = true;
+      cv_.notify_all();
+      return;
+    }
+    world_.step(applied_);
+    ++k_;
+    track_proximity(world_.states(), world_.time(), proximity_);
+    step_start_ = Clock::now();
+    link_->publish_states(world_, k_);
+  }
+
+  const LiveConfig& c_;
+  World& world_;
+  const std::size_t n_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  WorldLink* link_ = nullptr;
+  std::uint64_t k_ = 0, last_recorded_ = 0;
+  bool done_ = false;
+  std::vector<std::optional<twr::VelocityCommand>> answer_;
+  std::vector<Clock::time_point> last_heard_;
+  Clock::time_point step_start_;
+  std::size_t answered_ = 0;
+  std::vector<std::optional<core::Velocity>> applied_;
+  std::vector<std::optional<core::PostureError>> errors_;
+  core::LatencyHistogram loop_;  // state stamp -> command received [us]
+  Proximity proximity_;
 };
 
 std::string seconds(double s) {
@@ -50,14 +144,10 @@ LiveSummary run_lockstep_world(const LiveConfig& c) {
   std::vector<RobotBody> bodies;
   for (const ScenarioRobot& r : c.robots) bodies.push_back({r.id, r.start, c.limits});
   World world(std::move(bodies), c.dt);
-
-  const std::size_t n = c.robots.size();
-  Inbox inbox;
-  inbox.answer.resize(n);
-  inbox.last_heard.assign(n, Clock::now());
+  Stepper stepper(c, world);
   WorldLink link(c, /*lockstep=*/true,
-                 [&inbox](std::size_t i, const twr::VelocityCommand& cmd, std::int64_t t) {
-                   inbox.deliver(i, cmd, t);
+                 [&stepper](std::size_t i, const twr::VelocityCommand& cmd, std::int64_t t) {
+                   stepper.deliver(i, cmd, t);
                  });
   link.publish_roster(twr::RUN_STARTING, "");
   LiveSummary summary;
@@ -67,55 +157,15 @@ LiveSummary run_lockstep_world(const LiveConfig& c) {
   }
   link.publish_roster(twr::RUN_ACTIVE, "");
 
-  summary.proximity = {std::numeric_limits<double>::infinity(), 0.0, -1, -1};
-  const auto resend = std::chrono::duration<double>(c.resend_period_s);
-  const auto silence = std::chrono::duration<double>(c.silence_timeout_s);
   const auto loop_start = Clock::now();
   auto next_progress = loop_start + std::chrono::seconds(2);
-  std::vector<std::optional<core::Velocity>> applied(n);
-  std::vector<std::optional<core::PostureError>> errors(n);
   std::string abort_reason;
-
-  for (std::uint64_t k = 0;; ++k) {
-    track_proximity(world.states(), world.time(), summary.proximity);
-    {
-      std::lock_guard lock(inbox.mutex);
-      inbox.step = k;
-      inbox.answered = 0;
-      for (auto& a : inbox.answer) a.reset();
-    }
-    link.publish_states(world, k);
-    std::unique_lock lock(inbox.mutex);
-    const auto step_start = Clock::now();
-    while (inbox.answered < n) {
-      if (inbox.cv.wait_for(lock, resend, [&] { return inbox.answered == n; })) break;
-      if (cli::shutdown_requested()) break;
-      for (std::size_t i = 0; i < n && abort_reason.empty(); ++i) {
-        if (!inbox.answer[i] && Clock::now() - std::max(inbox.last_heard[i], step_start) > silence) {
-          abort_reason = link.robot_label(i) + " answered no state for " +
-                         seconds(c.silence_timeout_s) + " s (step " + std::to_string(k) + ")";
-        }
-      }
-      if (!abort_reason.empty()) break;
-      lock.unlock();
-      link.publish_states(world, k);  // best-effort may have lost state k somewhere
-      ++summary.resends;
-      lock.lock();
-    }
-    if (inbox.answered < n) break;  // interrupted or aborted
-    for (std::size_t i = 0; i < n; ++i) {
-      const twr::VelocityCommand& cmd = *inbox.answer[i];
-      applied[i] = core::Velocity{cmd.u(), cmd.r()};
-      errors[i].reset();
-      if (cmd.has_error()) errors[i] = core::PostureError{cmd.x_e(), cmd.y_e(), cmd.psi_e()};
-    }
-    lock.unlock();
-    link.record(world, errors);
-    summary.steps = k;
-    if (c.steps != 0 && k == c.steps) break;
-    world.step(applied);
+  stepper.start(link);
+  while (stepper.watch(std::chrono::duration<double>(c.resend_period_s), abort_reason,
+                       summary.resends)) {
     if (c.progress && Clock::now() > next_progress) {
       const double wall = std::chrono::duration<double>(Clock::now() - loop_start).count();
+      const std::uint64_t k = stepper.step();
       std::fprintf(stderr, "twr-sim: step %llu%s, %.0f steps/s\n",
                    static_cast<unsigned long long>(k),
                    c.steps ? (" of " + std::to_string(c.steps)).c_str() : "",
@@ -125,13 +175,8 @@ LiveSummary run_lockstep_world(const LiveConfig& c) {
   }
   summary.wall_s = std::chrono::duration<double>(Clock::now() - loop_start).count();
   summary.interrupted = cli::shutdown_requested();
+  stepper.fill(summary);
   summary.collision = summary.proximity.min_distance < 2.0 * c.robot_radius;
-  {
-    std::lock_guard lock(inbox.mutex);
-    summary.loop_p50_us = inbox.loop.percentile(0.5);
-    summary.loop_p99_us = inbox.loop.percentile(0.99);
-    summary.loop_max_us = inbox.loop.max();
-  }
   const bool aborted = !abort_reason.empty();
   link.publish_roster(aborted ? twr::RUN_ABORTED : twr::RUN_FINISHED,
                       aborted ? abort_reason : "finished");
