@@ -7,11 +7,9 @@
 
 #include "cli/controller_flags.hpp"
 #include "cli/convoy_flags.hpp"
-#include "cli/dds_flags.hpp"
 #include "cli/shutdown.hpp"
-#include "comm/transport.hpp"
 #include "core/follower.hpp"
-#include "robot/robot_node.hpp"
+#include "robot/node_flags.hpp"
 
 namespace {
 
@@ -40,26 +38,18 @@ twr::robot::Decision decide(twr::core::Follower& f, const twr::RobotState& own,
 
 int main(int argc, char** argv) {
   CLI::App app{"twr-follower: one follower of the convoy, tracking the robot ahead of it"};
-  twr::cli::DdsFlags dds;
+  twr::robot::NodeFlags node_flags;
   twr::cli::ControllerFlags controller;
   twr::cli::SpacingFlags spacing;
   unsigned id = 1;
   std::optional<unsigned> target;
-  double start_timeout = 60.0;
-  double silence_timeout = 5.0;
   double silent_after = std::numeric_limits<double>::infinity();
   app.add_option("--id", id, "robot id (>= 1)")->required()->check(CLI::PositiveNumber);
   app.add_option("--target", target, "robot to track (default: id - 1)");
-  app.add_option("--start-timeout", start_timeout, "wait this long for the world's first state [s]")
-      ->capture_default_str();
-  app.add_option("--silence-timeout", silence_timeout, "exit if states stop for this long [s]")
-      ->capture_default_str();
   app.add_option("--silent-after", silent_after,
                  "fault injection: send no command from this sim time on [s]")
       ->group("Faults");
-  twr::cli::add_dds_flags(app, dds);
-  twr::cli::LoopFlags loop;
-  twr::cli::add_loop_flags(app, loop);
+  twr::robot::add_node_flags(app, node_flags);
   twr::cli::add_controller_flags(app, controller);
   twr::cli::add_spacing_flags(app, spacing);
   try {
@@ -74,20 +64,11 @@ int main(int argc, char** argv) {
     twr::core::Follower follower(
         twr::core::Tracker(twr::cli::controller_spec(controller), twr::cli::tracker_options(controller)),
         twr::cli::spacing(spacing));
-    twr::robot::NodeConfig node;
-    node.process_name = "twr-follower-" + std::to_string(id);
-    node.domain = dds.domain;
-    node.transport = twr::comm::parse_transport(dds.transport);
-    node.transport.max_initial_peers = dds.max_peers;
-    node.id = id;
+    twr::robot::NodeConfig node =
+        twr::robot::node_config(node_flags, "twr-follower-" + std::to_string(id), id);
     node.target = tracked;
     node.controller = follower.tracker().name();
-    node.start_timeout_s = start_timeout;
-    node.silence_timeout_s = silence_timeout;
-    node.rate_hz = loop.rate;
     node.silent_after_s = silent_after;
-    node.executor = loop.executor == "thread" ? twr::robot::Executor::kThread
-                                              : twr::robot::Executor::kListener;
     twr::robot::RobotNode robot(node, [&follower](const twr::RobotState& own,
                                                   const twr::RobotState* tgt) {
           return decide(follower, own, *tgt);

@@ -5,31 +5,21 @@
 #include <limits>
 
 #include "cli/convoy_flags.hpp"
-#include "cli/dds_flags.hpp"
 #include "cli/shutdown.hpp"
-#include "comm/transport.hpp"
 #include "core/profile.hpp"
-#include "robot/robot_node.hpp"
+#include "robot/node_flags.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"twr-leader: drives the convoy's leader along a velocity profile"};
-  twr::cli::DdsFlags dds;
+  twr::robot::NodeFlags node_flags;
   twr::cli::ProfileFlags profile;
   unsigned id = 0;
   std::optional<double> duration;
-  double start_timeout = 60.0;
-  double silence_timeout = 5.0;
   app.add_option("--id", id, "robot id")->capture_default_str();
   app.add_option("--duration", duration,
                  "stop after this much sim time [s] (default: paper 2 pi, others never)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--start-timeout", start_timeout, "wait this long for the world's first state [s]")
-      ->capture_default_str();
-  app.add_option("--silence-timeout", silence_timeout, "exit if states stop for this long [s]")
-      ->capture_default_str();
-  twr::cli::add_dds_flags(app, dds);
-  twr::cli::LoopFlags loop;
-  twr::cli::add_loop_flags(app, loop);
+  twr::robot::add_node_flags(app, node_flags);
   twr::cli::add_profile_flags(app, profile);
   try {
     app.parse(argc, argv);
@@ -46,18 +36,8 @@ int main(int argc, char** argv) {
     const double ramp = twr::cli::start_accel(profile);
     twr::core::LeaderProfile leader(shape, {}, run_for, ramp);
     bool planned = false;
-    twr::robot::NodeConfig node;
-    node.process_name = "twr-leader";
-    node.domain = dds.domain;
-    node.transport = twr::comm::parse_transport(dds.transport);
-    node.transport.max_initial_peers = dds.max_peers;
-    node.id = id;
+    twr::robot::NodeConfig node = twr::robot::node_config(node_flags, "twr-leader", id);
     node.controller = "profile " + leader.name();
-    node.start_timeout_s = start_timeout;
-    node.silence_timeout_s = silence_timeout;
-    node.rate_hz = loop.rate;
-    node.executor = loop.executor == "thread" ? twr::robot::Executor::kThread
-                                              : twr::robot::Executor::kListener;
     twr::robot::RobotNode robot(node, [&](const twr::RobotState& own, const twr::RobotState*) {
       if (!planned) {  // the first state is the start pose (nothing here throws: validated)
         leader = twr::core::LeaderProfile(shape, {own.x(), own.y(), own.psi()}, run_for, ramp);

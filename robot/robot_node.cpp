@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include "cli/shutdown.hpp"
+#include "cli/text.hpp"
 #include "comm/clock.hpp"
 #include "comm/topics.hpp"
 
@@ -16,12 +17,6 @@ namespace twr::robot {
 using Clock = std::chrono::steady_clock;
 
 namespace {
-// A duration for a message: "5", "0.25" (no trailing zeros).
-std::string seconds(double s) {
-  std::ostringstream out;
-  out << s;
-  return out.str();
-}
 }  // namespace
 
 RobotNode::RobotNode(const NodeConfig& config, ControlFn control, TargetFn on_target)
@@ -32,7 +27,7 @@ RobotNode::RobotNode(const NodeConfig& config, ControlFn control, TargetFn on_ta
       cmd_writer_(participant_, comm::cmd_topic(config.id), comm::kCmdProfile),
       status_writer_(participant_, comm::status_topic(config.id), comm::kStatusProfile) {
   if (!(config.rate_hz >= 0.0) || !std::isfinite(config.rate_hz)) {
-    throw std::invalid_argument("control rate must be >= 0 Hz (got " + seconds(config.rate_hz) + ")");
+    throw std::invalid_argument("control rate must be >= 0 Hz (got " + cli::number_text(config.rate_hz) + ")");
   }
   if (config.rate_hz > 0.0) {
     thread_ = std::thread([this] { timer_loop(); });
@@ -219,13 +214,13 @@ int RobotNode::run() {
     if (!got_state_ && now - started > std::chrono::duration<double>(config_.start_timeout_s)) {
       throw std::runtime_error("no state from the world on domain " +
                                std::to_string(config_.domain) + " within " +
-                               seconds(config_.start_timeout_s) +
+                               cli::number_text(config_.start_timeout_s) +
                                " s (is twr-sim running with this robot in its roster?)");
     }
     if (got_state_ &&
         now - last_state_ > std::chrono::duration<double>(config_.silence_timeout_s)) {
       throw std::runtime_error("the world went silent: no state for " +
-                               seconds(config_.silence_timeout_s) + " s");
+                               cli::number_text(config_.silence_timeout_s) + " s");
     }
   }
 }

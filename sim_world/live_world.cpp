@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "cli/shutdown.hpp"
+#include "cli/text.hpp"
 #include "core/latency.hpp"
 #include "sim_world/world_link.hpp"
 
@@ -16,8 +17,6 @@ namespace twr::sim {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::string seconds(double s);
 
 // The lockstep state machine. The thread that delivers the last answer of step k (a DDS
 // listener thread) records the step, integrates and publishes state k + 1 right away: no
@@ -66,7 +65,7 @@ class Stepper {
     for (std::size_t i = 0; i < n_; ++i) {
       if (!answer_[i] && Clock::now() - std::max(last_heard_[i], step_start_) > silence) {
         abort_reason = link_->robot_label(i) + " answered no state for " +
-                       seconds(c_.silence_timeout_s) + " s (step " + std::to_string(k_) + ")";
+                       cli::number_text(c_.silence_timeout_s) + " s (step " + std::to_string(k_) + ")";
         done_ = true;
         return false;
       }
@@ -131,11 +130,6 @@ class Stepper {
   Proximity proximity_;
 };
 
-std::string seconds(double s) {
-  std::ostringstream out;
-  out << s;
-  return out.str();
-}
 
 }  // namespace
 

@@ -8,17 +8,13 @@
 #include <thread>
 
 #include "cli/shutdown.hpp"
+#include "cli/text.hpp"
 #include "comm/clock.hpp"
 #include "comm/topics.hpp"
 
 namespace twr::sim {
 namespace {
 
-std::string seconds(double s) {
-  std::ostringstream out;
-  out << s;
-  return out.str();
-}
 
 }  // namespace
 
@@ -109,7 +105,7 @@ bool WorldLink::wait_for_discovery() {
     }
     if (cli::shutdown_requested()) return false;
     if (Clock::now() > deadline) {
-      throw std::runtime_error("discovery incomplete after " + seconds(config_.start_timeout_s) +
+      throw std::runtime_error("discovery incomplete after " + cli::number_text(config_.start_timeout_s) +
                                " s on domain " + std::to_string(config_.domain) + ":" +
                                missing.str());
     }

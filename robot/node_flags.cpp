@@ -1,0 +1,30 @@
+#include "robot/node_flags.hpp"
+
+#include "comm/transport.hpp"
+
+namespace twr::robot {
+
+void add_node_flags(CLI::App& app, NodeFlags& f) {
+  app.add_option("--start-timeout", f.start_timeout_s, "wait this long for the world's first state [s]")
+      ->capture_default_str();
+  app.add_option("--silence-timeout", f.silence_timeout_s, "exit if states stop for this long [s]")
+      ->capture_default_str();
+  cli::add_dds_flags(app, f.dds);
+  cli::add_loop_flags(app, f.loop);
+}
+
+NodeConfig node_config(const NodeFlags& f, std::string process_name, std::uint32_t id) {
+  NodeConfig node;
+  node.process_name = std::move(process_name);
+  node.domain = f.dds.domain;
+  node.transport = comm::parse_transport(f.dds.transport);
+  node.transport.max_initial_peers = f.dds.max_peers;
+  node.id = id;
+  node.start_timeout_s = f.start_timeout_s;
+  node.silence_timeout_s = f.silence_timeout_s;
+  node.rate_hz = f.loop.rate;
+  node.executor = f.loop.executor == "thread" ? Executor::kThread : Executor::kListener;
+  return node;
+}
+
+}  // namespace twr::robot
