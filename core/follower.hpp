@@ -18,7 +18,9 @@ struct FollowerStep {
 class Follower {
  public:
   /// Throws std::invalid_argument for a bad spacing or history capacity.
-  Follower(Tracker tracker, Spacing spacing, std::size_t history_capacity = 1 << 16);
+  /// The history holds 16384 samples by default (0.9 MB): a 1 s gap at up to 8 kHz, or the
+  /// d0 term behind a target creeping at 0.05 m/s at 1 kHz; resting runs take two samples.
+  Follower(Tracker tracker, Spacing spacing, std::size_t history_capacity = 1 << 14);
 
   /// Feeds the target's state (in time order; see PathHistory::push).
   bool observe_target(const TargetSample& sample) noexcept;
