@@ -27,6 +27,11 @@ LasDesign design_las_gains(const PoleSpec& spec) {
   require_finite("omega_n", spec.omega_n);
   require_finite("u_design", spec.u_design);
   if (spec.tau == 0.0) throw std::invalid_argument("PoleSpec.tau must be > 0 (got 0)");
+  if (spec.tau > 0.0 && !std::isfinite(1.0 / spec.tau)) {
+    std::ostringstream msg;
+    msg << "PoleSpec.tau is too small: 1/tau overflows (got " << spec.tau << ")";
+    throw std::invalid_argument(msg.str());
+  }
   if (spec.u_design == 0.0) {
     throw std::invalid_argument(
         "PoleSpec.u_design must be non-zero (got 0): k22 = omega_n^2 / u_design, eq. (25)");
@@ -36,6 +41,12 @@ LasDesign design_las_gains(const PoleSpec& spec) {
                        2.0 * spec.zeta * spec.omega_n};
   try {
     check_stability_criteria(gains, spec.u_design);
+    // (30) holds for zeta < 0 and omega_n < 0 together, but eq. (25) means both > 0.
+    if (!(spec.zeta > 0.0) || !(spec.omega_n > 0.0)) {
+      std::ostringstream msg;
+      msg << "eq. (25) needs zeta > 0 and omega_n > 0";
+      throw std::invalid_argument(msg.str());
+    }
   } catch (const std::invalid_argument& e) {
     std::ostringstream msg;
     msg << e.what() << " from tau = " << spec.tau << ", zeta = " << spec.zeta

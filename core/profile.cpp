@@ -71,6 +71,15 @@ LeaderProfile::LeaderProfile(Shape shape, Posture start, double duration, double
     throw std::invalid_argument(msg.str());
   }
   name_ = std::visit(Validate{}, shape_);
+  nominal_speed_ = std::visit(
+      [](const auto& sh) -> double {
+        if constexpr (requires { sh.speed; }) {
+          return sh.speed;
+        } else {
+          return 1.0;  // the paper's u_b
+        }
+      },
+      shape_);
   if (const auto* w = std::get_if<WaypointProfile>(&shape_)) {
     // Plan the legs: turn in place toward each point, then drive straight to it.
     Posture p{start.x, start.y, wrap_angle(start.psi)};
@@ -123,13 +132,21 @@ Velocity LeaderProfile::at(double t) const noexcept {
       return it == legs.end() ? Velocity{} : it->v;
     }
   };
-  const Velocity v = std::visit(Eval{t, legs_}, shape_);
-  const double ramp = start_accel_ * t;  // the speed the start ramp allows [m/s]
-  if (start_accel_ > 0.0 && std::abs(v.u) > ramp) {
-    const double scale = ramp / std::abs(v.u);
-    return {v.u * scale, v.r * scale};
+  // The start ramp runs the shape on a warped clock tau(t) with dtau/dt = scale(t), the
+  // speed ramp a t / v up to 1: the shape's velocity times scale(t), evaluated at tau(t),
+  // traces exactly the shape's path (legs and lobes that switch on time included), only
+  // more slowly at first. tau = a t^2 / (2 v) during the ramp, t - T / 2 after it.
+  const double v_ref = nominal_speed_;
+  if (start_accel_ > 0.0 && v_ref > 0.0) {
+    const double ramp_s = v_ref / start_accel_;
+    if (t < ramp_s) {
+      const double scale = start_accel_ * t / v_ref;
+      const Velocity v = std::visit(Eval{0.5 * start_accel_ * t * t / v_ref, legs_}, shape_);
+      return {v.u * scale, v.r * scale};
+    }
+    return std::visit(Eval{t - 0.5 * ramp_s, legs_}, shape_);
   }
-  return v;
+  return std::visit(Eval{t, legs_}, shape_);
 }
 
 }  // namespace twr::core

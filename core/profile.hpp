@@ -61,8 +61,9 @@ class LeaderProfile {
                              StopAndGoProfile, WaypointProfile>;  // monostate = the paper
 
   /// `start_accel` [m/s^2] ramps the speed up from rest at the start (0 = none: the
-  /// shape's speed at once, as the paper does); the yaw rate is scaled with it, so the
-  /// path is the same. Throws std::invalid_argument naming the field and value.
+  /// shape's speed at once, as the paper does). The shape runs on a warped clock during
+  /// the ramp, so the path is exactly the shape's, switching legs and lobes included.
+  /// Throws std::invalid_argument naming the field and value.
   LeaderProfile(Shape shape, Posture start, double duration, double start_accel = 0.0);
 
   /// Velocity to hold over [t, t + dt). Never throws; t outside [0, duration) gives (0, 0).
@@ -79,6 +80,7 @@ class LeaderProfile {
   Shape shape_;
   double duration_;
   double start_accel_;
+  double nominal_speed_ = 1.0;  // the shape's cruise speed, what the ramp ramps to [m/s]
   std::string name_;
   std::vector<Leg> legs_;
 };

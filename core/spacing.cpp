@@ -16,11 +16,8 @@ Velocity lerp(const Velocity& a, const Velocity& b, double w) {
   return {a.u + w * (b.u - a.u), a.r + w * (b.r - a.r)};
 }
 
-bool resting_copy(const TargetSample& a, const TargetSample& b) {
-  return a.pose.x == b.pose.x && a.pose.y == b.pose.y && a.pose.psi == b.pose.psi &&
-         a.velocity.u == 0.0 && a.velocity.r == 0.0 && b.velocity.u == 0.0 &&
-         b.velocity.r == 0.0;
-}
+// At rest: the wheels did nothing over the step (the pose may still differ by noise).
+bool resting(const TargetSample& a) { return a.velocity.u == 0.0 && a.velocity.r == 0.0; }
 
 }  // namespace
 
@@ -59,13 +56,15 @@ bool PathHistory::push(const TargetSample& sample) noexcept {
   }
   const Entry& last = at(size_ - 1);
   if (!(sample.t > last.sample.t)) return false;
-  if (size_ >= 2 && resting_copy(at(size_ - 2).sample, last.sample) &&
-      resting_copy(last.sample, sample)) {
-    at(size_ - 1).sample.t = sample.t;  // extend the resting run
+  if (size_ >= 2 && resting(at(size_ - 2).sample) && resting(last.sample) && resting(sample)) {
+    at(size_ - 1).sample.t = sample.t;  // extend the resting run (its first pose stays)
     return true;
   }
-  const double s =
-      last.s + std::hypot(sample.pose.x - last.sample.pose.x, sample.pose.y - last.sample.pose.y);
+  // Distance travelled from the wheels, not from the published positions: exact under the
+  // world's zero-order hold (the sample's velocity is what the robot did since the last
+  // state), and blind to position noise, which would otherwise make a stopped target
+  // appear to keep moving.
+  const double s = last.s + std::abs(sample.velocity.u) * (sample.t - last.sample.t);
   if (size_ == ring_.size()) {  // full: drop the oldest
     head_ = (head_ + 1) % ring_.size();
     --size_;

@@ -1,7 +1,8 @@
 #pragma once
 // A follower's reference in a convoy: a point on its target's past path.
 //
-// The target's path is parametrised by s, the distance it has travelled. The reference is
+// The target's path is parametrised by s, the distance it has travelled (integrated from
+// its published speed, so position noise does not move it). The reference is
 // the path point at
 //   s_ref(t) = min(s_T(t - gap_s), s_T(t) - d0),
 // so a follower trails by a time gap at speed and stops d0 behind a stopped target. With
@@ -53,7 +54,7 @@ class PathHistory {
   explicit PathHistory(std::size_t capacity);
 
   /// Appends the target's state. Samples not newer than the last, or not finite, are
-  /// ignored (returns false). A run of identical resting samples is kept as its first and
+  /// ignored (returns false). A run of samples at rest (u = r = 0) is kept as its first and
   /// last sample. When full, the oldest sample is dropped and overflowed() turns true.
   bool push(const TargetSample& sample) noexcept;
 

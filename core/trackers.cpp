@@ -31,6 +31,7 @@ std::optional<Velocity> LasTracker::command(const PostureError& e,
   const LasGains k = gains_at(ref.u);
   // eq. (15)/(33): [u_b - u_a, r_b - r_a] = -K [x_e, y_e, psi_e].
   const Velocity raw{ref.u + k.k11 * e.x_e, ref.r + k.k22 * e.y_e + k.k23 * e.psi_e};
+  if (!is_finite(raw)) return std::nullopt;  // huge errors times huge gains
   return saturate(raw, config_.envelope);
 }
 
@@ -54,6 +55,7 @@ std::optional<Velocity> GasTracker::command(const PostureError& e,
   const GasGains& c = config_.gains;
   const Velocity raw{ref.u * std::cos(e.psi_e) + c.c1 * e.x_e,                     // eq. (36)
                      ref.r + c.c0 * ref.u * e.y_e + c.c2 * std::sin(e.psi_e)};  // eq. (37)
+  if (!is_finite(raw)) return std::nullopt;
   return saturate(raw, config_.envelope);
 }
 

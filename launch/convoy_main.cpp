@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <csignal>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -145,7 +146,11 @@ int run(const LaunchConfig& c) {
         world_end = std::chrono::steady_clock::now();
         if (e.failed()) failure = "world " + e.describe() + " (see " + (dir / "logs/world.log").string() + ")";
       } else if (name == "monitor" && c.dashboard) {
-        if (!world_done && !twr::cli::shutdown_requested()) break;  // the user quit the dashboard
+        if (e.failed() && e.status != 128 + SIGINT && !twr::cli::shutdown_requested()) {
+          failure = "monitor " + e.describe() + " (see " + (dir / "logs/monitor.log").string() + ")";
+        } else if (!world_done && !twr::cli::shutdown_requested()) {
+          break;  // the user quit the dashboard
+        }
       } else if (e.failed() && !twr::cli::shutdown_requested()) {
         failure = name + " " + e.describe() + " (see " + (dir / "logs" / (name + ".log")).string() + ")";
       }

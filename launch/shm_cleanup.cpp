@@ -15,8 +15,9 @@ bool is_fastdds(const std::string& n) {
          n.rfind("sem.fastrtps_", 0) == 0;
 }
 
-// Every /dev/shm name some process has open or mapped.
-std::set<std::string> in_use() {
+}  // namespace
+
+std::set<std::string> shm_in_use() {
   std::set<std::string> used;
   const std::string prefix = "/dev/shm/";
   std::error_code ec;
@@ -42,8 +43,6 @@ std::set<std::string> in_use() {
   return used;
 }
 
-}  // namespace
-
 std::set<std::string> fastdds_shm_entries() {
   std::set<std::string> out;
   std::error_code ec;
@@ -55,7 +54,7 @@ std::set<std::string> fastdds_shm_entries() {
 }
 
 int remove_orphaned_segments(const std::set<std::string>& before) {
-  const std::set<std::string> used = in_use();
+  const std::set<std::string> used = shm_in_use();
   int removed = 0;
   for (const std::string& n : fastdds_shm_entries()) {
     if (before.count(n) || used.count(n)) continue;

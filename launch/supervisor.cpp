@@ -45,7 +45,7 @@ void Supervisor::start(const ChildSpec& spec) {
   auto c = std::make_unique<Child>();
   c->spec = spec;
   const std::string log = log_dir_ + "/" + spec.name + ".log";
-  c->log.reset(std::fopen(log.c_str(), "w"));
+  c->log.reset(std::fopen(log.c_str(), "we"));  // close-on-exec: no child inherits it
   if (!c->log) throw std::runtime_error("cannot write " + log);
   spawn(*c);
   order_.push_back(spec.name);
@@ -53,17 +53,19 @@ void Supervisor::start(const ChildSpec& spec) {
 }
 
 void Supervisor::spawn(Child& c) {
+  int fds[2] = {-1, -1};
+  if (!c.spec.terminal && pipe2(fds, O_CLOEXEC) != 0) {
+    throw std::runtime_error("pipe: " + std::string(strerror(errno)));
+  }
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawnattr_t attr;
   posix_spawnattr_init(&attr);
-  int fds[2] = {-1, -1};
   if (!c.spec.terminal) {
-    if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe: " + std::string(strerror(errno)));
     posix_spawn_file_actions_adddup2(&actions, fds[1], 1);
     posix_spawn_file_actions_adddup2(&actions, fds[1], 2);
     posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-    // Its own process group: Ctrl-C reaches the launcher, which stops children in order.
+    // Its own process group: Ctrl-C reaches the launcher only, which then stops them all.
     posix_spawnattr_setpgroup(&attr, 0);
     posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
   }
@@ -148,6 +150,7 @@ std::vector<std::string> Supervisor::poll(int wait_ms) {
       std::fprintf(c.log.get(), "twr-convoy: %s\n", note.c_str());
       if (echo_) std::printf("[%s] twr-convoy: %s\n", name.c_str(), note.c_str());
       if (c.out >= 0) close(c.out);
+      c.out = -1;
       spawn(c);
       continue;
     }

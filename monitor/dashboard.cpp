@@ -39,9 +39,9 @@ double err_field(const RobotView& v, double (twr::VelocityCommand::*get)() const
   return v.cmd && v.cmd->has_error() ? ((*v.cmd).*get)() : NAN;
 }
 
-std::string lat(const core::LatencyHistogram& h) {
-  if (h.count() == 0) return "-";
-  return fmt("%.0f", h.percentile(0.5)) + "/" + fmt("%.0f", h.percentile(0.99));
+std::string lat(const LatencySummary& h) {
+  if (h.n == 0) return "-";
+  return fmt("%.0f", h.p50) + "/" + fmt("%.0f", h.p99);
 }
 
 // In priority order: the first ones fit in 80 columns.
@@ -315,10 +315,10 @@ void Dashboard::draw_detail(const Snapshot& s, int top, int height, int width) {
                     " us, jitter " + fmt("%.0f", v.status->jitter_us()) + " us (p99-p50 " +
                     fmt("%.0f", v.status->jitter_p99_p50_us()) + " us)");
   }
-  lines.push_back("at the monitor: state hop p50/p99/max " + lat(v.state_hop) + "/" + fmt("%.0f", v.state_hop.max()) +
-                  " us   loop " + lat(v.loop) + "/" + fmt("%.0f", v.loop.max()) + " us");
-  lines.push_back("period jitter: std dev " + fmt("%.0f", v.interarrival.stddev()) + " us, p99-p50 " +
-                  fmt("%.0f", v.interarrival.percentile(0.99) - v.interarrival.percentile(0.5)) + " us");
+  lines.push_back("at the monitor: state hop p50/p99/max " + lat(v.state_hop) + "/" + fmt("%.0f", v.state_hop.max) +
+                  " us   loop " + lat(v.loop) + "/" + fmt("%.0f", v.loop.max) + " us");
+  lines.push_back("period jitter: std dev " + fmt("%.0f", v.interarrival.stddev) + " us, p99-p50 " +
+                  fmt("%.0f", v.interarrival.p99 - v.interarrival.p50) + " us");
   lines.push_back("error now " + fmt("%.4f", err_dist(v)) + " m   max " + fmt("%.4f", v.max_error_m) +
                   " m   gap " + fmt("%.3f", v.gap_m) + " m");
   if (v.link) {

@@ -24,6 +24,11 @@ void push_bounded(std::deque<T>& q, T v, std::size_t n) {
 
 }  // namespace
 
+LatencySummary LatencySummary::of(const core::LatencyHistogram& h) {
+  return {h.count(),         h.percentile(0.5), h.percentile(0.9), h.percentile(0.99),
+          h.percentile(0.999), h.max(),         h.mean(),          h.stddev()};
+}
+
 const char* health_name(Health h) {
   switch (h) {
     case Health::kOk: return "OK";
@@ -51,7 +56,14 @@ void Model::on_roster(const twr::Roster& roster) {
   std::lock_guard lock(mutex_);
   const bool changed = !roster_ || roster_->epoch() != roster.epoch() ||
                        roster_->robots().size() != roster.robots().size();
-  const int old_state = roster_ ? static_cast<int>(roster_->state()) : -1;
+  const bool new_run = roster_ && roster_->epoch() != roster.epoch();
+  const int old_state = new_run ? -1 : (roster_ ? static_cast<int>(roster_->state()) : -1);
+  if (new_run) {  // a new world on this domain: its steps start from 0 again
+    robots_.clear();
+    hist_.clear();
+    close_pairs_.clear();
+    world_.reset();
+  }
   roster_ = roster;
   order_.clear();
   for (const twr::RosterEntry& e : roster.robots()) {
@@ -83,12 +95,12 @@ void Model::on_state(const twr::RobotState& s, std::int64_t recv_ns) {
   if (v->state && s.seq() <= v->state->seq()) return;  // a re-send or out of order
   if (v->state_recv_ns != 0) {
     const double dt_us = static_cast<double>(recv_ns - v->state_recv_ns) * 1e-3;
-    v->interarrival.add(dt_us);
+    hist_[s.id()].interarrival.add(dt_us);
     // Average the period, not its inverse: bursts (dt ~ 0) would dominate a mean of 1/dt.
     v->mean_period_us = v->mean_period_us == 0.0 ? dt_us : 0.95 * v->mean_period_us + 0.05 * dt_us;
     v->state_rate_hz = v->mean_period_us > 0.0 ? 1e6 / v->mean_period_us : 0.0;
   }
-  v->state_hop.add(static_cast<double>(recv_ns - s.stamp_ns()) * 1e-3);
+  hist_[s.id()].state_hop.add(static_cast<double>(recv_ns - s.stamp_ns()) * 1e-3);
   const bool new_tick = !v->state || std::floor(s.sim_time() * 10.0) != std::floor(v->state->sim_time() * 10.0);
   v->state = s;
   v->state_recv_ns = recv_ns;
@@ -121,8 +133,8 @@ void Model::on_command(const twr::VelocityCommand& c, std::int64_t recv_ns) {
   RobotView* v = find(c.id());
   if (v == nullptr) return;
   if (v->cmd && c.seq() <= v->cmd->seq() && c.state_seq() <= v->cmd->state_seq()) return;
-  v->cmd_hop.add(static_cast<double>(recv_ns - c.stamp_ns()) * 1e-3);
-  v->loop.add(static_cast<double>(recv_ns - c.state_stamp_ns()) * 1e-3);
+  hist_[c.id()].cmd_hop.add(static_cast<double>(recv_ns - c.stamp_ns()) * 1e-3);
+  hist_[c.id()].loop.add(static_cast<double>(recv_ns - c.state_stamp_ns()) * 1e-3);
   v->cmd = c;
   v->cmd_recv_ns = recv_ns;
   ++v->commands;
@@ -192,7 +204,16 @@ Snapshot Model::snapshot(std::int64_t now_ns) const {
   s.now_ns = now_ns;
   s.roster = roster_;
   s.world = world_;
-  for (std::uint32_t id : order_) s.robots.push_back(robots_.at(id));
+  for (std::uint32_t id : order_) {
+    RobotView v = robots_.at(id);
+    if (const auto it = hist_.find(id); it != hist_.end()) {
+      v.state_hop = LatencySummary::of(it->second.state_hop);
+      v.cmd_hop = LatencySummary::of(it->second.cmd_hop);
+      v.loop = LatencySummary::of(it->second.loop);
+      v.interarrival = LatencySummary::of(it->second.interarrival);
+    }
+    s.robots.push_back(std::move(v));
+  }
   s.alerts.assign(alerts_.begin(), alerts_.end());
   return s;
 }

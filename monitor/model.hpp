@@ -38,6 +38,13 @@ struct TrailPoint {
   double x, y;
 };
 
+/// Percentiles of a latency histogram, as copied into a snapshot [us].
+struct LatencySummary {
+  std::uint64_t n = 0;
+  double p50 = 0, p90 = 0, p99 = 0, p999 = 0, max = 0, mean = 0, stddev = 0;
+  static LatencySummary of(const core::LatencyHistogram& h);
+};
+
 /// One robot as shown: the newest samples and statistics over the run.
 struct RobotView {
   std::uint32_t id = 0;
@@ -53,10 +60,12 @@ struct RobotView {
   double state_rate_hz = 0.0;          ///< 1 / (moving average of the inter-arrival time)
   double mean_period_us = 0.0;         ///< that moving average [us]
   double gap_m = NAN;                  ///< to its target [m]
-  core::LatencyHistogram state_hop{20'000};     ///< world write -> monitor [us]
-  core::LatencyHistogram cmd_hop{20'000};       ///< robot write -> monitor [us]
-  core::LatencyHistogram loop{20'000};          ///< state stamp -> monitor has the answer [us]
-  core::LatencyHistogram interarrival{200'000}; ///< between states [us]
+  // Summaries of the model's histograms, filled by snapshot() (the histograms themselves
+  // stay in the model: copying them every frame would hold the listeners up).
+  LatencySummary state_hop;     ///< world write -> monitor [us]
+  LatencySummary cmd_hop;       ///< robot write -> monitor [us]
+  LatencySummary loop;          ///< state stamp -> monitor has the answer [us]
+  LatencySummary interarrival;  ///< between states [us]
   std::deque<TrailPoint> trail;        ///< every 0.1 s of sim time, newest last
   std::deque<double> error_history;    ///< distance to reference, every 0.1 s
   double max_error_m = 0.0;
@@ -101,6 +110,10 @@ class Model {
   std::optional<twr::Roster> roster_;
   std::optional<twr::WorldStatus> world_;
   std::map<std::uint32_t, RobotView> robots_;
+  struct Histograms {
+    core::LatencyHistogram state_hop{20'000}, cmd_hop{20'000}, loop{20'000}, interarrival{200'000};
+  };
+  std::map<std::uint32_t, Histograms> hist_;
   std::vector<std::uint32_t> order_;
   std::deque<Alert> alerts_;
   std::map<std::pair<std::uint32_t, std::uint32_t>, bool> close_pairs_;

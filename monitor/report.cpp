@@ -6,11 +6,9 @@
 namespace twr::monitor {
 namespace {
 
-nlohmann::json latency(const core::LatencyHistogram& h) {
-  return {{"n", h.count()},           {"p50_us", h.percentile(0.5)},
-          {"p90_us", h.percentile(0.9)}, {"p99_us", h.percentile(0.99)},
-          {"p999_us", h.percentile(0.999)}, {"max_us", h.max()},
-          {"mean_us", h.mean()}};
+nlohmann::json latency(const LatencySummary& h) {
+  return {{"n", h.n},          {"p50_us", h.p50}, {"p90_us", h.p90},  {"p99_us", h.p99},
+          {"p999_us", h.p999}, {"max_us", h.max}, {"mean_us", h.mean}};
 }
 
 // NaN is not JSON: null instead.
@@ -49,8 +47,8 @@ std::string json_report(const Snapshot& s, int domain, double duration_s) {
                      {"cmd_hop", latency(v.cmd_hop)},
                      {"loop", latency(v.loop)},
                      {"jitter_us",
-                      {{"stddev", v.interarrival.stddev()},
-                       {"p99_minus_p50", v.interarrival.percentile(0.99) - v.interarrival.percentile(0.5)}}},
+                      {{"stddev", v.interarrival.stddev},
+                       {"p99_minus_p50", v.interarrival.p99 - v.interarrival.p50}}},
                      {"max_error_m", v.max_error_m},
                      {"gap_m", number(v.gap_m)},
                      {"health", health_name(v.health)},

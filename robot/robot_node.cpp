@@ -26,13 +26,8 @@ RobotNode::RobotNode(const NodeConfig& config, ControlFn control, TargetFn on_ta
       participant_(config.domain, config.process_name, config.transport),
       cmd_writer_(participant_, comm::cmd_topic(config.id), comm::kCmdProfile),
       status_writer_(participant_, comm::status_topic(config.id), comm::kStatusProfile) {
-  if (!(config.rate_hz >= 0.0) || !std::isfinite(config.rate_hz)) {
-    throw std::invalid_argument("control rate must be >= 0 Hz (got " + cli::number_text(config.rate_hz) + ")");
-  }
-  if (config.rate_hz > 0.0) {
-    thread_ = std::thread([this] { timer_loop(); });
-  } else if (config.executor == Executor::kThread) {
-    thread_ = std::thread([this] { worker_loop(); });
+  if (!(config.rate_hz == 0.0 || config.rate_hz >= 0.1) || !std::isfinite(config.rate_hz)) {
+    throw std::invalid_argument("control rate must be 0 or >= 0.1 Hz (got " + cli::number_text(config.rate_hz) + ")");
   }
   roster_reader_ = std::make_unique<comm::Reader<twr::Roster>>(
       participant_, comm::roster_topic(), comm::kRosterProfile, comm::ReaderOptions{},
@@ -44,6 +39,13 @@ RobotNode::RobotNode(const NodeConfig& config, ControlFn control, TargetFn on_ta
     target_reader_ = std::make_unique<comm::Reader<twr::RobotState>>(
         participant_, comm::state_topic(*config.target), comm::kStateProfile,
         comm::ReaderOptions{}, [this](const twr::RobotState& s) { on_state(false, s); });
+  }
+  // The node's own thread last: if creating a reader threw, no joinable thread is left
+  // behind to terminate the process.
+  if (config.rate_hz > 0.0) {
+    thread_ = std::thread([this] { timer_loop(); });
+  } else if (config.executor == Executor::kThread) {
+    thread_ = std::thread([this] { worker_loop(); });
   }
 }
 
@@ -94,7 +96,7 @@ void RobotNode::on_state(bool own, const twr::RobotState& state) {
     if (last_own_arrival_ns_ != 0) interarrival_.add(static_cast<double>(now - last_own_arrival_ns_) * 1e-3);
     last_own_arrival_ns_ = now;
   }
-  if (newer || state.seq() == slot->seq()) slot = state;
+  if (newer) slot = state;
   if (!own && newer && on_target_) on_target_(state);
   if (config_.rate_hz > 0.0) return;  // the timer thread runs the controller
   // A repeated own state asks for the answer again (the world lost it).

@@ -70,7 +70,7 @@ class Stepper {
         return false;
       }
     }
-    link_->publish_states(world_, k_);  // best-effort may have lost state k somewhere
+    link_->republish_states();  // best-effort may have lost state k somewhere
     ++resends;
     return true;
   }
@@ -173,7 +173,8 @@ LiveSummary run_lockstep_world(const LiveConfig& c) {
   summary.collision = summary.proximity.min_distance < 2.0 * c.robot_radius;
   const bool aborted = !abort_reason.empty();
   link.publish_roster(aborted ? twr::RUN_ABORTED : twr::RUN_FINISHED,
-                      aborted ? abort_reason : "finished");
+                      aborted ? abort_reason
+                              : (summary.interrupted ? "stopped by a signal" : "finished"));
   link.finish();
   if (aborted) throw std::runtime_error(abort_reason);
   return summary;

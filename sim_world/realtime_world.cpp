@@ -82,6 +82,7 @@ LiveSummary run_realtime_world(const LiveConfig& c) {
   std::vector<std::optional<core::PostureError>> errors(n);
   std::vector<std::optional<std::uint64_t>> answered(n);
   std::vector<char> late(n, 0), braking(n, 0);
+  std::vector<std::int64_t> received(n, 0);  // copy of latest.received_ns, taken under its lock
   std::int64_t status_tick = -1;
   twr::WorldStatus status;
   status.robots().resize(n);
@@ -101,9 +102,12 @@ LiveSummary run_realtime_world(const LiveConfig& c) {
       std::lock_guard lock(latest.mutex);
       for (std::size_t i = 0; i < n; ++i) {
         const auto& cmd = latest.cmd[i];
-        late[i] = !cmd || cmd->state_seq() != k;
+        received[i] = latest.received_ns[i];
+        // Late: the answer to state k was not in when step k + 1 was due (not: when this
+        // thread woke up, which may be later).
+        late[i] = !cmd || cmd->state_seq() != k || received[i] > due;
         if (late[i]) ++summary.late_per_robot[i];
-        braking[i] = !cmd || now - latest.received_ns[i] > timeout_ns;
+        braking[i] = !cmd || now - received[i] > timeout_ns;
         answered[i] = cmd ? std::optional(cmd->state_seq()) : std::nullopt;
         errors[i].reset();
         if (braking[i]) {
@@ -134,7 +138,7 @@ LiveSummary run_realtime_world(const LiveConfig& c) {
         r.answered_seq(answered[i].value_or(0));
         r.late_steps(summary.late_per_robot[i]);
         r.braking(braking[i] != 0);
-        r.cmd_age_ms(latest.received_ns[i] ? static_cast<double>(now - latest.received_ns[i]) * 1e-6 : -1.0);
+        r.cmd_age_ms(received[i] ? static_cast<double>(now - received[i]) * 1e-6 : -1.0);
         total_late += summary.late_per_robot[i];
       }
       status.seq(k + 1);

@@ -22,6 +22,7 @@ WorldLink::WorldLink(const LiveConfig& c, bool lockstep, CommandSink sink)
     : config_(c),
       lockstep_(lockstep),
       rng_(c.seed),
+      epoch_(static_cast<std::uint64_t>(comm::monotonic_ns())),
       participant_(c.domain, "twr-sim", c.transport),
       roster_(participant_, comm::roster_topic(), comm::kRosterProfile),
       status_(participant_, comm::world_status_topic(), comm::kStatusProfile) {
@@ -45,6 +46,7 @@ WorldLink::WorldLink(const LiveConfig& c, bool lockstep, CommandSink sink)
     std::fprintf(record_.get(), "%s\n", lockstep ? kCsvHeader : kRealtimeCsvHeader);
   }
   states_.reserve(c.robots.size());
+  last_states_.resize(c.robots.size());
   commands_.reserve(c.robots.size());
   for (std::size_t i = 0; i < c.robots.size(); ++i) {
     const auto id = static_cast<std::uint32_t>(c.robots[i].id);
@@ -76,7 +78,7 @@ void WorldLink::publish_roster(twr::RunState state, const std::string& detail) {
   }
   roster.dt(config_.dt);
   roster.lockstep(lockstep_);
-  roster.epoch(1);
+  roster.epoch(epoch_);
   roster.state(state);
   roster.final_seq(config_.steps);
   roster.detail(detail.substr(0, 128));
@@ -135,6 +137,14 @@ void WorldLink::publish_states(const World& world, std::uint64_t k) {
     msg.r(s[i].velocity.r);
     msg.stamp_ns(comm::monotonic_ns());
     states_[i].write(msg);
+    last_states_[i] = msg;
+  }
+}
+
+void WorldLink::republish_states() {
+  for (std::size_t i = 0; i < last_states_.size(); ++i) {
+    last_states_[i].stamp_ns(comm::monotonic_ns());
+    states_[i].write(last_states_[i]);
   }
 }
 

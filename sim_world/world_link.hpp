@@ -39,6 +39,8 @@ class WorldLink {
   bool wait_for_discovery();
   /// Publishes every robot's state at step k (with the configured noise, if any).
   void publish_states(const World& world, std::uint64_t k);
+  /// Publishes the last step's states again, unchanged (same noise, new stamps).
+  void republish_states();
   void publish_world_status(const twr::WorldStatus& status);
   /// Appends the rows of step k; `extra(i)` gives robot i's extra columns (real-time).
   void record(const World& world, const std::vector<std::optional<core::PostureError>>& errors,
@@ -55,10 +57,12 @@ class WorldLink {
   std::vector<int> state_readers_;  // expected readers per state topic
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> record_{nullptr, &std::fclose};
   std::mt19937_64 rng_;
+  std::uint64_t epoch_;  // this world's run, in the roster
   comm::Participant participant_;
   comm::Writer<twr::Roster> roster_;
   comm::Writer<twr::WorldStatus> status_;
   std::vector<comm::Writer<twr::RobotState>> states_;
+  std::vector<twr::RobotState> last_states_;  // as published, for republish_states()
   std::vector<comm::Reader<twr::VelocityCommand>> commands_;  // last: they call the sink
 };
 

@@ -73,6 +73,23 @@ TEST(LeaderProfile, StartRampScalesSpeedAndYawRateTogether) {
   EXPECT_THROW(LeaderProfile(CircleProfile{}, {}, 1.0, -1.0), std::invalid_argument);
 }
 
+TEST(LeaderProfile, StartRampKeepsTimeSwitchedPaths) {
+  // Waypoints (4, 0) then (4, 4) at 1 m/s with a 0.5 m/s^2 ramp: the route is the same
+  // as without a ramp, only 1 s later (the ramp loses v / (2 a) = 1 s): it still ends at
+  // (4, 4), not 1 m short.
+  WaypointProfile w;
+  w.points = {{4.0, 0.0}, {4.0, 4.0}};
+  const LeaderProfile p(w, {}, 100.0, 0.5);
+  const Posture end = drive(p, {}, 20.0, 0.001);
+  EXPECT_NEAR(end.x, 4.0, 5e-3);
+  EXPECT_NEAR(end.y, 4.0, 5e-3);
+  // Figure-eight R = 2 at 1 m/s: the left lobe still closes where it started.
+  const LeaderProfile f(FigureEightProfile{1.0, 2.0}, {}, 100.0, 0.5);
+  const Posture lobe = drive(f, {}, 4.0 * kPi + 1.0, 0.0005);  // one lap + the ramp's 1 s
+  EXPECT_NEAR(lobe.x, 0.0, 2e-3);
+  EXPECT_NEAR(lobe.y, 0.0, 2e-3);
+}
+
 TEST(LeaderProfile, StopsOutsideItsDuration) {
   const LeaderProfile p(CircleProfile{}, {}, 2.0);
   EXPECT_NEAR(p.at(2.0).u, 0.0, 0.0);

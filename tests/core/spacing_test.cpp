@@ -96,8 +96,7 @@ TEST(Spacing, BeforeTheGapHasPassedTheTimeTermIsTheStart) {
 TEST(Spacing, DistanceGapUsesThePathCurvature) {
   // Target on a circle of radius 2 (u = 1, r = 0.5) sampled every 0.01 s. The pure
   // distance gap of 1 m puts the reference 1 m of arc back: heading 0.5 rad behind, and
-  // r_b = u_b * kappa = 1 * (1/2) = 0.5 (kappa from the heading change per chord length,
-  // exact to (r dt)^2 / 24).
+  // r_b = u_b * kappa = 1 * (1/2) = 0.5 (kappa: heading change per metre travelled).
   PathHistory h(4096);
   const double dt = 0.01;
   for (int k = 0; k <= 400; ++k) {
@@ -154,6 +153,22 @@ TEST(Spacing, PruneKeepsWhatLaterReferencesNeed) {
   EXPECT_FALSE(pruned.overflowed());
   EXPECT_LE(pruned.size(), 13u);
   EXPECT_NEAR(pruned.reference(sp)->pose.x, full.reference(sp)->pose.x, 1e-12);
+}
+
+TEST(Spacing, PositionNoiseDoesNotMoveAStoppedTarget) {
+  // The target drives 3 m and stops; its published position then jitters by +-1 cm while
+  // its wheels do nothing. Distance travelled stays 3 m, so the d0 term still puts the
+  // reference 0.5 m behind it (at x = 2.5), not on top of it.
+  PathHistory h = straight_history(3.0);
+  for (int k = 31; k <= 500; ++k) {
+    const double jitter = (k % 2 == 0 ? 0.01 : -0.01);
+    h.push({k * 0.1, {3.0 + jitter, -jitter, 0.0}, {0.0, 0.0}});
+  }
+  EXPECT_NEAR(h.travelled(), 3.0, 1e-12);
+  const auto ref = h.reference({1.0, 0.5});
+  ASSERT_TRUE(ref);
+  EXPECT_NEAR(ref->pose.x, 2.5, 1e-9);
+  EXPECT_LT(h.size(), 40u);  // the resting run is two samples
 }
 
 TEST(Spacing, ValidateNamesTheField) {

@@ -3,7 +3,7 @@
 # /dev/shm check sees only its own processes.
 add_executable(twr_integration_test cli_test.cpp launcher_test.cpp lockstep_test.cpp
   monitor_test.cpp process_group.cpp realtime_test.cpp)
-target_link_libraries(twr_integration_test PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(twr_integration_test PRIVATE twr_launch nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(twr_integration_test PRIVATE
   TWR_SIM_BIN="$<TARGET_FILE:twr-sim>"
   TWR_LEADER_BIN="$<TARGET_FILE:twr-leader>"

@@ -7,10 +7,12 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "launch/shm_cleanup.hpp"
 #include "process_group.hpp"
 
 namespace twr::test {
@@ -52,13 +54,15 @@ inline Record parse_record(const std::string& text) {
 
 class ConvoyTest : public ::testing::Test {
  protected:
-  void SetUp() override { shm_before_ = fastdds_shm_entries(); }
+  void SetUp() override { shm_before_ = launch::fastdds_shm_entries(); }
   void TearDown() override {
-    // Every process this test started has exited (ProcessGroup reaped it): their shared
-    // memory must be gone too.
+    // Every process this test started has exited (ProcessGroup reaped it): the shared
+    // memory they made must be gone too. New files that some live process still maps
+    // belong to others (another run on this machine), not to this test.
+    const std::set<std::string> used = launch::shm_in_use();
     std::vector<std::string> left;
-    for (const auto& e : fastdds_shm_entries()) {
-      if (std::find(shm_before_.begin(), shm_before_.end(), e) == shm_before_.end()) {
+    for (const auto& e : launch::fastdds_shm_entries()) {
+      if (!shm_before_.count(e) && !used.count(e)) {
         left.push_back(e);
       }
     }
@@ -90,7 +94,7 @@ class ConvoyTest : public ::testing::Test {
     }
   }
 
-  std::vector<std::string> shm_before_;
+  std::set<std::string> shm_before_;
 };
 
 }  // namespace twr::test

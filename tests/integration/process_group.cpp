@@ -121,15 +121,6 @@ std::string ProcessGroup::report() const {
   return out.str();
 }
 
-std::vector<std::string> fastdds_shm_entries() {
-  std::vector<std::string> out;
-  for (const auto& e : std::filesystem::directory_iterator("/dev/shm")) {
-    const std::string n = e.path().filename().string();
-    if (n.rfind("fastrtps", 0) == 0) out.push_back(n);
-  }
-  return out;
-}
-
 std::string test_domain() {
   const char* d = std::getenv("TWR_TEST_DOMAIN");
   if (d == nullptr || *d == '\0') throw std::runtime_error("TWR_TEST_DOMAIN is not set (ctest sets it)");

@@ -48,9 +48,6 @@ class ProcessGroup {
   std::map<std::string, Child> children_;
 };
 
-/// Entries of /dev/shm whose names start with "fastrtps" (Fast DDS segments and locks).
-std::vector<std::string> fastdds_shm_entries();
-
 /// The DDS domain CMake assigned to this test (TWR_TEST_DOMAIN), as text.
 std::string test_domain();
 

@@ -58,7 +58,8 @@ TEST(MonitorModel, GapHopLatencyAndRate) {
   EXPECT_NEAR(r1.gap_m, 5.0, 1e-12);
   EXPECT_NEAR(r1.state_rate_hz, 100.0, 1e-6);
   EXPECT_EQ(r1.states, 50u);
-  EXPECT_NEAR(r1.state_hop.percentile(0.5), 101.0, 0.0);  // the 1 us bin [100, 101)
+  EXPECT_NEAR(r1.state_hop.p50, 101.0, 0.0);  // the 1 us bin [100, 101)
+  EXPECT_EQ(r1.state_hop.n, 50u);
   EXPECT_EQ(r1.health, Health::kStale);  // no command yet (real time): stale
   EXPECT_EQ(s.robots[2].health, Health::kWaiting);  // robot 2 never sent a state
 }
