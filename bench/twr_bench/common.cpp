@@ -1,0 +1,107 @@
+#include "bench/twr_bench/common.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "cli/shutdown.hpp"
+
+namespace twr::bench {
+
+void check_interrupt() {
+  if (cli::shutdown_requested()) throw Interrupted();
+}
+
+void Context::after_run(const std::vector<Child*>& children) const {
+  bool bad = false;
+  for (Child* c : children) {
+    if (c->signalled() || (c->status() && *c->status() != 0)) bad = true;
+  }
+  if (bad) {
+    dirty = true;
+    failed = true;
+  }
+  // Even clean exits can leave a fastrtps_port* file behind (seen once in 20 runs).
+  const int removed = remove_orphaned_shm(shm_before);
+  if (removed > 0) {
+    progress("removed " + std::to_string(removed) + " orphaned Fast DDS file(s) a child left in /dev/shm");
+  }
+}
+
+void progress(const std::string& text) {
+  std::fprintf(stderr, "twr-bench: %s\n", text.c_str());
+  std::fflush(stderr);
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+  rank = std::clamp<std::size_t>(rank, 1, v.size());
+  return v[rank - 1];
+}
+
+void Table::print() const {
+  std::vector<std::size_t> width(header_.size(), 3);
+  for (std::size_t i = 0; i < header_.size(); ++i) width[i] = std::max(width[i], header_[i].size());
+  for (const auto& r : rows_) {
+    for (std::size_t i = 0; i < r.size() && i < width.size(); ++i) width[i] = std::max(width[i], r[i].size());
+  }
+  auto line = [&](const std::vector<std::string>& cells) {
+    std::string out = "|";
+    for (std::size_t i = 0; i < width.size(); ++i) {
+      const std::string c = i < cells.size() ? cells[i] : "";
+      out += " " + c + std::string(width[i] - c.size(), ' ') + " |";
+    }
+    std::printf("%s\n", out.c_str());
+  };
+  line(header_);
+  std::string sep = "|";
+  for (std::size_t w : width) sep += std::string(w + 2, '-') + "|";
+  std::printf("%s\n", sep.c_str());
+  for (const auto& r : rows_) line(r);
+  std::printf("\n");
+  std::fflush(stdout);
+}
+
+std::string fmt(double v, int digits) {
+  if (!std::isfinite(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+double load_average() {
+  std::ifstream in("/proc/loadavg");
+  double l = 0.0;
+  in >> l;
+  return l;
+}
+
+std::vector<int> parse_int_list(const std::string& text) {
+  std::vector<int> out;
+  std::istringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    try {
+      std::size_t used = 0;
+      const int v = std::stoi(item, &used);
+      if (used != item.size() || v <= 0) throw std::invalid_argument(item);
+      out.push_back(v);
+    } catch (const std::exception&) {
+      throw std::invalid_argument("expected a list of positive integers like 1,4,16 (got '" + text + "')");
+    }
+  }
+  if (out.empty()) throw std::invalid_argument("empty list '" + text + "'");
+  return out;
+}
+
+}  // namespace twr::bench

@@ -1,0 +1,223 @@
+#include "bench/twr_bench/process.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+#include <thread>
+
+extern char** environ;
+
+namespace twr::bench {
+namespace fs = std::filesystem;
+
+Child::Child(std::string name, std::vector<std::string> argv, const std::string& log)
+    : name_(std::move(name)), log_(log) {
+  if (argv.empty()) throw std::invalid_argument("Child " + name_ + ": empty argv");
+  std::vector<char*> args;
+  for (std::string& a : argv) args.push_back(a.data());
+  args.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t none, defaults;
+  sigemptyset(&none);
+  sigemptyset(&defaults);
+  sigaddset(&defaults, SIGINT);
+  sigaddset(&defaults, SIGTERM);
+  sigaddset(&defaults, SIGPIPE);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  const int rc = posix_spawn(&pid_, args[0], &actions, &attr, args.data(), environ);
+  posix_spawnattr_destroy(&attr);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) {
+    pid_ = -1;
+    throw std::runtime_error("cannot start " + name_ + " (" + argv[0] + "): " + std::strerror(rc));
+  }
+}
+
+Child::Child(Child&& o) noexcept
+    : name_(std::move(o.name_)),
+      log_(std::move(o.log_)),
+      pid_(o.pid_),
+      status_(o.status_),
+      signalled_(o.signalled_) {
+  o.pid_ = -1;
+}
+
+Child::~Child() {
+  if (pid_ > 0 && !status_) stop();
+}
+
+void Child::reap_status(int wstatus) {
+  if (WIFEXITED(wstatus)) {
+    status_ = WEXITSTATUS(wstatus);
+  } else if (WIFSIGNALED(wstatus)) {
+    status_ = 128 + WTERMSIG(wstatus);
+    signalled_ = true;
+  } else {
+    status_ = 255;
+  }
+}
+
+bool Child::running() {
+  if (pid_ <= 0 || status_) return false;
+  int ws = 0;
+  const pid_t r = waitpid(pid_, &ws, WNOHANG);
+  if (r == pid_) {
+    reap_status(ws);
+    return false;
+  }
+  if (r < 0 && errno == ECHILD) {  // already reaped elsewhere: should not happen
+    status_ = 255;
+    return false;
+  }
+  return true;
+}
+
+bool Child::wait_for(std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (running()) {
+    if (std::chrono::steady_clock::now() >= end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
+bool Child::stop(std::chrono::milliseconds grace) {
+  if (!running()) return false;
+  kill(pid_, SIGTERM);
+  if (wait_for(grace)) return true;
+  kill(pid_, SIGKILL);
+  int ws = 0;
+  while (waitpid(pid_, &ws, 0) < 0 && errno == EINTR) {
+  }
+  reap_status(ws);
+  return true;
+}
+
+std::string Child::describe() const {
+  if (!status_) return "running";
+  if (signalled_) return "killed by signal " + std::to_string(*status_ - 128);
+  return "exit " + std::to_string(*status_);
+}
+
+std::optional<double> cpu_seconds(pid_t pid) {
+  const std::string text = read_text("/proc/" + std::to_string(pid) + "/stat");
+  const auto close = text.rfind(')');
+  if (close == std::string::npos) return std::nullopt;
+  std::istringstream in(text.substr(close + 1));
+  std::string field;
+  // Fields after the command name start at field 3 (state); utime is 14, stime 15.
+  unsigned long long utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && in >> field; ++i) {
+    if (i == 14) utime = std::stoull(field);
+    if (i == 15) stime = std::stoull(field);
+  }
+  static const long tick = sysconf(_SC_CLK_TCK);
+  return static_cast<double>(utime + stime) / static_cast<double>(tick);
+}
+
+std::optional<double> pss_kb(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/smaps_rollup");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("Pss:", 0) == 0) return std::stod(line.substr(4));
+  }
+  return std::nullopt;
+}
+
+namespace {
+bool is_fastdds(const std::string& n) {
+  return n.rfind("fastrtps_", 0) == 0 || n.rfind("fast_datasharing_", 0) == 0 ||
+         n.rfind("sem.fastrtps_", 0) == 0;
+}
+
+// Every /dev/shm name some process has open or mapped.
+std::set<std::string> shm_in_use() {
+  std::set<std::string> used;
+  const std::string prefix = "/dev/shm/";
+  std::error_code ec;
+  for (const auto& proc : fs::directory_iterator("/proc", ec)) {
+    const std::string pid = proc.path().filename().string();
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::error_code fd_ec;
+    for (const auto& fd : fs::directory_iterator(proc.path() / "fd", fd_ec)) {
+      std::error_code link_ec;
+      const std::string target = fs::read_symlink(fd.path(), link_ec).string();
+      if (!link_ec && target.rfind(prefix, 0) == 0) used.insert(target.substr(prefix.size()));
+    }
+    std::ifstream maps(proc.path() / "maps");
+    for (std::string line; std::getline(maps, line);) {
+      const auto at = line.find(prefix);
+      if (at == std::string::npos) continue;
+      std::string name = line.substr(at + prefix.size());
+      if (const auto sp = name.find(' '); sp != std::string::npos) name.resize(sp);
+      used.insert(name);
+    }
+  }
+  return used;
+}
+}  // namespace
+
+std::set<std::string> fastdds_shm_entries() {
+  std::set<std::string> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/dev/shm", ec)) {
+    const std::string n = e.path().filename().string();
+    if (is_fastdds(n)) out.insert(n);
+  }
+  return out;
+}
+
+int remove_orphaned_shm(const std::set<std::string>& before) {
+  const std::set<std::string> now = fastdds_shm_entries();
+  bool any_new = false;
+  for (const std::string& n : now) any_new = any_new || !before.count(n);
+  if (!any_new) return 0;
+  const std::set<std::string> used = shm_in_use();
+  int removed = 0;
+  for (const std::string& n : now) {
+    if (before.count(n) || used.count(n)) continue;
+    std::error_code ec;
+    if (fs::remove(fs::path("/dev/shm") / n, ec)) ++removed;
+  }
+  return removed;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+std::string self_exe() {
+  std::error_code ec;
+  const auto p = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot read /proc/self/exe: " + ec.message());
+  // A rebuild replaces the file while it runs: the path then holds the new build.
+  std::string s = p.string();
+  const std::string deleted = " (deleted)";
+  if (s.size() > deleted.size() && s.compare(s.size() - deleted.size(), deleted.size(), deleted) == 0) {
+    s.resize(s.size() - deleted.size());
+  }
+  return s;
+}
+
+}  // namespace twr::bench
