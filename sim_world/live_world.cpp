@@ -38,6 +38,7 @@ class Stepper {
     if (link_ == nullptr || done_ || cmd.state_seq() != k_ || answer_[i]) return;  // stale or duplicate
     answer_[i] = cmd;
     loop_.add(static_cast<double>(received_ns - cmd.state_stamp_ns()) * 1e-3);
+    cmd_hop_.add(static_cast<double>(received_ns - cmd.stamp_ns()) * 1e-3);
     if (++answered_ == n_) advance_locked();
   }
 
@@ -79,9 +80,8 @@ class Stepper {
     std::lock_guard lock(mutex_);
     s.steps = last_recorded_;
     s.proximity = proximity_;
-    s.loop_p50_us = loop_.percentile(0.5);
-    s.loop_p99_us = loop_.percentile(0.99);
-    s.loop_max_us = loop_.max();
+    s.loop = percentiles(loop_);
+    s.cmd_hop = percentiles(cmd_hop_);
   }
   std::uint64_t step() {
     std::lock_guard lock(mutex_);
@@ -126,12 +126,18 @@ class Stepper {
   std::size_t answered_ = 0;
   std::vector<std::optional<core::Velocity>> applied_;
   std::vector<std::optional<core::PostureError>> errors_;
-  core::LatencyHistogram loop_;  // state stamp -> command received [us]
+  core::LatencyHistogram loop_;     // state stamp -> command received [us]
+  core::LatencyHistogram cmd_hop_;  // command stamp -> command received [us]
   Proximity proximity_;
 };
 
 
 }  // namespace
+
+LiveSummary::Percentiles percentiles(const core::LatencyHistogram& h) {
+  return {h.count(), h.percentile(0.5), h.percentile(0.9), h.percentile(0.99), h.percentile(0.999),
+          h.max()};
+}
 
 LiveSummary run_lockstep_world(const LiveConfig& c) {
   if (c.robots.empty()) throw std::invalid_argument("the world has no robots");

@@ -17,6 +17,7 @@
 // reported, and the schedule is kept (no silent stretching).
 
 #include <cstdint>
+#include "core/latency.hpp"
 #include <optional>
 #include <string>
 #include <vector>
@@ -55,12 +56,21 @@ struct LiveSummary {
   std::uint64_t overruns = 0;       ///< real-time: steps started after their deadline
   double max_lateness_us = 0.0;     ///< real-time: worst step start after its deadline [us]
   std::uint64_t braking_steps = 0;  ///< real-time: robot-steps braked for a stale command
-  double loop_p50_us = 0.0, loop_p99_us = 0.0, loop_max_us = 0.0;  ///< state -> command [us]
+  /// Latency percentiles [us] and sample count.
+  struct Percentiles {
+    std::uint64_t n = 0;
+    double p50 = 0, p90 = 0, p99 = 0, p999 = 0, max = 0;
+  };
+  Percentiles loop;     ///< state k published -> the command answering k received
+  Percentiles cmd_hop;  ///< a robot's command write -> the world has it (one way)
   std::vector<std::uint64_t> late_per_robot;  ///< real-time, in roster order
   Proximity proximity;
   bool collision = false;
   bool interrupted = false;         ///< SIGINT/SIGTERM
 };
+
+/// Percentiles of a histogram, for a summary.
+LiveSummary::Percentiles percentiles(const core::LatencyHistogram& h);
 
 /// Runs the lockstep world. Throws std::runtime_error naming what failed (discovery
 /// timeout: which robot's endpoints are missing; a silent robot: which one).

@@ -21,7 +21,8 @@ struct Latest {
   std::mutex mutex;
   std::vector<std::optional<twr::VelocityCommand>> cmd;  // per robot index
   std::vector<std::int64_t> received_ns;                 // CLOCK_MONOTONIC
-  core::LatencyHistogram loop;  // state stamp -> command received [us]
+  core::LatencyHistogram loop;     // state stamp -> command received [us]
+  core::LatencyHistogram cmd_hop;  // command stamp -> command received [us]
 
   void deliver(std::size_t i, const twr::VelocityCommand& c, std::int64_t t) {
     std::lock_guard lock(mutex);
@@ -29,6 +30,7 @@ struct Latest {
     if (!cmd[i] || c.state_seq() != cmd[i]->state_seq()) {
       loop.add(static_cast<double>(t - c.state_stamp_ns()) * 1e-3);
     }
+    cmd_hop.add(static_cast<double>(t - c.stamp_ns()) * 1e-3);
     cmd[i] = c;
     received_ns[i] = t;
   }
@@ -169,9 +171,8 @@ LiveSummary run_realtime_world(const LiveConfig& c) {
   for (auto l : summary.late_per_robot) summary.late_steps += l;
   {
     std::lock_guard lock(latest.mutex);
-    summary.loop_p50_us = latest.loop.percentile(0.5);
-    summary.loop_p99_us = latest.loop.percentile(0.99);
-    summary.loop_max_us = latest.loop.max();
+    summary.loop = percentiles(latest.loop);
+    summary.cmd_hop = percentiles(latest.cmd_hop);
   }
   link.publish_roster(twr::RUN_FINISHED, summary.interrupted ? "stopped by a signal" : "finished");
   link.finish();

@@ -172,7 +172,12 @@ int run_live_command(const Flags& f, const twr::sim::Scenario& scenario) {
     std::fprintf(stderr, ", %llu re-sends\n", static_cast<unsigned long long>(s.resends));
   }
   std::fprintf(stderr, "twr-sim: loop latency (state published -> command received) p50 %.0f us, "
-               "p99 %.0f us, max %.0f us\n", s.loop_p50_us, s.loop_p99_us, s.loop_max_us);
+               "p99 %.0f us, max %.0f us\n", s.loop.p50, s.loop.p99, s.loop.max);
+  std::fprintf(stderr, "twr-sim: loop p90 %.0f us, p99.9 %.0f us, N %llu; command hop (robot "
+               "write -> world has it) p50 %.0f, p90 %.0f, p99 %.0f, p99.9 %.0f, max %.0f us, "
+               "N %llu\n", s.loop.p90, s.loop.p999, static_cast<unsigned long long>(s.loop.n),
+               s.cmd_hop.p50, s.cmd_hop.p90, s.cmd_hop.p99, s.cmd_hop.p999, s.cmd_hop.max,
+               static_cast<unsigned long long>(s.cmd_hop.n));
   const int prox = report_proximity(s.proximity, c.robot_radius);
   if (s.interrupted) return 128 + twr::cli::shutdown_signal();
   return prox;
