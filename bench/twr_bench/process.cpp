@@ -1,5 +1,7 @@
 #include "bench/twr_bench/process.hpp"
 
+#include "launch/shm_cleanup.hpp"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -142,62 +144,10 @@ std::optional<double> pss_kb(pid_t pid) {
   return std::nullopt;
 }
 
-namespace {
-bool is_fastdds(const std::string& n) {
-  return n.rfind("fastrtps_", 0) == 0 || n.rfind("fast_datasharing_", 0) == 0 ||
-         n.rfind("sem.fastrtps_", 0) == 0;
-}
-
-// Every /dev/shm name some process has open or mapped.
-std::set<std::string> shm_in_use() {
-  std::set<std::string> used;
-  const std::string prefix = "/dev/shm/";
-  std::error_code ec;
-  for (const auto& proc : fs::directory_iterator("/proc", ec)) {
-    const std::string pid = proc.path().filename().string();
-    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::error_code fd_ec;
-    for (const auto& fd : fs::directory_iterator(proc.path() / "fd", fd_ec)) {
-      std::error_code link_ec;
-      const std::string target = fs::read_symlink(fd.path(), link_ec).string();
-      if (!link_ec && target.rfind(prefix, 0) == 0) used.insert(target.substr(prefix.size()));
-    }
-    std::ifstream maps(proc.path() / "maps");
-    for (std::string line; std::getline(maps, line);) {
-      const auto at = line.find(prefix);
-      if (at == std::string::npos) continue;
-      std::string name = line.substr(at + prefix.size());
-      if (const auto sp = name.find(' '); sp != std::string::npos) name.resize(sp);
-      used.insert(name);
-    }
-  }
-  return used;
-}
-}  // namespace
-
-std::set<std::string> fastdds_shm_entries() {
-  std::set<std::string> out;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator("/dev/shm", ec)) {
-    const std::string n = e.path().filename().string();
-    if (is_fastdds(n)) out.insert(n);
-  }
-  return out;
-}
+std::set<std::string> fastdds_shm_entries() { return twr::launch::fastdds_shm_entries(); }
 
 int remove_orphaned_shm(const std::set<std::string>& before) {
-  const std::set<std::string> now = fastdds_shm_entries();
-  bool any_new = false;
-  for (const std::string& n : now) any_new = any_new || !before.count(n);
-  if (!any_new) return 0;
-  const std::set<std::string> used = shm_in_use();
-  int removed = 0;
-  for (const std::string& n : now) {
-    if (before.count(n) || used.count(n)) continue;
-    std::error_code ec;
-    if (fs::remove(fs::path("/dev/shm") / n, ec)) ++removed;
-  }
-  return removed;
+  return twr::launch::remove_orphaned_segments(before);
 }
 
 std::string read_text(const std::string& path) {
