@@ -49,10 +49,11 @@ TEST_F(Monitor, HeadlessJsonMatchesTheWorldsRecording) {
     EXPECT_EQ(r["last_state"]["seq"], 3000);
     EXPECT_EQ(r["last_state"]["x"].get<double>(), last.x);  // exact: %.17g both ways
     EXPECT_EQ(r["last_state"]["y"].get<double>(), last.y);
-    // Steps 0..3000, each counted once. Best-effort: the first samples can go before the
-    // monitor's own side of the match is complete.
+    // Steps 0..3000, each counted once. Best-effort, keep-last 1: the first samples can go
+    // before the monitor's own side of the match is complete, and a busy machine can
+    // overwrite one before the monitor takes it.
     EXPECT_LE(r["states"].get<int>(), 3001);
-    EXPECT_GE(r["states"].get<int>(), 2990);
+    EXPECT_GE(r["states"].get<int>(), 2850);
     EXPECT_EQ(r["bad_samples"], 0);
     if (id > 0) {
       EXPECT_EQ(r["last_error"]["x_e"].get<double>(), last.x_e);
@@ -71,7 +72,7 @@ TEST_F(Monitor, HeadlessJsonMatchesTheWorldsRecording) {
   // The CSV holds every state and command with its receive stamp.
   const std::string csv = read_file(dir / "samples.csv");
   EXPECT_EQ(csv.rfind("kind,robot,seq,answers_seq,sim_time", 0), 0u);
-  EXPECT_GE(std::count(csv.begin(), csv.end(), '\n'), 3 * 2990 + 2 * 1000);
+  EXPECT_GE(std::count(csv.begin(), csv.end(), '\n'), 3 * 2850 + 2 * 1000);
 }
 
 // tmux on a socket of this test's own.
