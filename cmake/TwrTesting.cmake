@@ -10,3 +10,16 @@ function(twr_discover_tests target)
     "set_tests_properties(\${${target}_TESTS} PROPERTIES LABELS \"${ARG_LABELS}\")\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${file})
 endfunction()
+
+# twr_program_paths(<target> <program>...)
+# Compiles the path of each of the project's programs into <target> as TWR_<NAME>_BIN
+# (twr-sim -> TWR_SIM_BIN) and builds them first: for launchers, benchmarks and tests
+# that start the programs as child processes.
+function(twr_program_paths target)
+  foreach(program ${ARGN})
+    string(REGEX REPLACE "^twr-" "" name ${program})
+    string(TOUPPER ${name} name)
+    target_compile_definitions(${target} PRIVATE TWR_${name}_BIN="$<TARGET_FILE:${program}>")
+  endforeach()
+  add_dependencies(${target} ${ARGN})
+endfunction()

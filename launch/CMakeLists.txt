@@ -7,11 +7,5 @@ twr_warnings(twr_launch)
 
 add_executable(twr-convoy convoy_main.cpp)
 target_link_libraries(twr-convoy PRIVATE twr_launch twr_comm twr_cli)
-target_compile_definitions(twr-convoy PRIVATE
-  TWR_SIM_BIN="$<TARGET_FILE:twr-sim>"
-  TWR_LEADER_BIN="$<TARGET_FILE:twr-leader>"
-  TWR_FOLLOWER_BIN="$<TARGET_FILE:twr-follower>"
-  TWR_MONITOR_BIN="$<TARGET_FILE:twr-monitor>"
-)
-add_dependencies(twr-convoy twr-sim twr-leader twr-follower twr-monitor)
+twr_program_paths(twr-convoy twr-sim twr-leader twr-follower twr-monitor)
 twr_warnings(twr-convoy)

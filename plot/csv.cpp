@@ -71,4 +71,15 @@ long long integer_field(std::string_view field, std::string_view name, const std
   return v;
 }
 
+std::vector<std::string_view> row_fields(std::string_view text, std::size_t header_size,
+                                         const std::string& path, std::size_t line) {
+  std::vector<std::string_view> f = split_fields(text);
+  if (f.size() != header_size) {
+    throw std::runtime_error(path + ":" + std::to_string(line) + ": " + std::to_string(f.size()) +
+                             " fields, expected " + std::to_string(header_size) +
+                             " (as in the header)");
+  }
+  return f;
+}
+
 }  // namespace twr::plot

@@ -28,12 +28,7 @@ LatencySamples read_latency(const std::string& path) {
   while (std::getline(in, line)) {
     ++line_no;
     if (line.empty() || line == "\r") continue;
-    const std::vector<std::string_view> f = split_fields(line);
-    if (f.size() != header.size()) {
-      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": " +
-                               std::to_string(f.size()) + " fields, expected " +
-                               std::to_string(header.size()) + " (as in the header)");
-    }
+    const std::vector<std::string_view> f = row_fields(line, header.size(), path, line_no);
     // An empty stamp, or one <= 0 (a writer's unset field), is none.
     auto stamp = [&](std::size_t c) {
       const long long v = integer_field(f[c], expected[c], path, line_no, kNone);

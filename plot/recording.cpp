@@ -34,12 +34,7 @@ Recording read_recording(const std::string& path) {
   while (std::getline(in, line)) {
     ++line_no;
     if (line.empty() || line == "\r") continue;
-    const std::vector<std::string_view> f = split_fields(line);
-    if (f.size() != header.size()) {
-      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": " +
-                               std::to_string(f.size()) + " fields, expected " +
-                               std::to_string(header.size()) + " (as in the header)");
-    }
+    const std::vector<std::string_view> f = row_fields(line, header.size(), path, line_no);
     auto num = [&](std::size_t c) { return number_field(f[c], expected[c], path, line_no); };
     const long long id = integer_field(f[1], "robot", path, line_no, -2);
     if (id < 0 || id > 1'000'000) {

@@ -1,11 +1,5 @@
 # twr-bench: latency floor, own state hop, scaling and lockstep benchmarks (bench/README.md).
 add_executable(twr-bench main.cpp common.cpp process.cpp floor.cpp convoy.cpp scale.cpp)
 target_link_libraries(twr-bench PRIVATE twr_comm twr_core twr_cli twr_launch nlohmann_json::nlohmann_json)
-target_compile_definitions(twr-bench PRIVATE
-  TWR_SIM_BIN="$<TARGET_FILE:twr-sim>"
-  TWR_LEADER_BIN="$<TARGET_FILE:twr-leader>"
-  TWR_FOLLOWER_BIN="$<TARGET_FILE:twr-follower>"
-  TWR_MONITOR_BIN="$<TARGET_FILE:twr-monitor>"
-)
-add_dependencies(twr-bench twr-sim twr-leader twr-follower twr-monitor)
+twr_program_paths(twr-bench twr-sim twr-leader twr-follower twr-monitor)
 twr_warnings(twr-bench)

@@ -5,14 +5,9 @@ add_executable(twr_integration_test cli_test.cpp launcher_test.cpp lockstep_test
   monitor_test.cpp process_group.cpp realtime_test.cpp)
 target_link_libraries(twr_integration_test PRIVATE twr_launch nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(twr_integration_test PRIVATE
-  TWR_SIM_BIN="$<TARGET_FILE:twr-sim>"
-  TWR_LEADER_BIN="$<TARGET_FILE:twr-leader>"
-  TWR_FOLLOWER_BIN="$<TARGET_FILE:twr-follower>"
-  TWR_MONITOR_BIN="$<TARGET_FILE:twr-monitor>"
-  TWR_CONVOY_BIN="$<TARGET_FILE:twr-convoy>"
   TWR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
 )
-add_dependencies(twr_integration_test twr-sim twr-leader twr-follower twr-monitor twr-convoy)
+twr_program_paths(twr_integration_test twr-sim twr-leader twr-follower twr-monitor twr-convoy)
 twr_warnings(twr_integration_test)
 
 # twr_integration_test_case(NAME FILTER DOMAIN TIMEOUT [LOCKS...])

@@ -2,11 +2,7 @@
 # on a fresh offline recording (needs gnuplot; scripts/install-deps installs it).
 add_executable(twr_plot_test plot_test.cpp)
 target_link_libraries(twr_plot_test PRIVATE twr_plot GTest::gmock_main)
-target_compile_definitions(twr_plot_test PRIVATE
-  TWR_SIM_BIN="$<TARGET_FILE:twr-sim>"
-  TWR_PLOT_BIN="$<TARGET_FILE:twr-plot>"
-)
-add_dependencies(twr_plot_test twr-sim twr-plot)
+twr_program_paths(twr_plot_test twr-sim twr-plot)
 twr_warnings(twr_plot_test)
 # Test data goes in the build tree (::testing::TempDir() reads TEST_TMPDIR).
 set(TWR_PLOT_TEST_TMP ${CMAKE_CURRENT_BINARY_DIR}/tmp)
