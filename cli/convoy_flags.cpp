@@ -122,4 +122,32 @@ core::Spacing spacing(const SpacingFlags& f) {
   return s;
 }
 
+void add_impairment_flags(CLI::App& app, ImpairmentFlags& f) {
+  const std::string group = "Input impairment (sim time in lockstep, wall clock in real time)";
+  app.add_option("--delay", f.delay_s, "fixed delay added to every input state [s]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str()
+      ->group(group);
+  app.add_option("--jitter", f.jitter_s, "random extra delay per state, uniform in [0, J) [s]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str()
+      ->group(group);
+  app.add_option("--loss", f.loss_pct, "percentage of input states dropped, each independently")
+      ->check(CLI::Range(0.0, 99.999))
+      ->capture_default_str()
+      ->group(group);
+  app.add_option("--impair-seed", f.seed, "seed of the jitter and loss draws")
+      ->capture_default_str()
+      ->group(group);
+  app.add_flag("--compensate", f.compensate,
+               "predict the own and the target's posture forward by the sample age (eq. 1)")
+      ->group(group);
+}
+
+core::Impairment impairment(const ImpairmentFlags& f) {
+  const core::Impairment i{f.delay_s, f.jitter_s, f.loss_pct / 100.0, f.seed};
+  i.validate();
+  return i;
+}
+
 }  // namespace twr::cli

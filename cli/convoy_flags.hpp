@@ -2,9 +2,11 @@
 // Command-line flags for a leader's profile and a follower's spacing.
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <optional>
 #include <string>
 
+#include "core/impairment.hpp"
 #include "core/profile.hpp"
 #include "core/spacing.hpp"
 
@@ -47,5 +49,19 @@ struct SpacingFlags {
 /// Adds --gap-s, --d0 and --gap-m (which excludes the other two).
 void add_spacing_flags(CLI::App& app, SpacingFlags& flags);
 core::Spacing spacing(const SpacingFlags& flags);
+
+struct ImpairmentFlags {
+  double delay_s = 0.0;
+  double jitter_s = 0.0;
+  double loss_pct = 0.0;
+  std::uint64_t seed = 1;
+  bool compensate = false;
+};
+
+/// Adds --delay, --jitter, --loss (percent), --impair-seed and --compensate: what the
+/// follower's input links do to its own and its target's states.
+void add_impairment_flags(CLI::App& app, ImpairmentFlags& flags);
+/// Throws std::invalid_argument naming the flag and value.
+core::Impairment impairment(const ImpairmentFlags& flags);
 
 }  // namespace twr::cli

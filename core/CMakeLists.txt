@@ -1,8 +1,10 @@
 # twr_core: the control maths. Eigen only; no DDS, no I/O.
 add_library(twr_core
   controllers.cpp
+  delayed_follower.cpp
   envelope.cpp
   follower.cpp
+  impairment.cpp
   latency.cpp
   metrics.cpp
   pole_design.cpp

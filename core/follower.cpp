@@ -14,7 +14,15 @@ bool Follower::observe_target(const TargetSample& sample) noexcept {
 }
 
 std::optional<FollowerStep> Follower::step(const Posture& own) noexcept {
-  const std::optional<Reference> ref = history_.reference(spacing_);
+  return step_to(own, history_.reference(spacing_));
+}
+
+std::optional<FollowerStep> Follower::step(const Posture& own, double now) noexcept {
+  return step_to(own, history_.reference(spacing_, now));
+}
+
+std::optional<FollowerStep> Follower::step_to(const Posture& own,
+                                              const std::optional<Reference>& ref) noexcept {
   if (!ref || !is_finite(own)) return std::nullopt;
   const PostureError e = body_frame_error(own, ref->pose);
   const std::optional<Velocity> cmd = tracker_.command(e, ref->velocity);

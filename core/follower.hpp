@@ -29,12 +29,17 @@ class Follower {
   /// target sample's time. std::nullopt when there is no target sample yet or the numbers
   /// are bad: the caller brakes. Never throws, never allocates.
   std::optional<FollowerStep> step(const Posture& own) noexcept;
+  /// The same against the reference at time `now`, predicting the target's path past its
+  /// newest sample (PathHistory::reference(spacing, now)).
+  std::optional<FollowerStep> step(const Posture& own, double now) noexcept;
 
   const Tracker& tracker() const noexcept { return tracker_; }
   const Spacing& spacing() const noexcept { return spacing_; }
   const PathHistory& history() const noexcept { return history_; }
 
  private:
+  std::optional<FollowerStep> step_to(const Posture& own, const std::optional<Reference>& ref) noexcept;
+
   Tracker tracker_;
   Spacing spacing_;
   PathHistory history_;

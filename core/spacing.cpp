@@ -76,12 +76,13 @@ bool PathHistory::push(const TargetSample& sample) noexcept {
   return true;
 }
 
-template <typename Key>
-std::size_t PathHistory::last_not_above(double value, Key key) const noexcept {
-  std::size_t lo = 0, hi = size_;  // first index with key > value lies in [lo, hi]
+// Index of the last entry of `v` with key(entry) <= value (0 if none).
+template <typename View, typename Key>
+std::size_t last_not_above(const View& v, double value, Key key) noexcept {
+  std::size_t lo = 0, hi = v.size();  // first index with key > value lies in [lo, hi]
   while (lo < hi) {
     const std::size_t mid = lo + (hi - lo) / 2;
-    if (key(at(mid)) <= value) {
+    if (key(v[mid]) <= value) {
       lo = mid + 1;
     } else {
       hi = mid;
@@ -92,19 +93,34 @@ std::size_t PathHistory::last_not_above(double value, Key key) const noexcept {
 
 std::optional<Reference> PathHistory::reference(const Spacing& spacing) const noexcept {
   if (size_ == 0) return std::nullopt;
-  const Entry& now = at(size_ - 1);
-  const Entry& first = at(0);
+  return reference_in(View{*this, nullptr}, spacing);
+}
+
+std::optional<Reference> PathHistory::reference(const Spacing& spacing, double now) const noexcept {
+  if (size_ == 0) return std::nullopt;
+  const Entry& last = at(size_ - 1);
+  const double age = now - last.sample.t;
+  if (!(age > 0.0) || !std::isfinite(age)) return reference_in(View{*this, nullptr}, spacing);
+  const Velocity& v = last.sample.velocity;
+  const Entry extra{{now, integrate_exact(last.sample.pose, v, age), v}, last.s + std::abs(v.u) * age};
+  return reference_in(View{*this, &extra}, spacing);
+}
+
+std::optional<Reference> PathHistory::reference_in(const View& v, const Spacing& spacing) const noexcept {
+  const std::size_t n = v.size();
+  const Entry& now = v[n - 1];
+  const Entry& first = v[0];
   const double s_goal = now.s - spacing.d0;
   const double t_goal = now.sample.t - spacing.gap_s;
 
   // s_T(t - gap_s): the target's distance travelled gap_s ago (0 before its first sample).
   const auto t_key = [](const Entry& e) { return e.sample.t; };
-  const std::size_t i = last_not_above(t_goal, t_key);
+  const std::size_t i = last_not_above(v, t_goal, t_key);
   double w = 0.0;
   double s_time = first.s;
-  if (t_goal >= first.sample.t && i + 1 < size_) {
-    const Entry& a = at(i);
-    const Entry& b = at(i + 1);
+  if (t_goal >= first.sample.t && i + 1 < n) {
+    const Entry& a = v[i];
+    const Entry& b = v[i + 1];
     w = (t_goal - a.sample.t) / (b.sample.t - a.sample.t);
     s_time = a.s + w * (b.s - a.s);
   } else if (t_goal >= first.sample.t) {
@@ -117,9 +133,9 @@ std::optional<Reference> PathHistory::reference(const Spacing& spacing) const no
     ref.time_branch = true;
     if (t_goal < first.sample.t) {
       ref.pose = first.sample.pose;  // at rest at its start before the first sample
-    } else if (i + 1 < size_) {
-      ref.pose = lerp(at(i).sample.pose, at(i + 1).sample.pose, w);
-      ref.velocity = lerp(at(i).sample.velocity, at(i + 1).sample.velocity, w);
+    } else if (i + 1 < n) {
+      ref.pose = lerp(v[i].sample.pose, v[i + 1].sample.pose, w);
+      ref.velocity = lerp(v[i].sample.velocity, v[i + 1].sample.velocity, w);
     } else {
       ref.pose = now.sample.pose;
       ref.velocity = now.sample.velocity;
@@ -142,14 +158,14 @@ std::optional<Reference> PathHistory::reference(const Spacing& spacing) const no
     return ref;
   }
   const auto s_key = [](const Entry& e) { return e.s; };
-  const std::size_t j = last_not_above(s_goal, s_key);
-  if (j + 1 >= size_) {
+  const std::size_t j = last_not_above(v, s_goal, s_key);
+  if (j + 1 >= n) {
     ref.pose = now.sample.pose;
     ref.velocity = {u_b, 0.0};
     return ref;
   }
-  const Entry& a = at(j);
-  const Entry& b = at(j + 1);
+  const Entry& a = v[j];
+  const Entry& b = v[j + 1];
   const double ds = b.s - a.s;  // > 0: s(b) > s_goal >= s(a)
   const double kappa = wrap_angle(b.sample.pose.psi - a.sample.pose.psi) / ds;  // [1/m]
   ref.pose = lerp(a.sample.pose, b.sample.pose, (s_goal - a.s) / ds);

@@ -60,6 +60,10 @@ class PathHistory {
 
   /// Reference at the newest sample's time; std::nullopt before the first sample.
   std::optional<Reference> reference(const Spacing& spacing) const noexcept;
+  /// Reference at time `now`, later than the newest sample: the path is extended by the
+  /// newest sample's pose predicted forward at its velocity (eq. 1) to `now` (delay
+  /// compensation). `now` not later than the newest sample: the same as reference().
+  std::optional<Reference> reference(const Spacing& spacing, double now) const noexcept;
 
   /// Drops samples no later reference under `spacing` can need (both terms of the min()
   /// only move forward).
@@ -77,9 +81,14 @@ class PathHistory {
   };
   const Entry& at(std::size_t i) const noexcept { return ring_[(head_ + i) % ring_.size()]; }
   Entry& at(std::size_t i) noexcept { return ring_[(head_ + i) % ring_.size()]; }
-  // Index of the last entry with key(entry) <= value (0 if none).
-  template <typename Key>
-  std::size_t last_not_above(double value, Key key) const noexcept;
+  // The history's entries, optionally followed by one predicted entry.
+  struct View {
+    const PathHistory& h;
+    const Entry* extra;
+    std::size_t size() const noexcept { return h.size_ + (extra ? 1 : 0); }
+    const Entry& operator[](std::size_t i) const noexcept { return i < h.size_ ? h.at(i) : *extra; }
+  };
+  std::optional<Reference> reference_in(const View& v, const Spacing& spacing) const noexcept;
 
   std::vector<Entry> ring_;
   std::size_t head_ = 0;

@@ -4,35 +4,71 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 
 #include "cli/controller_flags.hpp"
 #include "cli/convoy_flags.hpp"
 #include "cli/shutdown.hpp"
-#include "core/follower.hpp"
+#include "core/delayed_follower.hpp"
 #include "robot/node_flags.hpp"
 
 namespace {
 
-// The target's history gets every state (on_target); the step uses it up to the newest.
-twr::robot::Decision decide(twr::core::Follower& f, const twr::RobotState& own,
-                            const twr::RobotState& target) {
-  const auto step = f.step({own.x(), own.y(), own.psi()});
-  twr::robot::Decision d;
-  d.gap = std::hypot(target.x() - own.x(), target.y() - own.y());
-  if (!step) {  // no usable command: brake
-    d.command.mode(twr::BRAKE);
-    d.command.has_error(false);
+// The follower behind its input links. Clock axis: sim time in lockstep (deterministic),
+// CLOCK_MONOTONIC seconds in real time.
+class FollowerProcess {
+ public:
+  explicit FollowerProcess(twr::core::DelayedFollower link) : link_(std::move(link)) {}
+
+  void input(bool own, const twr::RobotState& s, const twr::robot::StepClock& received) {
+    const twr::core::TargetSample sample{s.sim_time(), {s.x(), s.y(), s.psi()}, {s.u(), s.r()}};
+    const double stamp = received.lockstep ? s.sim_time() : static_cast<double>(s.stamp_ns()) * 1e-9;
+    const double arrived = received.lockstep ? s.sim_time() : static_cast<double>(received.now_ns) * 1e-9;
+    if (own) {
+      link_.receive_own(sample, stamp, arrived);
+    } else {
+      link_.receive_target(sample, stamp, arrived);
+    }
+  }
+
+  twr::robot::Decision decide(const twr::RobotState& own, const twr::RobotState& target,
+                              const twr::robot::StepClock& clock) {
+    const double now = clock.lockstep ? own.sim_time() : static_cast<double>(clock.now_ns) * 1e-9;
+    const auto step = link_.step(now);
+    twr::robot::Decision d;
+    d.gap = std::hypot(target.x() - own.x(), target.y() - own.y());
+    const twr::core::LinkStats& stats = link_.stats();
+    d.inputs_dropped = stats.own_dropped + stats.target_dropped;
+    d.held_steps = stats.held_steps;
+    d.input_age_s = stats.own_age;
+    if (step) {
+      // The spacing error is the along-track error to the reference, x_e (eq. 8).
+      if (last_t_) l2_sum_ += step->error.x_e * step->error.x_e * (own.sim_time() - *last_t_);
+      last_t_ = own.sim_time();
+    }
+    d.spacing_l2 = std::sqrt(l2_sum_);
+    if (!step) {  // no usable command: brake
+      d.command.mode(twr::BRAKE);
+      d.command.has_error(false);
+      return d;
+    }
+    d.command.u(step->command.u);
+    d.command.r(step->command.r);
+    d.command.mode(twr::TRACK);
+    d.command.has_error(true);
+    d.command.x_e(step->error.x_e);
+    d.command.y_e(step->error.y_e);
+    d.command.psi_e(step->error.psi_e);
     return d;
   }
-  d.command.u(step->command.u);
-  d.command.r(step->command.r);
-  d.command.mode(twr::TRACK);
-  d.command.has_error(true);
-  d.command.x_e(step->error.x_e);
-  d.command.y_e(step->error.y_e);
-  d.command.psi_e(step->error.psi_e);
-  return d;
-}
+
+  const twr::core::DelayedFollower& link() const { return link_; }
+
+ private:
+  twr::core::DelayedFollower link_;
+  std::optional<double> last_t_;
+  double l2_sum_ = 0.0;
+};
 
 }  // namespace
 
@@ -41,6 +77,7 @@ int main(int argc, char** argv) {
   twr::robot::NodeFlags node_flags;
   twr::cli::ControllerFlags controller;
   twr::cli::SpacingFlags spacing;
+  twr::cli::ImpairmentFlags impair;
   unsigned id = 1;
   std::optional<unsigned> target;
   double silent_after = std::numeric_limits<double>::infinity();
@@ -52,6 +89,7 @@ int main(int argc, char** argv) {
   twr::robot::add_node_flags(app, node_flags);
   twr::cli::add_controller_flags(app, controller);
   twr::cli::add_spacing_flags(app, spacing);
+  twr::cli::add_impairment_flags(app, impair);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -61,20 +99,25 @@ int main(int argc, char** argv) {
     twr::cli::install_shutdown_handlers();
     const unsigned tracked = target.value_or(id - 1);
     if (tracked == id) throw std::invalid_argument("--target must differ from --id (" + std::to_string(id) + ")");
-    twr::core::Follower follower(
-        twr::core::Tracker(twr::cli::controller_spec(controller), twr::cli::tracker_options(controller)),
-        twr::cli::spacing(spacing));
+    twr::core::Impairment link = twr::cli::impairment(impair);
+    link.seed += id;  // as the offline runner does: one stream per robot
+    FollowerProcess follower(twr::core::DelayedFollower(
+        twr::core::Follower(twr::core::Tracker(twr::cli::controller_spec(controller),
+                                               twr::cli::tracker_options(controller)),
+                            twr::cli::spacing(spacing)),
+        link, impair.compensate));
     twr::robot::NodeConfig node =
         twr::robot::node_config(node_flags, "twr-follower-" + std::to_string(id), id);
     node.target = tracked;
-    node.controller = follower.tracker().name();
+    node.controller = follower.link().follower().tracker().name();
     node.silent_after_s = silent_after;
-    twr::robot::RobotNode robot(node, [&follower](const twr::RobotState& own,
-                                                  const twr::RobotState* tgt) {
-          return decide(follower, own, *tgt);
-        },
-        [&follower](const twr::RobotState& t) {
-          follower.observe_target({t.sim_time(), {t.x(), t.y(), t.psi()}, {t.u(), t.r()}});
+    node.wait_for_roster = true;  // the links' clock axis depends on the world's mode
+    twr::robot::RobotNode robot(
+        node,
+        [&follower](const twr::RobotState& own, const twr::RobotState* tgt,
+                    const twr::robot::StepClock& clock) { return follower.decide(own, *tgt, clock); },
+        [&follower](bool own, const twr::RobotState& s, const twr::robot::StepClock& received) {
+          follower.input(own, s, received);
         });
     return robot.run();
   } catch (const std::exception& e) {

@@ -19,10 +19,10 @@ using Clock = std::chrono::steady_clock;
 namespace {
 }  // namespace
 
-RobotNode::RobotNode(const NodeConfig& config, ControlFn control, TargetFn on_target)
+RobotNode::RobotNode(const NodeConfig& config, ControlFn control, InputFn on_input)
     : config_(config),
       control_(std::move(control)),
-      on_target_(std::move(on_target)),
+      on_input_(std::move(on_input)),
       participant_(config.domain, config.process_name, config.transport),
       cmd_writer_(participant_, comm::cmd_topic(config.id), comm::kCmdProfile),
       status_writer_(participant_, comm::status_topic(config.id), comm::kStatusProfile) {
@@ -78,6 +78,7 @@ void RobotNode::on_roster(const twr::Roster& roster) {
   if (!listed) {
     roster_error_ = "robot " + std::to_string(config_.id) + " is not in the world's roster";
   }
+  lockstep_ = roster.lockstep();
   if (roster.state() == twr::RUN_FINISHED) run_end_ = 0;
   if (roster.state() == twr::RUN_ABORTED) run_end_ = 2;
   end_detail_ = roster.detail();
@@ -88,16 +89,18 @@ void RobotNode::on_state(bool own, const twr::RobotState& state) {
   std::lock_guard lock(mutex_);
   last_state_ = Clock::now();
   got_state_ = true;
+  // Not even held until the world's mode is known: the lockstep world re-sends it.
+  if (config_.wait_for_roster && !lockstep_) return;
   auto& slot = own ? own_ : target_;
   const bool newer = !slot || state.seq() > slot->seq();
+  const std::int64_t now = comm::monotonic_ns();
   if (own && newer) {
-    const std::int64_t now = comm::monotonic_ns();
     hop_.add(static_cast<double>(now - state.stamp_ns()) * 1e-3);
     if (last_own_arrival_ns_ != 0) interarrival_.add(static_cast<double>(now - last_own_arrival_ns_) * 1e-3);
     last_own_arrival_ns_ = now;
   }
   if (newer) slot = state;
-  if (!own && newer && on_target_) on_target_(state);
+  if (newer && on_input_) on_input_(own, state, StepClock{lockstep_.value_or(false), now});
   if (config_.rate_hz > 0.0) return;  // the timer thread runs the controller
   // A repeated own state asks for the answer again (the world lost it).
   const bool resend = own && !newer;
@@ -123,7 +126,8 @@ void RobotNode::answer_locked(bool resend) {
 
 void RobotNode::compute_locked() {
   const std::int64_t t0 = comm::monotonic_ns();
-  Decision d = control_(*own_, config_.target ? &*target_ : nullptr);
+  Decision d = control_(*own_, config_.target ? &*target_ : nullptr,
+                        StepClock{lockstep_.value_or(false), t0});
   const double loop_us = static_cast<double>(comm::monotonic_ns() - t0) * 1e-3;
   twr::VelocityCommand& cmd = d.command;
   cmd.id(config_.id);
@@ -163,7 +167,8 @@ void RobotNode::timer_loop() {
     due += period;
     lock.lock();
     // The newest states, whatever their steps; only when the world has moved on.
-    if (own_ && (!config_.target || target_) && (!answered_ || own_->seq() > *answered_)) {
+    if (own_ && (!config_.target || target_) && (!answered_ || own_->seq() > *answered_) &&
+        (!config_.wait_for_roster || lockstep_)) {
       compute_locked();
     }
   }
@@ -192,6 +197,10 @@ void RobotNode::publish_status(const twr::RobotState& own, const Decision& d) {
   s.hop_max_us(hop_.max());
   s.jitter_us(interarrival_.stddev());
   s.jitter_p99_p50_us(interarrival_.percentile(0.99) - interarrival_.percentile(0.5));
+  s.spacing_l2(d.spacing_l2);
+  s.inputs_dropped(d.inputs_dropped);
+  s.held_steps(d.held_steps);
+  s.input_age_ms(d.input_age_s * 1e3);
   s.health(d.command.mode() == twr::TRACK ? twr::OK : twr::NO_COMMAND);
   status_writer_.write(s);
 }

@@ -34,6 +34,9 @@ namespace twr::robot {
 struct Decision {
   twr::VelocityCommand command;  ///< u, r, mode, has_error, x_e, y_e, psi_e filled in
   double gap = 0.0;              ///< distance to the target [m]
+  double spacing_l2 = 0.0;       ///< sqrt(sum x_e^2 dt) so far [m s^0.5]
+  std::uint64_t inputs_dropped = 0, held_steps = 0;
+  double input_age_s = 0.0;      ///< age of the own state acted on [s]
 };
 
 /// Where the controller runs when it answers every state.
@@ -56,18 +59,30 @@ struct NodeConfig {
   /// Fault injection: from this sim time on, write no command (the robot goes silent but
   /// keeps running) [s]. Infinity: never.
   double silent_after_s = std::numeric_limits<double>::infinity();
+  /// Run the controller only once the roster has said which mode the world is in (the
+  /// follower's input impairment acts in sim time in lockstep, on the wall clock otherwise).
+  bool wait_for_roster = false;
+};
+
+/// When a control call happens: the world's mode (from its roster; real time until the
+/// roster is in) and CLOCK_MONOTONIC now.
+struct StepClock {
+  bool lockstep = false;
+  std::int64_t now_ns = 0;
 };
 
 /// Own state, the target's state (followers; null for the leader) -> decision.
 /// Called at most once per world step, on the listener thread. Must not throw.
-using ControlFn = std::function<Decision(const twr::RobotState& own, const twr::RobotState* target)>;
-/// Each new target state, in seq order, before any control call that uses it.
-using TargetFn = std::function<void(const twr::RobotState& target)>;
+using ControlFn = std::function<Decision(const twr::RobotState& own, const twr::RobotState* target,
+                                         const StepClock& clock)>;
+/// Each new state (own: true for the robot's own, false for its target's), in seq order per
+/// topic, with the CLOCK_MONOTONIC time it was received, before any control call.
+using InputFn = std::function<void(bool own, const twr::RobotState& state, const StepClock& received)>;
 
 class RobotNode {
  public:
   /// Creates the participant and endpoints; throws std::runtime_error naming what failed.
-  RobotNode(const NodeConfig& config, ControlFn control, TargetFn on_target = {});
+  RobotNode(const NodeConfig& config, ControlFn control, InputFn on_input = {});
   ~RobotNode();
 
   /// Blocks until the world reports the run finished (returns 0) or aborted (returns 2),
@@ -88,7 +103,7 @@ class RobotNode {
 
   NodeConfig config_;
   ControlFn control_;
-  TargetFn on_target_;
+  InputFn on_input_;
   comm::Participant participant_;
   comm::Writer<twr::VelocityCommand> cmd_writer_;
   comm::Writer<twr::TrackerStatus> status_writer_;
@@ -107,6 +122,7 @@ class RobotNode {
   std::chrono::steady_clock::time_point last_state_;
   bool got_state_ = false;
   int run_end_ = -1;  // 0 finished, 2 aborted
+  std::optional<bool> lockstep_;  // from the roster
   std::string end_detail_, roster_error_;
   std::condition_variable work_cv_;  // kThread: wakes the worker
   bool work_ = false, resend_ = false, stop_ = false;

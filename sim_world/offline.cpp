@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "core/follower.hpp"
+#include "core/delayed_follower.hpp"
 
 namespace twr::sim {
 
@@ -67,7 +67,7 @@ Proximity run_offline(const Scenario& scenario, const core::ControllerSpec& cont
     bodies.push_back({r.id, r.start, scenario.limits});
   }
   std::vector<std::size_t> target(scenario.robots.size(), 0);
-  std::vector<core::Follower> followers;
+  std::vector<core::DelayedFollower> followers;
   const core::Tracker tracker(controller, options.tracker);
   for (std::size_t i = 1; i < scenario.robots.size(); ++i) {
     const auto it = index.find(scenario.robots[i].target);
@@ -77,7 +77,9 @@ Proximity run_offline(const Scenario& scenario, const core::ControllerSpec& cont
                                   std::to_string(scenario.robots[i].target));
     }
     target[i] = it->second;
-    followers.emplace_back(tracker, scenario.spacing);
+    core::Impairment link = options.impairment;
+    link.seed += static_cast<std::uint64_t>(scenario.robots[i].id);
+    followers.emplace_back(core::Follower(tracker, scenario.spacing), link, options.compensate);
   }
   World world(std::move(bodies), options.dt);
   const core::LeaderProfile leader(scenario.profile, scenario.robots[0].start, duration,
@@ -95,9 +97,10 @@ Proximity run_offline(const Scenario& scenario, const core::ControllerSpec& cont
     commands[0] = leader.at(t);
     for (std::size_t i = 1; i < states.size(); ++i) {
       const BodyState& ref = states[target[i]];
-      core::Follower& f = followers[i - 1];
-      f.observe_target({t, ref.pose, ref.velocity});
-      const auto out = f.step(states[i].pose);
+      core::DelayedFollower& f = followers[i - 1];
+      f.receive_own({t, states[i].pose, states[i].velocity}, t, t);
+      f.receive_target({t, ref.pose, ref.velocity}, t, t);
+      const auto out = f.step(t);
       errors[i] = out ? std::optional(out->error) : std::nullopt;
       // No usable command: brake (the world treats zero as a stop).
       commands[i] = out ? out->command : core::Velocity{};

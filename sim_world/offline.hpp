@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/controllers.hpp"
+#include "core/impairment.hpp"
 #include "core/posture.hpp"
 #include "core/profile.hpp"
 #include "core/spacing.hpp"
@@ -60,6 +61,10 @@ struct OfflineOptions {
   double dt = 0.001;               ///< [s]
   std::optional<double> duration;  ///< [s]; the scenario's when empty
   core::TrackerOptions tracker;
+  /// What every follower's input links do (in sim time), and whether it predicts; the
+  /// random streams are seeded with impairment.seed + robot id, as the live follower does.
+  core::Impairment impairment;
+  bool compensate = false;
 };
 
 /// Closest approach of any two robot centres over the run.

@@ -1,0 +1,60 @@
+#pragma once
+// A follower whose inputs (its own state and its target's) come through impaired links
+// (core/impairment.hpp), optionally compensating by kinematic prediction.
+//
+// Every step uses the newest own state and every target state the links have delivered
+// by then. Without compensation the follower acts on them as they are: a step with nothing
+// new delivered repeats the last command (a held command). With compensation the own
+// posture is predicted forward by its sample age, and the reference is taken at the
+// target sample's time plus its age, with the target's path extended by prediction
+// (eq. 1 with the sample's velocity held). With no impairment and no compensation this is
+// exactly core::Follower.
+
+#include <cstdint>
+#include <optional>
+
+#include "core/follower.hpp"
+#include "core/impairment.hpp"
+
+namespace twr::core {
+
+/// What the links did so far.
+struct LinkStats {
+  std::uint64_t own_dropped = 0, target_dropped = 0;
+  std::uint64_t held_steps = 0;  ///< steps with no new own state delivered
+  double own_age = 0.0;          ///< age of the own state the last step used [s]
+  double target_age = 0.0;       ///< age of the newest target state at the last step [s]
+};
+
+class DelayedFollower {
+ public:
+  /// Throws std::invalid_argument for a bad impairment (and as core::Follower does).
+  DelayedFollower(Follower follower, const Impairment& impairment, bool compensate);
+
+  /// A state of the follower itself (or of its target) reached the process at `arrived`,
+  /// sent at `stamp`, both on the link's clock axis (sim time in lockstep).
+  void receive_own(const TargetSample& state, double stamp, double arrived);
+  void receive_target(const TargetSample& state, double stamp, double arrived);
+
+  /// Delivers what the links hold for `now`, then steps the follower (see the file
+  /// comment). std::nullopt before the first own and target state, or on bad numbers.
+  std::optional<FollowerStep> step(double now) noexcept;
+
+  const Follower& follower() const noexcept { return follower_; }
+  bool compensating() const noexcept { return compensate_; }
+  const LinkStats& stats() const noexcept { return stats_; }
+
+ private:
+  struct Stamped {
+    TargetSample state;
+    double stamp;
+  };
+  Follower follower_;
+  bool compensate_;
+  DelayLine<Stamped> own_line_, target_line_;
+  std::optional<Stamped> own_, target_;
+  bool fresh_own_ = false;
+  LinkStats stats_;
+};
+
+}  // namespace twr::core
