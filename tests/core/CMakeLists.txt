@@ -1,4 +1,5 @@
 add_executable(twr_core_test
+  impairment_test.cpp
   latency_test.cpp
   leader_profile_test.cpp
   metrics_test.cpp
