@@ -1,5 +1,6 @@
 #include "core/delayed_follower.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace twr::core {
@@ -46,8 +47,23 @@ std::optional<FollowerStep> DelayedFollower::step(double now) noexcept {
   if (!compensate_) return follower_.step(own_->state.pose);
   // Eq. (1) forward by the measured ages: the own posture, and the target's path up to
   // the time it has reached by now.
-  const Posture own = predict(own_->state.pose, own_->state.velocity, stats_.own_age);
-  return follower_.step(own, target_->state.t + stats_.target_age);
+  auto out = follower_.step(predict_own(now), target_->state.t + stats_.target_age);
+  sent_.push_back({now, out ? out->command : Velocity{}});  // no command: the world brakes
+  return out;
+}
+
+Posture DelayedFollower::predict_own(double now) {
+  const double since = own_->stamp;
+  while (!sent_.empty() && sent_.front().at < since) sent_.pop_front();  // acted before it
+  Posture pose = own_->state.pose;
+  Velocity v = own_->state.velocity;  // in force until the first command sent since
+  double t = since;
+  for (const Sent& c : sent_) {
+    pose = predict(pose, v, c.at - t);
+    t = std::max(t, c.at);
+    v = c.command;
+  }
+  return predict(pose, v, now - t);
 }
 
 }  // namespace twr::core

@@ -5,12 +5,14 @@
 // Every step uses the newest own state and every target state the links have delivered
 // by then. Without compensation the follower acts on them as they are: a step with nothing
 // new delivered repeats the last command (a held command). With compensation the own
-// posture is predicted forward by its sample age, and the reference is taken at the
-// target sample's time plus its age, with the target's path extended by prediction
-// (eq. 1 with the sample's velocity held). With no impairment and no compensation this is
+// posture is predicted forward over its sample age by eq. (1) with the commands this
+// follower has sent since that state (each from the time it was sent: a Smith predictor
+// with the unicycle as its model), and the reference is taken at the target sample's time
+// plus its age, with the target's path extended by eq. (1) with its velocity held. With no impairment and no compensation this is
 // exactly core::Follower.
 
 #include <cstdint>
+#include <deque>
 #include <optional>
 
 #include "core/follower.hpp"
@@ -52,7 +54,15 @@ class DelayedFollower {
   Follower follower_;
   bool compensate_;
   DelayLine<Stamped> own_line_, target_line_;
+  struct Sent {
+    double at;
+    Velocity command;
+  };
+  // The own posture at `now`, from the own state and the commands sent since.
+  Posture predict_own(double now);
+
   std::optional<Stamped> own_, target_;
+  std::deque<Sent> sent_;  // commands sent since the own state in use, oldest first
   bool fresh_own_ = false;
   LinkStats stats_;
 };

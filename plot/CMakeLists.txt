@@ -1,6 +1,6 @@
 # twr_plot: reading recordings and monitor CSVs, and writing the gnuplot script that draws
 # them (no DDS). twr-plot: the command.
-add_library(twr_plot csv.cpp figures.cpp latency.cpp recording.cpp)
+add_library(twr_plot convoy_score.cpp csv.cpp figures.cpp latency.cpp recording.cpp)
 target_include_directories(twr_plot PUBLIC ${PROJECT_SOURCE_DIR})
 # twr_world for the recording's header (twr::sim::kCsvHeader), so the two cannot drift.
 target_link_libraries(twr_plot PUBLIC twr_world)

@@ -46,7 +46,7 @@ Recording read_recording(const std::string& path) {
     auto [it, added] = index.try_emplace(static_cast<int>(id), rec.robots.size());
     if (added) rec.robots.push_back({static_cast<int>(id), static_cast<int>(target), {}});
     rec.robots[it->second].samples.push_back(
-        {num(0), num(3), num(4), num(5), num(8), num(9), num(10)});
+        {num(0), num(3), num(4), num(5), num(6), num(7), num(8), num(9), num(10)});
   }
   if (rec.robots.empty()) throw std::runtime_error(path + ": a header but no rows");
   return rec;

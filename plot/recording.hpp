@@ -13,6 +13,8 @@ struct Sample {
   double x = 0.0;    ///< [m]
   double y = 0.0;    ///< [m]
   double psi = 0.0;  ///< [rad]
+  double u = 0.0;    ///< [m/s] over the step that ended at t
+  double r = 0.0;    ///< [rad/s]
   double x_e = 0.0;    ///< body-frame error to the reference [m]; NaN when the row has none
   double y_e = 0.0;    ///< [m]; NaN when the row has none
   double psi_e = 0.0;  ///< [rad]; NaN when the row has none

@@ -46,6 +46,7 @@ struct Flags {
   twr::cli::ControllerFlags controller;
   twr::cli::ProfileFlags profile;
   twr::cli::SpacingFlags spacing;
+  twr::cli::ImpairmentFlags impairment;
   bool spacing_given = false;
   bool wheel_speed_given = false;
 };
@@ -98,6 +99,8 @@ int run_offline_command(const Flags& f, const twr::sim::Scenario& scenario) {
   twr::sim::OfflineOptions options;
   options.dt = f.dt;
   options.tracker = twr::cli::tracker_options(f.controller);
+  options.impairment = twr::cli::impairment(f.impairment);
+  options.compensate = f.impairment.compensate;
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(nullptr, &std::fclose);
   std::FILE* out = stdout;
   if (f.csv != "-") {
@@ -246,8 +249,9 @@ int main(int argc, char** argv) {
   twr::cli::add_controller_flags(app, f.controller);
   twr::cli::add_profile_flags(app, f.profile);
   twr::cli::add_spacing_flags(app, f.spacing);
+  twr::cli::add_impairment_flags(app, f.impairment);
   app.footer(
-      "Offline, the controller, profile and spacing flags configure the in-process leader and "
+      "Offline, the controller, profile, spacing and input impairment flags configure the in-process leader and "
       "followers (--max-wheel-speed and --track-width also limit the world). Live, the robots "
       "are separate processes (twr-leader, twr-follower) and only the world flags apply. "
       "Default limits: 1.5 m/s wheel speed, 3 m/s^2 wheel acceleration, 0.3 m track; the paper "

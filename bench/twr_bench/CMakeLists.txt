@@ -1,5 +1,6 @@
 # twr-bench: latency floor, own state hop, scaling and lockstep benchmarks (bench/README.md).
-add_executable(twr-bench main.cpp common.cpp process.cpp floor.cpp convoy.cpp scale.cpp)
-target_link_libraries(twr-bench PRIVATE twr_comm twr_core twr_cli twr_launch nlohmann_json::nlohmann_json)
+add_executable(twr-bench main.cpp common.cpp process.cpp floor.cpp convoy.cpp scale.cpp sweep.cpp
+  sweep_plot.cpp)
+target_link_libraries(twr-bench PRIVATE twr_comm twr_core twr_cli twr_launch twr_plot nlohmann_json::nlohmann_json)
 twr_program_paths(twr-bench twr-sim twr-leader twr-follower twr-monitor)
 twr_warnings(twr-bench)

@@ -104,4 +104,25 @@ std::vector<int> parse_int_list(const std::string& text) {
   return out;
 }
 
+std::vector<double> parse_number_list(const std::string& flag, const std::string& text, double lo, double hi) {
+  std::vector<double> out;
+  std::istringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    double v = 0;
+    std::size_t used = 0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || !(v >= lo && v < hi)) {
+      throw std::invalid_argument(flag + ": expected numbers in [" + fmt(lo) + ", " + fmt(hi) +
+                                  ") separated by commas (got '" + item + "' in '" + text + "')");
+    }
+    out.push_back(v);
+  }
+  if (out.empty()) throw std::invalid_argument(flag + ": empty list '" + text + "'");
+  return out;
+}
+
 }  // namespace twr::bench

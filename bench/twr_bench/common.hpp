@@ -78,5 +78,8 @@ double load_average();
 
 // Parses "1,4,16" into integers; throws std::invalid_argument naming the text.
 std::vector<int> parse_int_list(const std::string& text);
+// Parses "0,25.5,100" into numbers in [lo, hi); throws std::invalid_argument naming the
+// flag and the item.
+std::vector<double> parse_number_list(const std::string& flag, const std::string& text, double lo, double hi);
 
 }  // namespace twr::bench

@@ -5,6 +5,7 @@
 //   twr-bench scale    real-time convoys of 1 .. 100 followers: loop latency, misses, CPU, PSS
 //   twr-bench lockstep steps/s of a lockstep convoy
 //   twr-bench all      all four
+//   twr-bench sweep    tracking error against injected input delay and loss; string stability
 //
 // Global: --json FILE, --quick, --logs DIR, --domains A-B (default 80-99).
 #include <unistd.h>
@@ -21,6 +22,7 @@
 #include "bench/twr_bench/common.hpp"
 #include "bench/twr_bench/convoy.hpp"
 #include "bench/twr_bench/floor.hpp"
+#include "bench/twr_bench/sweep.hpp"
 #include "cli/shutdown.hpp"
 
 namespace {
@@ -93,6 +95,33 @@ int main(int argc, char** argv) {
 
   auto* all_cmd = app.add_subcommand("all", "floor, hop, scale and lockstep with their defaults");
 
+  SweepOptions sweep_o;
+  std::optional<std::string> sweep_delays, sweep_losses;
+  std::optional<double> sweep_duration, sweep_settle;
+  std::string sweep_controllers = "2c,3c";
+  bool sweep_no_rt = false, sweep_no_string = false;
+  auto* sweep_cmd = app.add_subcommand(
+      "sweep", "tracking error against injected input delay and loss (lockstep grid, LAS vs GAS, with and "
+               "without compensation, one real-time spot check per curve) and string stability; PNGs");
+  sweep_cmd->add_option("--delays", sweep_delays, "added delays [ms] (default 0,10,20,30,50,75,100,150,200; --quick 0,100,200)");
+  sweep_cmd->add_option("--losses", sweep_losses, "input loss [%] (default 0,10,20,30,40,50; --quick 0,25,50)");
+  sweep_cmd->add_option("--controllers", sweep_controllers, "paper table rows to compare")->capture_default_str();
+  sweep_cmd->add_option("--jitter", sweep_o.jitter_ms, "jitter added at every delay point, U[0, J) [ms]")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  sweep_cmd->add_option("--followers", sweep_o.followers, "followers in the grid's chain")
+      ->check(CLI::Range(1, 30))->capture_default_str();
+  sweep_cmd->add_option("--string-followers", sweep_o.string_followers, "followers in the string-stability chain")
+      ->check(CLI::Range(2, 30))->capture_default_str();
+  sweep_cmd->add_option("--duration", sweep_duration, "sim time per run [s] (default 30; --quick 20)")
+      ->check(CLI::PositiveNumber);
+  sweep_cmd->add_option("--settle", sweep_settle, "errors count from this sim time on [s] (default 12; --quick 8)")
+      ->check(CLI::NonNegativeNumber);
+  sweep_cmd->add_option("--unstable", sweep_o.unstable_m, "a worst max error at least this is unstable [m]")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  sweep_cmd->add_flag("--no-realtime", sweep_no_rt, "skip the real-time spot checks");
+  sweep_cmd->add_flag("--no-string", sweep_no_string, "skip the string-stability runs");
+  sweep_cmd->add_option("--out", sweep_o.out_dir, "directory of the PNGs and their data")->capture_default_str();
+
   int peer_domain = 0, peer_samples = 0, peer_warmup = 0;
   double peer_rate = 100;
   auto* peer_cmd = app.add_subcommand("floor-peer", "");  // hidden: the floor's writer process
@@ -102,7 +131,7 @@ int main(int argc, char** argv) {
   peer_cmd->add_option("--samples", peer_samples)->required();
   peer_cmd->add_option("--warmup", peer_warmup)->required();
 
-  for (auto* sc : {floor_cmd, hop_cmd, scale_cmd, lock_cmd, all_cmd}) sc->fallthrough();
+  for (auto* sc : {floor_cmd, hop_cmd, scale_cmd, lock_cmd, all_cmd, sweep_cmd}) sc->fallthrough();
 
   try {
     app.parse(argc, argv);
@@ -168,6 +197,27 @@ int main(int argc, char** argv) {
       lock_o.steps = lock_steps.value_or(quick ? 2000 : 5000);
       lock_o.reps = lock_reps.value_or(quick ? 1 : 3);
       out["lockstep"] = run_lockstep(ctx, lock_o);
+    }
+    if (sweep_cmd->parsed()) {
+      if (sweep_delays) sweep_o.delays_ms = parse_number_list("--delays", *sweep_delays, 0, 10'000);
+      else if (quick) sweep_o.delays_ms = {0, 100, 200};
+      if (sweep_losses) sweep_o.losses_pct = parse_number_list("--losses", *sweep_losses, 0, 100);
+      else if (quick) sweep_o.losses_pct = {0, 25, 50};
+      sweep_o.controllers.clear();
+      for (std::size_t a = 0; a <= sweep_controllers.size();) {
+        const std::size_t b = std::min(sweep_controllers.find(',', a), sweep_controllers.size());
+        if (b > a) sweep_o.controllers.push_back(sweep_controllers.substr(a, b - a));
+        a = b + 1;
+      }
+      if (sweep_o.controllers.empty()) throw std::invalid_argument("--controllers: none given");
+      sweep_o.duration_s = sweep_duration.value_or(quick ? 20.0 : 30.0);
+      sweep_o.settle_s = sweep_settle.value_or(quick ? 8.0 : 12.0);
+      if (sweep_o.settle_s >= sweep_o.duration_s) {
+        throw std::invalid_argument("--settle (" + std::to_string(sweep_o.settle_s) + " s) must be below --duration");
+      }
+      sweep_o.realtime = !sweep_no_rt;
+      sweep_o.string_runs = !sweep_no_string;
+      out["sweep"] = run_sweep(ctx, sweep_o);
     }
   } catch (const Interrupted&) {
     std::fprintf(stderr, "twr-bench: interrupted; every child stopped\n");

@@ -121,34 +121,62 @@ TEST(DelayedFollower, WithoutImpairmentIsTheFollowerItself) {
   EXPECT_EQ(linked.stats().held_steps, 0u);
 }
 
-TEST(DelayedFollower, CompensationUndoesAPureDelayAtConstantVelocity) {
-  // Own robot and target both on the same constant turn: a delayed sample predicted by
-  // its age is exactly where the robot is now, so the compensated step sees what an
-  // undelayed follower sees.
-  const Spacing spacing{0.5, 0.3};
-  Follower undelayed(las_2c(), spacing);
+TEST(DelayedFollower, CompensationSeesTheTruePresentInClosedLoop) {
+  // A follower 0.2 s behind on every input, compensating, in closed loop with eq. (1) as
+  // the plant, behind a target on a constant turn (it has been on it since t = -5). Its
+  // prediction replays its own commands, so the error it acts on is its true error now;
+  // and the target's path extended at constant velocity is the true path, so its
+  // reference is the one an undelayed follower would use.
+  const Spacing spacing{1.0, 0.3};
+  const double dt = 0.01;
+  PathHistory truth(4096);
   DelayedFollower delayed(Follower(las_2c(), spacing), {0.2, 0.0, 0.0, 1}, true);
-  for (int k = 0; k <= 400; ++k) {
-    const double t = k * 0.01;
-    const TargetSample target = turning_target(t);
-    const TargetSample own = turning_target(t - 0.7);
-    undelayed.observe_target(target);
-    delayed.receive_own(own, t, t);
+  Posture b{-1.5, 0.3, 0.1};
+  int checked = 0;
+  for (int k = -500; k <= 600; ++k) {
+    const double t = k * dt;
+    const TargetSample target{t, predict({0.0, 0.0, 0.0}, {1.0, 0.2}, t), {1.0, 0.2}};
+    truth.push(target);
+    delayed.receive_own({t, b, {}}, t, t);
     delayed.receive_target(target, t, t);
-    const auto want = undelayed.step(own.pose);
-    const auto got = delayed.step(t);
-    if (t < 0.2 - 1e-9) {
-      EXPECT_FALSE(got);  // nothing delivered yet
-      continue;
+    const auto cb = delayed.step(t);
+    if (cb && k > -480) {
+      const PostureError e = body_frame_error(b, cb->reference.pose);
+      EXPECT_NEAR(cb->error.x_e, e.x_e, 1e-9) << "t = " << t;
+      EXPECT_NEAR(cb->error.y_e, e.y_e, 1e-9) << "t = " << t;
+      const Reference want = *truth.reference(spacing);
+      EXPECT_NEAR(cb->reference.pose.x, want.pose.x, 1e-9) << "t = " << t;
+      EXPECT_NEAR(cb->reference.pose.y, want.pose.y, 1e-9) << "t = " << t;
+      ++checked;
     }
-    ASSERT_TRUE(want && got);
-    if (t > 1.5) {  // once the delayed history covers t - gap_s
-      EXPECT_NEAR(got->error.x_e, want->error.x_e, 1e-9) << "t = " << t;
-      EXPECT_NEAR(got->error.y_e, want->error.y_e, 1e-9) << "t = " << t;
-      EXPECT_NEAR(got->command.r, want->command.r, 1e-9) << "t = " << t;
-    }
+    b = integrate_exact(b, cb ? cb->command : Velocity{}, dt);
   }
+  EXPECT_GT(checked, 1000);
   EXPECT_NEAR(delayed.stats().own_age, 0.2, 1e-9);
+}
+
+// A target at rest at the origin until t = 1, then on a constant turn (u = 1, r = 0.2).
+TargetSample starting_target(double t) {
+  if (t <= 1.0) return {t, {0.0, 0.0, 0.0}, {}};
+  return {t, predict({0.0, 0.0, 0.0}, {1.0, 0.2}, t - 1.0), {1.0, 0.2}};
+}
+
+TEST(DelayedFollower, WithoutCompensationADelayMovesThePath) {
+  const Spacing spacing{0.5, 0.5};
+  Follower undelayed(las_2c(), spacing);
+  DelayedFollower delayed(Follower(las_2c(), spacing), {0.2, 0.0, 0.0, 1}, false);
+  Posture a{-0.5, 0.0, 0.0}, b = a;
+  for (int k = 0; k <= 600; ++k) {
+    const double t = k * 0.01;
+    undelayed.observe_target(starting_target(t));
+    delayed.receive_own({t, b, {}}, t, t);
+    delayed.receive_target(starting_target(t), t, t);
+    const auto ca = undelayed.step(a);
+    const auto cb = delayed.step(t);
+    a = integrate_exact(a, ca->command, 0.01);
+    b = integrate_exact(b, cb ? cb->command : Velocity{}, 0.01);
+  }
+  EXPECT_GT(std::hypot(a.x - b.x, a.y - b.y), 0.05);
 }
 
 TEST(DelayedFollower, ALostOwnStateHoldsTheStep) {

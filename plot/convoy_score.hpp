@@ -1,0 +1,41 @@
+#pragma once
+// How well a recorded convoy tracked, judged from the true states alone: each follower's
+// reference is rebuilt from its target's recorded states with the convoy's spacing
+// policy (core/spacing.hpp), so an error the follower could not see (its inputs were
+// delayed or lost) is counted too.
+
+#include <vector>
+
+#include "core/spacing.hpp"
+#include "plot/recording.hpp"
+
+namespace twr::plot {
+
+struct FollowerScore {
+  int id = 0;
+  int target = 0;
+  int position = 0;        ///< 1: right behind the leader
+  double max_error = 0.0;  ///< max |(x_e, y_e)| to the true reference from t_from on [m]
+  double rms_error = 0.0;  ///< RMS of the same [m]
+  /// Spacing error: x_e, the along-track error to the true reference (eq. 8); its L2
+  /// norm over the whole run, sqrt(sum x_e^2 dt) [m s^0.5].
+  double spacing_l2 = 0.0;
+  /// spacing_l2 over the target's (NaN when the target is the leader): above 1 the error
+  /// grows down the chain (string instability).
+  double string_ratio = 0.0;
+  bool finite = true;  ///< every recorded state and error was a number
+};
+
+struct ConvoyScore {
+  std::vector<FollowerScore> followers;  ///< in the recording's order
+  double worst_max_error = 0.0;          ///< over the followers [m]
+  double worst_rms_error = 0.0;          ///< [m]
+  double max_string_ratio = 0.0;         ///< NaN with fewer than two followers in a chain
+};
+
+/// Scores every follower of `rec` (a robot with a target) against `spacing`, the errors
+/// from sim time `t_from` on. Throws std::invalid_argument when a follower's target is
+/// not in the recording or its rows do not line up with the target's.
+ConvoyScore score_convoy(const Recording& rec, const core::Spacing& spacing, double t_from);
+
+}  // namespace twr::plot
