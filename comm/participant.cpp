@@ -3,6 +3,7 @@
 #include <arpa/inet.h>
 #include <fastdds/rtps/transport/TransportInterface.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <ifaddrs.h>
 #include <netinet/in.h>
@@ -111,6 +112,26 @@ void apply_transport(const Transport& transport, fdds::DomainParticipantQos& qos
         auto copy = std::make_shared<Udp>(*udp);
         copy->maxInitialPeersRange = transport.max_initial_peers;
         descriptor = copy;
+      }
+    }
+  }
+  if (transport.drop_pct != 0) {
+    // Fast DDS's test UDP transport in place of the profile's UDP transport: the same
+    // whitelist and peer range, dropping a share of every kind of RTPS message that
+    // carries or repairs user data (its own random draws, not seeded).
+    using Udp = eprosima::fastdds::rtps::UDPv4TransportDescriptor;
+    for (auto& descriptor : qos.transport().user_transports) {
+      if (auto udp = std::dynamic_pointer_cast<Udp>(descriptor)) {
+        auto lossy = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
+        lossy->interfaceWhiteList = udp->interfaceWhiteList;
+        lossy->maxInitialPeersRange = udp->maxInitialPeersRange;
+        const auto pct = static_cast<std::uint8_t>(transport.drop_pct);
+        lossy->dropDataMessagesPercentage = pct;
+        lossy->dropDataFragMessagesPercentage = pct;
+        lossy->dropHeartbeatMessagesPercentage = pct;
+        lossy->dropAckNackMessagesPercentage = pct;
+        lossy->dropGapMessagesPercentage = pct;
+        descriptor = lossy;
       }
     }
   }

@@ -35,6 +35,10 @@ struct Transport {
   // maxInitialPeersRange). 0 keeps the XML value (32). Must be at least the number
   // of participants on one host (DESIGN.md: the default of 4 breaks at 5+).
   unsigned max_initial_peers = 0;
+  // kUdpLoopback only: percentage of RTPS DATA, DATA_FRAG, HEARTBEAT, ACKNACK and GAP
+  // messages Fast DDS's test UDP transport drops on send (0: the plain UDP transport).
+  // Loss on the real RTPS path; discovery repairs itself, best-effort samples are lost.
+  unsigned drop_pct = 0;
 
   static Transport loopback() { return {}; }
   static Transport shm() { return {TransportKind::kShm, {}, {}, 0}; }
@@ -44,7 +48,8 @@ struct Transport {
   }
 };
 
-// Parses a flag value: "loopback" | "shm" | "udp-loopback" | "udp:<interface>".
+// Parses a flag value: "loopback" | "shm" | "udp-loopback" | "lossy-udp:<pct>" (UDP on
+// 127.0.0.1 dropping pct % of messages, 1..99) | "udp:<interface>".
 // Throws std::invalid_argument naming the value otherwise.
 Transport parse_transport(std::string_view text);
 

@@ -103,6 +103,12 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
                      "--d0", num(f.d0.value_or(c.d0))},
                     f.restart, false};
     if (f.rate_hz) child.argv.insert(child.argv.end(), {"--rate", num(*f.rate_hz)});
+    const twr::launch::ImpairmentSpec& imp = f.impairment.value_or(c.impairment);
+    if (imp.delay_s > 0 || imp.jitter_s > 0 || imp.loss_pct > 0 || imp.compensate) {
+      child.argv.insert(child.argv.end(), {"--delay", num(imp.delay_s), "--jitter", num(imp.jitter_s), "--loss",
+                                           num(imp.loss_pct), "--impair-seed", std::to_string(imp.seed)});
+      if (imp.compensate) child.argv.push_back("--compensate");
+    }
     child.argv.insert(child.argv.end(), dds.begin(), dds.end());
     child.argv.insert(child.argv.end(), f.extra_args.begin(), f.extra_args.end());
     out.push_back(child);
@@ -215,7 +221,14 @@ int main(int argc, char** argv) {
   bool no_dashboard = false;
   run_cmd->add_flag("--no-dashboard", no_dashboard, "no dashboard even if the file asks for one");
   run_cmd->add_option("--domain", flags.domain, "DDS domain id")->check(CLI::Range(0, 232));
-  run_cmd->add_option("--transport", flags.transport, "loopback shm udp-loopback udp:<interface>");
+  run_cmd->add_option("--transport", flags.transport, "loopback shm udp-loopback lossy-udp:<pct> udp:<interface>");
+  run_cmd->add_option("--delay", flags.impairment.delay_s, "every follower: delay added to its inputs [s]")
+      ->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--jitter", flags.impairment.jitter_s, "every follower: input jitter, U[0, J) [s]")
+      ->check(CLI::NonNegativeNumber);
+  run_cmd->add_option("--loss", flags.impairment.loss_pct, "every follower: % of input states dropped")
+      ->check(CLI::Range(0.0, 99.999));
+  run_cmd->add_flag("--compensate", flags.impairment.compensate, "every follower: predict by the sample age");
   run_cmd->add_flag("--force", flags.force, "start even if the domain is in use");
   run_cmd->add_option("--out-dir", flags.out_dir, "recordings, logs and summary");
   run_cmd->add_option("--summary", flags.summary_path, "summary JSON (default: OUT_DIR/summary.json)");
@@ -233,6 +246,13 @@ int main(int argc, char** argv) {
     if (given("--controller")) c.controller = flags.controller;
     if (given("--gap-s")) c.gap_s = flags.gap_s;
     if (given("--d0")) c.d0 = flags.d0;
+    if (given("--delay")) c.impairment.delay_s = flags.impairment.delay_s;
+    if (given("--jitter")) c.impairment.jitter_s = flags.impairment.jitter_s;
+    if (given("--loss")) c.impairment.loss_pct = flags.impairment.loss_pct;
+    if (given("--compensate")) c.impairment.compensate = true;
+    if (given("--delay") || given("--jitter") || given("--loss") || given("--compensate")) {
+      for (twr::launch::FollowerSpec& f : c.follower_specs) f.impairment.reset();  // the flags apply to all
+    }
     if (given("--profile")) c.profile = flags.profile;
     if (given("--speed")) c.speed = flags.speed;
     if (given("--radius")) c.radius = flags.radius;

@@ -28,7 +28,7 @@ constexpr std::array<std::string_view, 2> kScenarios{"line", "paper"};
 constexpr std::array<std::string_view, 5> kProfiles{"paper", "circle", "figure8", "stop-and-go",
                                                     "waypoints"};
 constexpr std::array<std::string_view, 2> kRestarts{"never", "on-failure"};
-constexpr std::array<std::string_view, 4> kTransports{"loopback", "shm", "udp-loopback",
+constexpr std::array<std::string_view, 5> kTransports{"loopback", "shm", "udp-loopback", "lossy-udp:<pct>",
                                                       "udp:<interface>"};
 constexpr int kMaxDomain = 232;  // Fast DDS's largest domain id on the default port mapping
 
@@ -37,9 +37,10 @@ constexpr std::array<std::string_view, 9> kTopKeys{"domain",  "transport", "worl
 constexpr std::array<std::string_view, 8> kWorldKeys{"mode",     "rate_hz",        "dt",   "duration_s",
                                                      "scenario", "line_spacing_m", "args", "restart"};
 constexpr std::array<std::string_view, 6> kLeaderKeys{"profile", "speed", "radius", "waypoints", "args", "restart"};
-constexpr std::array<std::string_view, 5> kFollowersKeys{"count", "controller", "gap_s", "d0", "list"};
-constexpr std::array<std::string_view, 8> kFollowerKeys{"id", "target",  "controller", "gap_s",
-                                                        "d0", "rate_hz", "args",       "restart"};
+constexpr std::array<std::string_view, 6> kFollowersKeys{"count", "controller", "gap_s", "d0", "impairment", "list"};
+constexpr std::array<std::string_view, 9> kFollowerKeys{"id", "target",  "controller", "gap_s",     "d0",
+                                                        "rate_hz", "impairment", "args", "restart"};
+constexpr std::array<std::string_view, 5> kImpairmentKeys{"delay_s", "jitter_s", "loss_pct", "seed", "compensate"};
 constexpr std::array<std::string_view, 1> kMonitorKeys{"dashboard"};
 constexpr std::array<std::string_view, 2> kOutputKeys{"dir", "summary"};
 
@@ -60,7 +61,13 @@ bool is_one_of(std::string_view v, Names names) {
 }
 
 bool valid_transport(std::string_view t) {
-  constexpr std::string_view kUdp = "udp:";
+  constexpr std::string_view kUdp = "udp:", kLossy = "lossy-udp:";
+  if (t.substr(0, kLossy.size()) == kLossy) {
+    const std::string_view pct = t.substr(kLossy.size());
+    if (pct.empty() || pct.size() > 2 || pct.find_first_not_of("0123456789") != std::string_view::npos) return false;
+    const int v = std::stoi(std::string(pct));
+    return v >= 1 && v <= 99;
+  }
   return t == "loopback" || t == "shm" || t == "udp-loopback" ||
          (t.substr(0, kUdp.size()) == kUdp && t.size() > kUdp.size());
 }
@@ -185,6 +192,20 @@ class Reader {
     const auto x = as_integer(v.node);
     if (!x || *x < lo || *x > hi) fail(v.mark, v.field + " must be an integer " + rule + " (got " + describe(v.node) + ")");
     return static_cast<int>(*x);
+  }
+
+  /// An impairment map; keys not given keep `base`'s values.
+  ImpairmentSpec impairment(const Value& v, ImpairmentSpec base) const {
+    const Section s = section(v, kImpairmentKeys);
+    if (const Value* x = s.get("delay_s")) base.delay_s = non_negative(*x);
+    if (const Value* x = s.get("jitter_s")) base.jitter_s = non_negative(*x);
+    if (const Value* x = s.get("loss_pct")) {
+      base.loss_pct = non_negative(*x);
+      if (base.loss_pct >= 100) fail(x->mark, x->field + " must be below 100 (got " + describe(x->node) + ")");
+    }
+    if (const Value* x = s.get("seed")) base.seed = integer(*x, 0, std::numeric_limits<int>::max(), ">= 0");
+    if (const Value* x = s.get("compensate")) base.compensate = boolean(*x);
+    return base;
   }
 
   std::string choice(const Value& v, Names allowed) const {
@@ -343,6 +364,7 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
     if (const Value* v = s.get("controller")) c.controller = r.choice(*v, kControllers);
     if (const Value* v = s.get("gap_s")) c.gap_s = r.non_negative(*v);
     if (const Value* v = s.get("d0")) c.d0 = r.non_negative(*v);
+    if (const Value* v = s.get("impairment")) c.impairment = r.impairment(*v, c.impairment);
     const Value* count = s.get("count");
     if (count) c.followers = r.integer(*count, 1, std::numeric_limits<int>::max(), ">= 1");
     if (const Value* list = s.get("list")) {
@@ -365,6 +387,7 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
         if (const Value* v = fs.get("gap_s")) spec.gap_s = r.non_negative(*v);
         if (const Value* v = fs.get("d0")) spec.d0 = r.non_negative(*v);
         if (const Value* v = fs.get("rate_hz")) spec.rate_hz = r.positive(*v);
+        if (const Value* v = fs.get("impairment")) spec.impairment = r.impairment(*v, c.impairment);
         if (const Value* v = fs.get("args")) spec.extra_args = r.strings(*v);
         if (const Value* v = fs.get("restart")) spec.restart = r.restart(*v);
         specs.push_back(std::move(spec));

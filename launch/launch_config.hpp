@@ -10,6 +10,15 @@ namespace twr::launch {
 
 enum class Restart { kNever, kOnFailure };
 
+/// What a follower's input links do to its own and its target's states (twr-follower
+/// --delay, --jitter, --loss, --impair-seed, --compensate).
+struct ImpairmentSpec {
+  double delay_s = 0.0, jitter_s = 0.0;
+  double loss_pct = 0.0;  ///< [0, 100)
+  int seed = 1;
+  bool compensate = false;
+};
+
 /// A follower of the chain; by default id i tracks i - 1 with the convoy's controller.
 struct FollowerSpec {
   int id = 1;
@@ -17,6 +26,7 @@ struct FollowerSpec {
   std::optional<std::string> controller;  ///< default LaunchConfig::controller
   std::optional<double> gap_s, d0;        ///< default LaunchConfig's
   std::optional<double> rate_hz;          ///< its own control rate (real time)
+  std::optional<ImpairmentSpec> impairment;  ///< default LaunchConfig's
   std::vector<std::string> extra_args;    ///< passed to twr-follower as they are
   Restart restart = Restart::kNever;
 };
@@ -44,6 +54,7 @@ struct LaunchConfig {
   int followers = 3;
   std::string controller = "2c";
   double gap_s = 1.0, d0 = 0.5;
+  ImpairmentSpec impairment;
   std::vector<FollowerSpec> follower_specs;  ///< empty: followers 1..N with the defaults
   // Monitor and output
   bool dashboard = false;

@@ -174,6 +174,26 @@ force: true
   EXPECT_NO_THROW(validate(c));
 }
 
+TEST(LaunchFile, ImpairmentForEveryFollowerAndOneByOne) {
+  const LaunchConfig c = read_launch_file(write_temp("impair.yaml", R"(transport: lossy-udp:20
+followers:
+  impairment: {delay_s: 0.05, jitter_s: 0.01, loss_pct: 10, seed: 7}
+  list:
+    - {id: 1}
+    - {id: 2, impairment: {compensate: true}}
+)"));
+  EXPECT_EQ(c.transport, "lossy-udp:20");
+  EXPECT_NEAR(c.impairment.delay_s, 0.05, 0.0);
+  EXPECT_NEAR(c.impairment.loss_pct, 10.0, 0.0);
+  EXPECT_EQ(c.impairment.seed, 7);
+  ASSERT_EQ(c.follower_specs.size(), 2u);
+  EXPECT_FALSE(c.follower_specs[0].impairment);
+  ASSERT_TRUE(c.follower_specs[1].impairment);
+  EXPECT_TRUE(c.follower_specs[1].impairment->compensate);
+  EXPECT_NEAR(c.follower_specs[1].impairment->jitter_s, 0.01, 0.0);  // the rest from followers.impairment
+  EXPECT_NO_THROW(validate(c));
+}
+
 TEST(LaunchFile, KeepsBaseValuesWhereTheFileIsSilent) {
   // Given a base as the flags would set it
   LaunchConfig base;
@@ -267,10 +287,17 @@ TEST(LaunchFile, NamesFileLineColumnAndAllowedValues) {
        "1:25: followers.controller must be one of 1a, 1b, 1c, 2a, 2b, 2c, 3a, 3b, 3c (got '4a')"},
       {"domain: 300\n", "1:9: domain must be an integer in 0..232 (got 300)"},
       {"domain: -1\n", "1:9: domain must be an integer in 0..232 (got -1)"},
-      {"transport: tcp\n", "1:12: transport must be one of loopback, shm, udp-loopback, udp:<interface> (got 'tcp')"},
+      {"transport: tcp\n", "1:12: transport must be one of loopback, shm, udp-loopback, lossy-udp:<pct>, udp:<interface> (got 'tcp')"},
       {"transport: 'udp:'\n",
-       "1:12: transport must be one of loopback, shm, udp-loopback, udp:<interface> (got 'udp:')"},
+       "1:12: transport must be one of loopback, shm, udp-loopback, lossy-udp:<pct>, udp:<interface> (got 'udp:')"},
       {"world: {scenario: s}\n", "1:19: world.scenario must be one of line, paper (got 's')"},
+      {"followers: {impairment: {delay: 1}}\n",
+       "1:26: unknown key 'delay' in followers.impairment (allowed: delay_s, jitter_s, loss_pct, seed, compensate)"},
+      {"followers: {impairment: {loss_pct: 100}}\n", "1:36: followers.impairment.loss_pct must be below 100 (got 100)"},
+      {"followers: {impairment: {jitter_s: -0.1}}\n",
+       "1:36: followers.impairment.jitter_s must be a number >= 0 (got -0.1)"},
+      {"transport: lossy-udp:0\n",
+       "1:12: transport must be one of loopback, shm, udp-loopback, lossy-udp:<pct>, udp:<interface> (got 'lossy-udp:0')"},
       {"leader: {profile: square}\n",
        "1:19: leader.profile must be one of paper, circle, figure8, stop-and-go, waypoints (got 'square')"},
       {"leader: {radius: 0}\n", "1:18: leader.radius must be a nonzero number (got 0)"},
@@ -291,7 +318,7 @@ TEST(LaunchFile, NamesFileLineColumnAndAllowedValues) {
       {"force: true\n\tdomain: 1\n", "2:1: YAML syntax error: illegal tab when looking for indentation"},
       // Followers one by one. "    - {id: 1, " is 14 characters.
       {"followers:\n  list:\n    - {id: 1, gap: 1}\n",
-       "3:15: unknown key 'gap' in followers.list[0] (allowed: id, target, controller, gap_s, d0, rate_hz, args, "
+       "3:15: unknown key 'gap' in followers.list[0] (allowed: id, target, controller, gap_s, d0, rate_hz, impairment, args, "
        "restart)"},
       {"followers:\n  list:\n    - {target: 0}\n", "3:7: followers.list[0] needs an id"},
       {"followers:\n  list:\n    - {id: 0}\n", "3:12: followers.list[0].id must be an integer >= 1 (got 0)"},
@@ -383,7 +410,7 @@ TEST(Validate, NamesTheFieldAndTheValue) {
   };
   const Case cases[] = {
       {"domain must be in 0..232 (got 233)", [](LaunchConfig& c) { c.domain = 233; }},
-      {"transport must be one of loopback, shm, udp-loopback, udp:<interface> (got 'tcp')",
+      {"transport must be one of loopback, shm, udp-loopback, lossy-udp:<pct>, udp:<interface> (got 'tcp')",
        [](LaunchConfig& c) { c.transport = "tcp"; }},
       {"world.rate_hz must be > 0 (got -1)", [](LaunchConfig& c) { c.rate_hz = -1; }},
       {"world.dt must be > 0 (got 0)", [](LaunchConfig& c) { c.dt = 0; }},
