@@ -117,8 +117,10 @@ void apply_transport(const Transport& transport, fdds::DomainParticipantQos& qos
   }
   if (transport.drop_pct != 0) {
     // Fast DDS's test UDP transport in place of the profile's UDP transport: the same
-    // whitelist and peer range, dropping a share of every kind of RTPS message that
-    // carries or repairs user data (its own random draws, not seeded).
+    // whitelist and peer range, dropping a share of the DATA and DATA_FRAG messages it
+    // sends (every topic's samples; reliable ones are repaired). Heartbeats and acknacks
+    // pass, so that repair and discovery keep working. Its drops are not random: an
+    // accumulator per participant drops one message in every 100 / pct.
     using Udp = eprosima::fastdds::rtps::UDPv4TransportDescriptor;
     for (auto& descriptor : qos.transport().user_transports) {
       if (auto udp = std::dynamic_pointer_cast<Udp>(descriptor)) {
@@ -128,9 +130,6 @@ void apply_transport(const Transport& transport, fdds::DomainParticipantQos& qos
         const auto pct = static_cast<std::uint8_t>(transport.drop_pct);
         lossy->dropDataMessagesPercentage = pct;
         lossy->dropDataFragMessagesPercentage = pct;
-        lossy->dropHeartbeatMessagesPercentage = pct;
-        lossy->dropAckNackMessagesPercentage = pct;
-        lossy->dropGapMessagesPercentage = pct;
         descriptor = lossy;
       }
     }

@@ -35,9 +35,9 @@ struct Transport {
   // maxInitialPeersRange). 0 keeps the XML value (32). Must be at least the number
   // of participants on one host (DESIGN.md: the default of 4 breaks at 5+).
   unsigned max_initial_peers = 0;
-  // kUdpLoopback only: percentage of RTPS DATA, DATA_FRAG, HEARTBEAT, ACKNACK and GAP
-  // messages Fast DDS's test UDP transport drops on send (0: the plain UDP transport).
-  // Loss on the real RTPS path; discovery repairs itself, best-effort samples are lost.
+  // kUdpLoopback only: percentage of RTPS DATA and DATA_FRAG messages (samples of every
+  // topic) Fast DDS's test UDP transport drops on send (0: the plain UDP transport).
+  // Loss on the real RTPS path: best-effort samples are lost, reliable ones repaired.
   unsigned drop_pct = 0;
 
   static Transport loopback() { return {}; }

@@ -59,6 +59,8 @@ const Column kColumns[] = {
     {"Hz", 5, [](const RobotView& v, std::int64_t) { return fmt("%.0f", v.state_rate_hz); }},
     {"late", 6, [](const RobotView& v, std::int64_t) { return v.link ? std::to_string(v.link->late_steps()) : std::string("-"); }},
     {"health", 8, [](const RobotView& v, std::int64_t) { return std::string(health_name(v.health)); }},
+    // ||e_i||_2 / ||e_(i-1)||_2 of the spacing error: above 1 it grows down the chain.
+    {"L2 rat", 7, [](const RobotView& v, std::int64_t) { return fmt("%.2f", v.string_ratio); }},
     {"x_e", 7, [](const RobotView& v, std::int64_t) { return fmt("%.3f", err_field(v, &twr::VelocityCommand::x_e)); }},
     {"y_e", 7, [](const RobotView& v, std::int64_t) { return fmt("%.3f", err_field(v, &twr::VelocityCommand::y_e)); }},
     {"psi_e", 7, [](const RobotView& v, std::int64_t) { return fmt("%.3f", err_field(v, &twr::VelocityCommand::psi_e)); }},
@@ -71,6 +73,8 @@ const Column kColumns[] = {
     {"loop us", 10, [](const RobotView& v, std::int64_t) { return lat(v.loop); }},
     {"cmd age", 8, [](const RobotView& v, std::int64_t now) {
        return v.cmd ? fmt("%.0fms", static_cast<double>(now - v.cmd_recv_ns) * 1e-6) : std::string("-"); }},
+    {"in age", 7, [](const RobotView& v, std::int64_t) {
+       return v.status && !v.leader ? fmt("%.0fms", v.status->input_age_ms()) : std::string("-"); }},
     {"ctrl loop us", 13, [](const RobotView& v, std::int64_t) {
        return v.status ? fmt("%.1f", v.status->loop_mean_us()) + "/" + fmt("%.0f", v.status->loop_max_us()) : std::string("-"); }},
 };
@@ -321,6 +325,12 @@ void Dashboard::draw_detail(const Snapshot& s, int top, int height, int width) {
                   fmt("%.0f", v.interarrival.p99 - v.interarrival.p50) + " us");
   lines.push_back("error now " + fmt("%.4f", err_dist(v)) + " m   max " + fmt("%.4f", v.max_error_m) +
                   " m   gap " + fmt("%.3f", v.gap_m) + " m");
+  if (v.status && !v.leader) {
+    lines.push_back("spacing error L2 " + fmt("%.4f", v.status->spacing_l2()) + " m s^0.5, ratio to its target's " +
+                    fmt("%.2f", v.string_ratio) + "   inputs: age " + fmt("%.1f", v.status->input_age_ms()) +
+                    " ms, dropped " + std::to_string(v.status->inputs_dropped()) + ", held steps " +
+                    std::to_string(v.status->held_steps()));
+  }
   if (v.link) {
     lines.push_back("world: late steps " + std::to_string(v.link->late_steps()) + (v.link->braking() ? "  BRAKING" : "") +
                     "   command age " + fmt("%.1f", v.link->cmd_age_ms()) + " ms");

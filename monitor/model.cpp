@@ -212,6 +212,11 @@ Snapshot Model::snapshot(std::int64_t now_ns) const {
       v.loop = LatencySummary::of(it->second.loop);
       v.interarrival = LatencySummary::of(it->second.interarrival);
     }
+    if (const auto t = robots_.find(static_cast<std::uint32_t>(v.target));
+        v.status && !v.leader && t != robots_.end() && !t->second.leader && t->second.status &&
+        t->second.status->spacing_l2() > 0.0) {
+      v.string_ratio = v.status->spacing_l2() / t->second.status->spacing_l2();
+    }
     s.robots.push_back(std::move(v));
   }
   s.alerts.assign(alerts_.begin(), alerts_.end());

@@ -60,6 +60,9 @@ struct RobotView {
   double state_rate_hz = 0.0;          ///< 1 / (moving average of the inter-arrival time)
   double mean_period_us = 0.0;         ///< that moving average [us]
   double gap_m = NAN;                  ///< to its target [m]
+  /// String stability: the L2 norm of its spacing error over its target's (both from
+  /// their status, as each follower sees its error); NaN unless both are followers.
+  double string_ratio = NAN;
   // Summaries of the model's histograms, filled by snapshot() (the histograms themselves
   // stay in the model: copying them every frame would hold the listeners up).
   LatencySummary state_hop;     ///< world write -> monitor [us]

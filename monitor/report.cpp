@@ -63,6 +63,7 @@ std::string json_report(const Snapshot& s, int domain, double duration_s) {
       r["last_error"] = {{"x_e", v.cmd->x_e()}, {"y_e", v.cmd->y_e()}, {"psi_e", v.cmd->psi_e()}};
     }
     if (v.link) r["late_steps"] = v.link->late_steps();
+    if (std::isfinite(v.string_ratio)) r["string_ratio"] = v.string_ratio;
     if (v.status) {
       r["controller"] = v.status->controller().to_string();
       r["commands_sent"] = v.status->commands_sent();
@@ -73,6 +74,12 @@ std::string json_report(const Snapshot& s, int domain, double duration_s) {
                             {"max_us", v.status->hop_max_us()}};
       r["own_jitter_us"] = {{"stddev", v.status->jitter_us()},
                             {"p99_minus_p50", v.status->jitter_p99_p50_us()}};
+      if (!v.leader) {
+        r["spacing_l2"] = v.status->spacing_l2();
+        r["inputs"] = {{"age_ms", v.status->input_age_ms()},
+                       {"dropped", v.status->inputs_dropped()},
+                       {"held_steps", v.status->held_steps()}};
+      }
     }
     robots.push_back(r);
   }
