@@ -73,9 +73,10 @@ const char* kPalette =
     "set palette defined (0 '#1a9850', 1 '#a6d96a', 2 '#d73027', 3 '#fdae61', 4 '#404040')\n"
     "set cbrange [-0.5:4.5]\nunset colorbox\n";
 
+// For a gnuplot double-quoted string, where a backslash-n breaks the line.
 const char* kLegend =
-    "dark green: converged; light green: converged, command outside the envelope; red: not "
-    "converged; orange: not converged, outside the envelope; grey: no command";
+    "dark green: converged; light green: converged, command outside the envelope\\n"
+    "red: not converged; orange: not converged, outside the envelope; grey: no command";
 
 std::string subtitle(const RoaRun& r) {
   const RoaResult& res = r.result;
@@ -128,19 +129,20 @@ std::vector<std::string> draw_roa_maps(const std::string& dir, const std::vector
     pngs.push_back(png);
     gp << "reset\n"
        << kPalette << "set terminal pngcairo size " << 240 * layers.size() + 60 << ","
-       << 250 * rows.size() + 90 << " font ',9'\nset output '" << png << "'\n"
+       << 250 * rows.size() + 110 << " font ',9'\nset output '" << png << "'\n"
        << "set size ratio -1\nset xrange " << range << "\nset yrange " << range << "\n"
-       << "set xlabel 'x_e [m]'\nset ylabel 'y_e [m]'\nset tics out\n"
-       << "set multiplot layout " << rows.size() << "," << layers.size() << " title '"
+       << "set xlabel 'x_e [m]'\nset ylabel 'y_e [m]'\nset tics out\nset xtics "
+       << num(g.radius / 2) << "\nset ytics " << num(g.radius / 2) << "\n"
+       << "set multiplot layout " << rows.size() << "," << layers.size() << " title \""
        << "Region of attraction, reference " << reference_name(ref) << ": x_e-y_e at psi_e "
        << "layers\\n"
-       << kLegend << "' font ',9'\n";
+       << kLegend << "\" font ',9'\n";
     for (const RoaRun* r : rows) {
       const std::string file = run_file(*r, "xy");
       write_file(out / file, xy_data(r->result, layers));
       for (std::size_t s = 0; s < layers.size(); ++s) {
-        gp << "set title '" << (s == 0 ? subtitle(*r) + "\\n" : std::string("\\n"))
-           << "psi_e = " << num(std::round(g.psi(layers[s]) * kDeg * 10.0) / 10.0) << " deg'\n"
+        gp << "set title \"" << (s == 0 ? subtitle(*r) : std::string(" "))
+           << "\\npsi_e = " << num(std::round(g.psi(layers[s]) * kDeg * 10.0) / 10.0) << " deg\"\n"
            << "plot '" << file << "' index " << s << " using 1:2:3 with image notitle\n";
       }
     }
@@ -150,13 +152,13 @@ std::vector<std::string> draw_roa_maps(const std::string& dir, const std::vector
   const std::string png = "roa_psi_y.png";
   pngs.push_back(png);
   gp << "reset\n"
-     << kPalette << "set terminal pngcairo size " << 330 * controllers.size() + 60 << ","
-     << 300 * refs.size() + 90 << " font ',9'\nset output '" << png << "'\n"
+     << kPalette << "set terminal pngcairo size " << 380 * controllers.size() + 120 << ","
+     << 300 * refs.size() + 110 << " font ',9'\nset output '" << png << "'\n"
      << "set xrange " << range << "\nset yrange [-180:180]\nset ytics 45\nset tics out\n"
      << "set xlabel 'y_e [m]'\nset ylabel 'psi_e [deg]'\n"
      << "set multiplot layout " << refs.size() << "," << controllers.size()
-     << " title 'Region of attraction: psi_e-y_e at x_e = " << num(g.x(g.n_xy / 2)) << " m\\n"
-     << kLegend << "' font ',9'\n";
+     << " title \"Region of attraction: psi_e-y_e at x_e = " << num(g.x(g.n_xy / 2)) << " m\\n"
+     << kLegend << "\" font ',9'\n";
   for (ReferenceKind ref : refs) {
     for (const std::string& c : controllers) {
       for (const RoaRun& r : runs) {
@@ -196,9 +198,10 @@ std::string draw_step_response(const std::string& dir, const GainsReport& report
      << ", omega_n = " << num(report.spec.omega_n) << " rad/s, u_b = " << num(report.spec.u_design)
      << " m/s'\nset xlabel 't [s]'\nset grid\nset key right\n"
      << "set arrow from graph 0, first 1 to graph 1, first 1 nohead dt 2 lc rgb 'gray'\n"
+     << "set ylabel '[m]'\nset y2label '[rad]'\nset ytics nomirror\nset y2tics\n"
      << "plot 'step.dat' using 1:2 with lines lw 2 title 'x step: 1 - x_e [m]', \\\n"
      << "  '' using 1:3 with lines lw 2 title 'y step: 1 - y_e [m]', \\\n"
-     << "  '' using 1:4 with lines lw 2 title 'y step: -psi_e [rad]'\n";
+     << "  '' using 1:4 axes x1y2 with lines lw 2 dt 2 title 'y step: -psi_e [rad] (right axis)'\n";
   write_file(out / plot::kScriptName, gp.str());
   plot::run_gnuplot(dir, gnuplot);
   return png;

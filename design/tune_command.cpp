@@ -66,7 +66,6 @@ CLI::App* add_tune_command(CLI::App& app, TuneFlags& f) {
       ->group("Search");
   // The ROA check: a coarse grid on the paper's S, with the actuator limits applied.
   f.sweep.references = {"paper"};
-  f.sweep.radius = 1.0;
   f.sweep.n_xy = 9;
   f.sweep.n_psi = 9;
   f.sweep.saturate = "on";

@@ -4,9 +4,10 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -19,23 +20,22 @@ struct Outcome {
   std::string all;  // stdout and stderr
 };
 
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Runs twr-design with `args` (a shell command line), stdout and stderr to files named
+// after the test (ctest runs tests side by side).
 Outcome run(const std::string& args) {
+  const std::string base = ::testing::TempDir() + "twr_design_" +
+                           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const int status = std::system(
+      (std::string(TWR_DESIGN_BIN) + " " + args + " >" + base + ".out 2>" + base + ".err").c_str());
   Outcome o;
-  const std::string err = ::testing::TempDir() + "twr_design_stderr.txt";
-  const std::string command = std::string(TWR_DESIGN_BIN) + " " + args + " 2>" + err;
-  std::FILE* p = ::popen(command.c_str(), "r");
-  if (!p) return o;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) o.out.append(buf.data(), n);
-  const int status = ::pclose(p);
   o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::FILE* e = std::fopen(err.c_str(), "r");
-  o.all = o.out;
-  if (e) {
-    while ((n = std::fread(buf.data(), 1, buf.size(), e)) > 0) o.all.append(buf.data(), n);
-    std::fclose(e);
-  }
+  o.out = read_text(base + ".out");
+  o.all = o.out + read_text(base + ".err");
   return o;
 }
 
