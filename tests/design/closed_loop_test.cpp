@@ -51,16 +51,23 @@ TEST(ClosedLoop, ZeroErrorConvergesAtOnceForEveryController) {
   }
 }
 
-TEST(ClosedLoop, LasFromFarAwayFacingBackwardsFailsOrSaturates) {
-  // 2c designed by linearising about psi_e = 0: 2 m behind and 2 m to the side, facing
-  // 170 deg away from the reference, it does not settle within 6 s on the straight line,
-  // and with a 1.5 m/s wheel limit its commands leave the envelope.
+TEST(ClosedLoop, LasFromFarAwayFacingBackwardsIsFlaggedOrFails) {
+  // 2c, 1.9 m behind and 1.9 m to the side, facing 170 deg away from a straight reference.
+  // Unclipped it converges, but its first command, r = k22 y_e + k23 psi_e = 190 + 41.5
+  // rad/s, leaves a 1.5 m/s envelope: flagged. Clipped into it, the robot closes the gap at
+  // 0.5 m/s at most (1.5 m/s wheels against the reference's 1 m/s): not settled by 2 s.
   const ReferenceTrack ref = make_reference(ReferenceKind::kStraight, 6.0, 0.001);
+  const core::PostureError far{-1.9, 1.9, 170.0 * core::kPi / 180.0};
   SimOptions o;
   o.envelope = {1.5, 0.3};
-  const RunResult r = simulate(raw_tracker("2c"), ref, {-1.9, 1.9, 170.0 * core::kPi / 180.0}, o);
-  EXPECT_TRUE(r.outcome != Outcome::kConverged || r.saturated);
-  EXPECT_TRUE(r.saturated);
+  const RunResult free = simulate(raw_tracker("2c"), ref, far, o);
+  EXPECT_EQ(free.outcome, Outcome::kConverged);
+  EXPECT_TRUE(free.saturated);
+  o.saturate = true;
+  o.horizon = 2.0;
+  const RunResult clipped = simulate(raw_tracker("2c"), ref, far, o);
+  EXPECT_EQ(clipped.outcome, Outcome::kNotConverged);
+  EXPECT_TRUE(clipped.saturated);
 }
 
 TEST(ClosedLoop, SaturationIsFlaggedAndClipsOnlyWhenAskedTo) {
