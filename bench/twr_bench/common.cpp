@@ -14,14 +14,15 @@ void check_interrupt() {
   if (cli::shutdown_requested()) throw Interrupted();
 }
 
-void Context::after_run(const std::vector<Child*>& children) const {
+void Context::after_run(const std::vector<Child*>& children, bool ended_by_collision) const {
   bool bad = false;
   for (Child* c : children) {
     if (c->signalled() || (c->status() && *c->status() != 0)) bad = true;
   }
   if (bad) {
     dirty = true;
-    failed = true;
+    // A collision is a result (the robots exit 2 when the world aborts), not a failure.
+    if (!ended_by_collision) failed = true;
   }
   // Even clean exits can leave a fastrtps_port* file behind (seen once in 20 runs).
   const int removed = remove_orphaned_shm(shm_before);

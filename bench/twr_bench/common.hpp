@@ -48,7 +48,8 @@ struct Context {
   std::string log_path(const std::string& tag) const { return logs + "/" + tag + ".log"; }
   // After a run: if any of `children` had to be signalled or failed, removes the Fast
   // DDS files in /dev/shm no process uses that were not there when the bench started.
-  void after_run(const std::vector<Child*>& children) const;
+  // `ended_by_collision`: the world reported a collision the run accepts as a result.
+  void after_run(const std::vector<Child*>& children, bool ended_by_collision = false) const;
 };
 
 // "twr-bench: <text>" on stderr, at once.

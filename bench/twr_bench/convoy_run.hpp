@@ -109,7 +109,7 @@ class Convoy {
     if (failures > 3) error += "; and " + std::to_string(failures - 3) + " more";
     std::vector<Child*> all;
     for (Child& c : children_) all.push_back(&c);
-    ctx_.after_run(all);
+    ctx_.after_run(all, collision_);
     return error;
   }
 

@@ -112,6 +112,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 30))->capture_default_str();
   sweep_cmd->add_option("--string-followers", sweep_o.string_followers, "followers in the string-stability chain")
       ->check(CLI::Range(2, 30))->capture_default_str();
+  sweep_cmd->add_option("--string-gap-s", sweep_o.string_gap_s, "time gap of the string-stability chain [s]")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  sweep_cmd->add_option("--string-d0", sweep_o.string_d0, "standstill distance of the string-stability chain [m]")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   sweep_cmd->add_option("--duration", sweep_duration, "sim time per run [s] (default 30; --quick 20)")
       ->check(CLI::PositiveNumber);
   sweep_cmd->add_option("--settle", sweep_settle, "errors count from this sim time on [s] (default 12; --quick 8)")

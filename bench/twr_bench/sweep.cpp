@@ -45,13 +45,17 @@ void run_point(Context& ctx, const SweepOptions& o, SweepPoint& p) {
   const std::string record = ctx.logs + "/" + s.tag + ".csv";
   std::vector<std::string> world = p.realtime ? std::vector<std::string>{"--rate", num(1.0 / o.dt)}
                                               : std::vector<std::string>{"--lockstep", "--dt", num(o.dt)};
+  const bool string_run = p.axis == "string";
+  const core::Spacing spacing = string_run ? core::Spacing{o.string_gap_s, o.string_d0} : kSpacing;
   s.world = concat(concat(world, {"--scenario", "line", "--followers", std::to_string(followers), "--duration",
-                                  num(duration), "--record", record, "--start-timeout", "60"}),
+                                  num(duration), "--line-spacing", num(spacing.d0), "--record", record,
+                                  "--start-timeout", "60"}),
                    dds);
   s.leader = p.axis == "string" ? std::vector<std::string>{"--profile", "stop-and-go"}
                                 : std::vector<std::string>{"--profile", "figure8", "--radius", "3"};
   s.leader = concat(concat(s.leader, {"--start-timeout", "60"}), dds);
-  s.follower = {"--controller", p.controller, "--start-timeout", "60", "--delay", num(p.delay_ms / 1000.0),
+  s.follower = {"--controller", p.controller, "--gap-s", num(spacing.gap_s), "--d0", num(spacing.d0),
+                "--start-timeout", "60", "--delay", num(p.delay_ms / 1000.0),
                 "--loss", num(p.loss_pct), "--impair-seed", "1"};
   if (p.delay_ms > 0 && o.jitter_ms > 0) s.follower = concat(s.follower, {"--jitter", num(o.jitter_ms / 1000.0)});
   if (p.compensate) s.follower.push_back("--compensate");
@@ -68,7 +72,7 @@ void run_point(Context& ctx, const SweepOptions& o, SweepPoint& p) {
   p.wall_s = seconds_since(started);
   if (p.error.empty()) {
     try {
-      p.score = plot::score_convoy(plot::read_recording(record), kSpacing, o.settle_s);
+      p.score = plot::score_convoy(plot::read_recording(record), spacing, o.settle_s);
     } catch (const std::exception& e) {
       p.error = e.what();
     }
@@ -195,6 +199,7 @@ nlohmann::json run_sweep(Context& ctx, const SweepOptions& o) {
     std::vector<std::string> header{"controller", "delay [ms]", "comp"};
     for (int i = 2; i <= o.string_followers; ++i) header.push_back("f" + std::to_string(i));
     header.push_back("max");
+    header.push_back("worst max error [m]");
     Table st(header);
     for (const SweepPoint& p : points) {
       if (p.axis != "string") continue;
@@ -202,12 +207,14 @@ nlohmann::json run_sweep(Context& ctx, const SweepOptions& o) {
       for (const plot::FollowerScore& f : p.score.followers) {
         if (f.position >= 2) row.push_back(fmt(f.string_ratio, 2));
       }
-      row.resize(header.size() - 1, "-");
+      row.resize(header.size() - 2, "-");
       row.push_back(p.error.empty() ? fmt(p.score.max_string_ratio, 2) : "failed");
+      row.push_back(fmt(p.score.worst_max_error, 3) + (p.collision ? " COLLISION" : ""));
       st.row(row);
     }
-    std::printf("sweep: string stability, %d robots behind a stop-and-go leader: ||e_i||_2 / ||e_(i-1)||_2 of "
-                "the spacing error (> 1: grows down the chain)\n\n", o.string_followers + 1);
+    std::printf("sweep: string stability, %d robots behind a stop-and-go leader, gap %g s, d0 %g m: "
+                "||e_i||_2 / ||e_(i-1)||_2 of the spacing error (> 1: grows down the chain)\n\n",
+                o.string_followers + 1, o.string_gap_s, o.string_d0);
     st.print();
   }
 
