@@ -1,7 +1,7 @@
 # Multi-process integration tests. Each test gets its own DDS domain id (100-199 are the
 # tests'; this directory uses 120-139), a TIMEOUT, and the "dds" resource lock so that its
 # /dev/shm check sees only its own processes.
-add_executable(twr_integration_test cli_test.cpp impairment_test.cpp launcher_test.cpp lockstep_test.cpp
+add_executable(twr_integration_test cli_test.cpp fault_test.cpp impairment_test.cpp launcher_test.cpp lockstep_test.cpp
   monitor_test.cpp process_group.cpp realtime_test.cpp)
 target_link_libraries(twr_integration_test PRIVATE twr_launch twr_plot nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(twr_integration_test PRIVATE
@@ -54,6 +54,10 @@ twr_integration_test_case(impairment.realtime_delay_compensated
   Impairment.RealTimeDelayActsOnTheWallClockAndCompensationConverges 135 120 realtime)
 twr_integration_test_case(impairment.lossy_udp_five_robots
   Impairment.TwentyPercentNetworkLossFiveRobotsCompleteTheRun 136 150 realtime)
+twr_integration_test_case(fault.leader_killed
+  Fault.LeaderKilledTheConvoyStopsBehindItSafely 137 120 realtime)
+twr_integration_test_case(fault.follower_killed_and_restarted
+  Fault.FollowerKilledIsBrakedAndARestartResumesTheConvoy 138 120 realtime)
 
 add_test(NAME cli.command_lines COMMAND twr_integration_test --gtest_filter=CommandLine.*)
 set_tests_properties(cli.command_lines PROPERTIES TIMEOUT 120 LABELS "integration")

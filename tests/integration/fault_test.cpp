@@ -1,0 +1,158 @@
+// Process faults in a real-time convoy (200 Hz): a robot process killed mid-run, and one
+// restarted. The kill is triggered once the world reports a sim time; the outcome is judged
+// from the world's recording (sim time, answered_seq, braking), never from sleeps.
+
+#include <signal.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <thread>
+
+#include "convoy_fixture.hpp"
+
+namespace twr::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+constexpr double kDt = 0.005;          // 200 Hz
+constexpr double kCmdTimeout = 0.5;    // the world's default [s]
+constexpr double kD0 = 1.0;            // the followers' standstill distance [m]
+
+// Waits until the world's progress lines ("twr-sim: t = X s, ...") reach sim time t.
+bool wait_for_sim_time(const ProcessGroup& g, double t, std::chrono::seconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    const std::string log = g.log("world");
+    for (std::size_t at = log.find("t = "); at != std::string::npos; at = log.find("t = ", at + 1)) {
+      if (std::atof(log.c_str() + at + 4) >= t) return true;
+    }
+    std::this_thread::sleep_for(50ms);
+  }
+  return false;
+}
+
+// The step at which robot r's last command was first applied (its process went away).
+std::size_t last_command_step(const std::vector<Sample>& r) {
+  const long long final_seq = r.back().answered_seq;
+  std::size_t k = 0;
+  while (k < r.size() && r[k].answered_seq != final_seq) ++k;
+  return k;
+}
+
+double distance(const Sample& a, const Sample& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+class Fault : public ConvoyTest {
+ protected:
+  // A SIGKILLed process leaves its shared-memory files; remove those nothing uses, as the
+  // launcher does after a killed child.
+  void TearDown() override {
+    launch::remove_orphaned_segments(shm_before_);
+    ConvoyTest::TearDown();
+  }
+};
+
+TEST_F(Fault, LeaderKilledTheConvoyStopsBehindItSafely) {
+  // Leader + 2 followers (2c, gap 1 s, d0 1 m) on a circle; the leader is SIGKILLed at
+  // about t = 4 s. Its robot is braked when its command times out; the followers stop
+  // behind their stopped targets at no less than d0 - 0.1 m, every robot at rest
+  // (|u|, |r| < 0.01) within the timeout plus 2 s of the kill. (With d0 = 0.5 m a target
+  // braking at the wheel limit brings its follower to within 0.3 m: the reference jumps
+  // from the time term to the distance term, README "Faults".)
+  const auto dir = test_dir("fault_leader_killed");
+  const auto record = dir / "live.csv";
+  ProcessGroup g(dir);
+  start_convoy(g, {"--scenario", "line", "--followers", "2", "--rate", "200", "--duration", "10", "--line-spacing",
+                   "1", "--record", record.string()},
+               {"--profile", "circle", "--radius", "3"}, {"--controller", "2c", "--d0", "1"}, 2);
+  ASSERT_TRUE(wait_for_sim_time(g, 4.0, 60s)) << g.report();
+  g.signal("leader", SIGKILL);
+  ASSERT_TRUE(g.wait_all(60s)) << g.report();
+  ASSERT_EQ(g.exit_code("world"), 0) << g.report();  // 3 would be a collision
+  EXPECT_EQ(g.exit_code("leader"), 128 + SIGKILL);
+
+  const Record rec = parse_record(read_file(record));
+  const auto& r0 = rec.robots.at(0);
+  const std::size_t k_kill = last_command_step(r0);
+  ASSERT_LT(k_kill + 600, r0.size()) << "the leader was not killed early enough";
+  const double t_kill = r0[k_kill].t;
+  std::printf("leader's last command applied at t = %.3f s\n", t_kill);
+  // Braked on the timeout.
+  std::size_t k_brake = k_kill;
+  while (k_brake < r0.size() && !r0[k_brake].braking) ++k_brake;
+  ASSERT_LT(k_brake, r0.size());
+  EXPECT_NEAR(r0[k_brake].t - t_kill, kCmdTimeout, 2 * kDt);
+  // At rest within the timeout plus 2 s, and never closer than d0 - 0.1 to the robot ahead.
+  const double t_rest = t_kill + kCmdTimeout + 2.0;
+  for (const auto& [id, r] : rec.robots) {
+    double settled_at = NAN;
+    for (std::size_t k = 0; k < r.size(); ++k) {
+      if (id > 0) {
+        EXPECT_GE(distance(r[k], rec.robots.at(id - 1)[k]), kD0 - 0.1) << "robot " << id << " at t = " << r[k].t;
+      }
+      if (r[k].t < t_rest) continue;
+      EXPECT_LT(std::abs(r[k].u), 0.01) << "robot " << id << " at t = " << r[k].t;
+      EXPECT_LT(std::abs(r[k].r), 0.01) << "robot " << id << " at t = " << r[k].t;
+    }
+    for (std::size_t k = k_kill; k < r.size(); ++k) {
+      if (std::abs(r[k].u) < 0.01 && std::abs(r[k].r) < 0.01 && std::isnan(settled_at)) settled_at = r[k].t;
+      if (std::abs(r[k].u) >= 0.01 || std::abs(r[k].r) >= 0.01) settled_at = NAN;
+    }
+    std::printf("robot %d at rest from %.2f s after the kill, %.3f m behind the robot ahead\n", id,
+                settled_at - t_kill, id > 0 ? distance(r.back(), rec.robots.at(id - 1).back()) : 0.0);
+  }
+}
+
+TEST_F(Fault, FollowerKilledIsBrakedAndARestartResumesTheConvoy) {
+  // Leader + 3 followers; follower 2 is SIGKILLed at about t = 3 s and started again with
+  // the same id at about t = 6 s. Robot 2 is braked on its command timeout, robot 3 stops
+  // behind it, and within 2 s of the restart's first command both move again.
+  const auto dir = test_dir("fault_follower_restart");
+  const auto record = dir / "live.csv";
+  ProcessGroup g(dir);
+  start_convoy(g, {"--scenario", "line", "--followers", "3", "--rate", "200", "--duration", "12", "--line-spacing",
+                   "1", "--record", record.string()},
+               {"--profile", "circle", "--radius", "4"}, {"--controller", "2c", "--d0", "1"}, 3);
+  ASSERT_TRUE(wait_for_sim_time(g, 3.0, 60s)) << g.report();
+  g.signal("follower-2", SIGKILL);
+  ASSERT_TRUE(wait_for_sim_time(g, 6.0, 30s)) << g.report();
+  g.start("follower-2-again", with_domain({TWR_FOLLOWER_BIN, "--id", "2", "--controller", "2c", "--d0", "1"}));
+  ASSERT_TRUE(g.wait_all(60s)) << g.report();
+  ASSERT_EQ(g.exit_code("world"), 0) << g.report();
+  EXPECT_EQ(g.exit_code("follower-2-again"), 0) << g.report();
+
+  const Record rec = parse_record(read_file(record));
+  const auto& r2 = rec.robots.at(2);
+  const auto& r3 = rec.robots.at(3);
+  // The gap in robot 2's answers: the last command of the killed process, then the first
+  // of the new one.
+  std::size_t k_kill = 0, k_back = 0;
+  for (std::size_t k = 1; k < r2.size(); ++k) {
+    if (r2[k].braking && !r2[k - 1].braking && k_kill == 0) k_kill = k;
+    if (k_kill && !r2[k].braking && r2[k - 1].braking) {
+      k_back = k;
+      break;
+    }
+  }
+  ASSERT_GT(k_kill, 0u) << "robot 2 was never braked";
+  ASSERT_GT(k_back, k_kill) << "robot 2 never got a command again";
+  std::printf("robot 2 braked from t = %.3f s, commanded again from t = %.3f s\n", r2[k_kill].t, r2[k_back].t);
+  // Stopped: robot 2 and the robot behind it come to rest before the restart.
+  bool stopped2 = false, stopped3 = false;
+  for (std::size_t k = k_kill; k < k_back; ++k) {
+    stopped2 = stopped2 || std::abs(r2[k].u) < 0.01;
+    stopped3 = stopped3 || std::abs(r3[k].u) < 0.01;
+    EXPECT_GE(distance(r3[k], r2[k]), kD0 - 0.1) << "t = " << r3[k].t;
+  }
+  EXPECT_TRUE(stopped2);
+  EXPECT_TRUE(stopped3);
+  // Moving on within 2 s of the new process's first command.
+  const std::size_t k_moving = k_back + static_cast<std::size_t>(2.0 / kDt);
+  ASSERT_LT(k_moving, r2.size());
+  EXPECT_GT(std::abs(r2[k_moving].u), 0.1);
+  EXPECT_GT(std::abs(r3[k_moving].u), 0.1);
+}
+
+}  // namespace
+}  // namespace twr::test
