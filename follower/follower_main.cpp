@@ -7,6 +7,7 @@
 
 #include "cli/controller_flags.hpp"
 #include "cli/convoy_flags.hpp"
+#include "cli/exit_codes.hpp"
 #include "cli/shutdown.hpp"
 #include "core/follower.hpp"
 #include "robot/node_flags.hpp"
@@ -55,7 +56,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return twr::cli::parse_exit(app, e);
   }
   try {
     twr::cli::install_shutdown_handlers();
@@ -78,7 +79,6 @@ int main(int argc, char** argv) {
         });
     return robot.run();
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "twr-follower: error: %s\n", e.what());
-    return 1;
+    return twr::cli::error_exit("twr-follower", e);
   }
 }

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "cli/convoy_flags.hpp"
+#include "cli/exit_codes.hpp"
 #include "cli/shutdown.hpp"
 #include "core/profile.hpp"
 #include "robot/node_flags.hpp"
@@ -24,7 +25,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return twr::cli::parse_exit(app, e);
   }
   try {
     twr::cli::install_shutdown_handlers();
@@ -53,7 +54,6 @@ int main(int argc, char** argv) {
     });
     return robot.run();
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "twr-leader: error: %s\n", e.what());
-    return 1;
+    return twr::cli::error_exit("twr-leader", e);
   }
 }

@@ -47,32 +47,78 @@ std::string lat(const LatencySummary& h) {
 // In priority order: the first ones fit in 80 columns.
 const Column kColumns[] = {
     {"id", 4, [](const RobotView& v, std::int64_t) { return std::to_string(v.id); }},
-    {"role", 5, [](const RobotView& v, std::int64_t) { return std::string(v.leader ? "lead" : "foll"); }},
-    {"tgt", 4, [](const RobotView& v, std::int64_t) { return v.leader ? std::string("-") : std::to_string(v.target); }},
-    {"x", 8, [](const RobotView& v, std::int64_t) { return fmt("%.2f", state_field(v, &twr::RobotState::x)); }},
-    {"y", 8, [](const RobotView& v, std::int64_t) { return fmt("%.2f", state_field(v, &twr::RobotState::y)); }},
-    {"psi", 6, [](const RobotView& v, std::int64_t) { return fmt("%.2f", state_field(v, &twr::RobotState::psi)); }},
-    {"u", 6, [](const RobotView& v, std::int64_t) { return fmt("%.2f", state_field(v, &twr::RobotState::u)); }},
-    {"r", 6, [](const RobotView& v, std::int64_t) { return fmt("%.2f", state_field(v, &twr::RobotState::r)); }},
+    {"role", 5,
+     [](const RobotView& v, std::int64_t) { return std::string(v.leader ? "lead" : "foll"); }},
+    {"tgt", 4,
+     [](const RobotView& v, std::int64_t) {
+       return v.leader ? std::string("-") : std::to_string(v.target);
+     }},
+    {"x", 8,
+     [](const RobotView& v, std::int64_t) {
+       return fmt("%.2f", state_field(v, &twr::RobotState::x));
+     }},
+    {"y", 8,
+     [](const RobotView& v, std::int64_t) {
+       return fmt("%.2f", state_field(v, &twr::RobotState::y));
+     }},
+    {"psi", 6,
+     [](const RobotView& v, std::int64_t) {
+       return fmt("%.2f", state_field(v, &twr::RobotState::psi));
+     }},
+    {"u", 6,
+     [](const RobotView& v, std::int64_t) {
+       return fmt("%.2f", state_field(v, &twr::RobotState::u));
+     }},
+    {"r", 6,
+     [](const RobotView& v, std::int64_t) {
+       return fmt("%.2f", state_field(v, &twr::RobotState::r));
+     }},
     {"|e|", 7, [](const RobotView& v, std::int64_t) { return fmt("%.3f", err_dist(v)); }},
     {"gap", 6, [](const RobotView& v, std::int64_t) { return fmt("%.2f", v.gap_m); }},
     {"Hz", 5, [](const RobotView& v, std::int64_t) { return fmt("%.0f", v.state_rate_hz); }},
-    {"late", 6, [](const RobotView& v, std::int64_t) { return v.link ? std::to_string(v.link->late_steps()) : std::string("-"); }},
-    {"health", 8, [](const RobotView& v, std::int64_t) { return std::string(health_name(v.health)); }},
-    {"x_e", 7, [](const RobotView& v, std::int64_t) { return fmt("%.3f", err_field(v, &twr::VelocityCommand::x_e)); }},
-    {"y_e", 7, [](const RobotView& v, std::int64_t) { return fmt("%.3f", err_field(v, &twr::VelocityCommand::y_e)); }},
-    {"psi_e", 7, [](const RobotView& v, std::int64_t) { return fmt("%.3f", err_field(v, &twr::VelocityCommand::psi_e)); }},
+    {"late", 6,
+     [](const RobotView& v, std::int64_t) {
+       return v.link ? std::to_string(v.link->late_steps()) : std::string("-");
+     }},
+    {"health", 8,
+     [](const RobotView& v, std::int64_t) { return std::string(health_name(v.health)); }},
+    // Samples dropped by the checks: states at the robot / its commands at the world.
+    {"drop s/c", 9,
+     [](const RobotView& v, std::int64_t) {
+       return (v.status ? std::to_string(v.status->state_drops().total()) : std::string("-")) +
+              "/" + (v.link ? std::to_string(v.link->cmd_drops()) : std::string("-"));
+     }},
+    {"x_e", 7,
+     [](const RobotView& v, std::int64_t) {
+       return fmt("%.3f", err_field(v, &twr::VelocityCommand::x_e));
+     }},
+    {"y_e", 7,
+     [](const RobotView& v, std::int64_t) {
+       return fmt("%.3f", err_field(v, &twr::VelocityCommand::y_e));
+     }},
+    {"psi_e", 7,
+     [](const RobotView& v, std::int64_t) {
+       return fmt("%.3f", err_field(v, &twr::VelocityCommand::psi_e));
+     }},
     // Measured by the robot where its tracker runs (from its status).
-    {"hop us", 10, [](const RobotView& v, std::int64_t) {
-       return v.status ? fmt("%.0f", v.status->hop_p50_us()) + "/" + fmt("%.0f", v.status->hop_p99_us()) : std::string("-"); }},
-    {"jit us", 7, [](const RobotView& v, std::int64_t) {
-       return v.status ? fmt("%.0f", v.status->jitter_us()) : std::string("-"); }},
+    {"hop us", 10,
+     [](const RobotView& v, std::int64_t) {
+       return v.status ? fmt("%.0f", v.status->hop_p50_us()) + "/" + fmt("%.0f", v.status->hop_p99_us()) : std::string("-");
+     }},
+    {"jit us", 7,
+     [](const RobotView& v, std::int64_t) {
+       return v.status ? fmt("%.0f", v.status->jitter_us()) : std::string("-");
+     }},
     // Measured by the monitor: the state's stamp -> the answering command here.
     {"loop us", 10, [](const RobotView& v, std::int64_t) { return lat(v.loop); }},
-    {"cmd age", 8, [](const RobotView& v, std::int64_t now) {
-       return v.cmd ? fmt("%.0fms", static_cast<double>(now - v.cmd_recv_ns) * 1e-6) : std::string("-"); }},
-    {"ctrl loop us", 13, [](const RobotView& v, std::int64_t) {
-       return v.status ? fmt("%.1f", v.status->loop_mean_us()) + "/" + fmt("%.0f", v.status->loop_max_us()) : std::string("-"); }},
+    {"cmd age", 8,
+     [](const RobotView& v, std::int64_t now) {
+       return v.cmd ? fmt("%.0fms", static_cast<double>(now - v.cmd_recv_ns) * 1e-6) : std::string("-");
+     }},
+    {"ctrl loop us", 13,
+     [](const RobotView& v, std::int64_t) {
+       return v.status ? fmt("%.1f", v.status->loop_mean_us()) + "/" + fmt("%.0f", v.status->loop_max_us()) : std::string("-");
+     }},
 };
 
 void put(int y, int x, const std::string& text, int width) {
@@ -321,6 +367,21 @@ void Dashboard::draw_detail(const Snapshot& s, int top, int height, int width) {
                   fmt("%.0f", v.interarrival.p99 - v.interarrival.p50) + " us");
   lines.push_back("error now " + fmt("%.4f", err_dist(v)) + " m   max " + fmt("%.4f", v.max_error_m) +
                   " m   gap " + fmt("%.3f", v.gap_m) + " m");
+  if (v.status) {
+    const twr::SampleDrops& d = v.status->state_drops();
+    std::string l = "states dropped at the robot " + std::to_string(d.total());
+    for (std::size_t i = 0; i < 6; ++i) {
+      if (d.by_reason()[i] > 0)
+        l += std::string("  ") + kDropKeys[i] + " " + std::to_string(d.by_reason()[i]);
+    }
+    if (d.total() > 0) l += "  last: " + d.last_detail().to_string();
+    lines.push_back(l);
+    if (v.status->health() == twr::WAITING)
+      lines.push_back("robot: " + v.status->detail().to_string());
+  }
+  if (v.link) {
+    lines.push_back("world: commands dropped " + std::to_string(v.link->cmd_drops()));
+  }
   if (v.link) {
     lines.push_back("world: late steps " + std::to_string(v.link->late_steps()) + (v.link->braking() ? "  BRAKING" : "") +
                     "   command age " + fmt("%.1f", v.link->cmd_age_ms()) + " ms");
@@ -364,6 +425,8 @@ void Dashboard::draw_help(int height, int width) {
       "hop = the robot's own state hop, world write -> its tracker, p50/p99 [us];",
       "jit = std dev of its state inter-arrival [us] (both from its status);",
       "loop = state stamp -> the monitor has the answering command, p50/p99 [us];",
+      "drop s/c = samples dropped by the checks: states at the robot / its commands",
+      "at the world (NaN, beyond limits, wrong id, seq repeated or back, future stamp);",
       "health: OK, STALE (no state for 3 periods or command older than 0.5 s),",
       "LOST (no state for 2 s), STOPPED (braking, or the run has ended).",
   };

@@ -46,9 +46,12 @@ void SampleLog::close() {
 
 Link::Link(int domain, const comm::Transport& transport, Model& model, SampleLog* log)
     : model_(model), log_(log), participant_(domain, "twr-monitor", transport) {
-  roster_ = std::make_unique<comm::Reader<twr::Roster>>(
-      participant_, comm::roster_topic(), comm::kRosterProfile, comm::ReaderOptions{},
-      [this](const twr::Roster& r) { model_.on_roster(r); });
+  roster_ = std::make_unique<comm::Reader<twr::Roster>>(participant_, comm::roster_topic(),
+                                                        comm::kRosterProfile, comm::ReaderOptions{},
+                                                        [this](const twr::Roster& r) {
+                                                          epoch_.store(r.epoch());
+                                                          model_.on_roster(r);
+                                                        });
   world_ = std::make_unique<comm::Reader<twr::WorldStatus>>(
       participant_, comm::world_status_topic(), comm::kStatusProfile, comm::ReaderOptions{},
       [this](const twr::WorldStatus& w) { model_.on_world(w); });
@@ -66,17 +69,30 @@ Link::~Link() {
 void Link::sync() {
   for (std::uint32_t id : model_.roster_ids()) {
     if (!subscribed_.insert(id).second) continue;
+    // Each guard is used by its reader's listener only; created before the reader.
+    guard::StateLimits state_limits;
+    guard::CommandLimits command_limits;
+    state_limits.check_stamps = command_limits.check_stamps =
+        participant_.transport().kind != comm::TransportKind::kUdpInterface;
+    state_guards_.push_back(std::make_unique<RunGuard<guard::StateGuard>>(
+        RunGuard<guard::StateGuard>{guard::StateGuard(id, state_limits)}));
+    command_guards_.push_back(std::make_unique<RunGuard<guard::CommandGuard>>(
+        RunGuard<guard::CommandGuard>{guard::CommandGuard(id, command_limits)}));
     states_.push_back(std::make_unique<comm::Reader<twr::RobotState>>(
         participant_, comm::state_topic(id), comm::kStateProfile, comm::ReaderOptions{},
-        [this](const twr::RobotState& s) {
+        [this, id, g = state_guards_.back().get()](const twr::RobotState& s) {
           const std::int64_t t = comm::monotonic_ns();
+          const guard::Verdict v = g->check(s, epoch_.load(), t);
+          if (v.kind == guard::Verdict::kDrop) return model_.on_dropped(id, "state", v.reason, t);
           model_.on_state(s, t);
           if (log_) log_->state(s, t);
         }));
     commands_.push_back(std::make_unique<comm::Reader<twr::VelocityCommand>>(
         participant_, comm::cmd_topic(id), comm::kCmdProfile, comm::ReaderOptions{},
-        [this](const twr::VelocityCommand& c) {
+        [this, id, g = command_guards_.back().get()](const twr::VelocityCommand& c) {
           const std::int64_t t = comm::monotonic_ns();
+          const guard::Verdict v = g->check(c, epoch_.load(), t);
+          if (v.kind == guard::Verdict::kDrop) return model_.on_dropped(id, "command", v.reason, t);
           model_.on_command(c, t);
           if (log_) log_->command(c, t);
         }));

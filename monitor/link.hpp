@@ -1,8 +1,10 @@
 #pragma once
 // The monitor's DDS side: it reads every topic of the convoy and writes none. Readers
 // for a robot's state, command and status are created (on the main thread) once the
-// robot appears in the roster.
+// robot appears in the roster. States and commands pass guard:: checks first; the
+// model counts what they drop (bad_samples) and never shows it.
 
+#include <atomic>
 #include <cstdio>
 #include <memory>
 #include <mutex>
@@ -12,6 +14,7 @@
 
 #include "comm/participant.hpp"
 #include "comm/reader.hpp"
+#include "guard/sample_guard.hpp"
 #include "monitor/model.hpp"
 
 namespace twr::monitor {
@@ -49,6 +52,22 @@ class Link {
   SampleLog* log_;
   comm::Participant participant_;
   std::set<std::uint32_t> subscribed_;
+  // A reader's checks, started over when a new world run (roster epoch) begins.
+  template <class Guard>
+  struct RunGuard {
+    Guard guard;
+    std::uint64_t epoch = 0;
+    guard::Verdict check(const auto& sample, std::uint64_t run_epoch, std::int64_t now_ns) {
+      if (epoch != run_epoch) {
+        epoch = run_epoch;
+        guard.reset();
+      }
+      return guard.check(sample, now_ns);
+    }
+  };
+  std::atomic<std::uint64_t> epoch_{0};  // the newest roster's
+  std::vector<std::unique_ptr<RunGuard<guard::StateGuard>>> state_guards_;
+  std::vector<std::unique_ptr<RunGuard<guard::CommandGuard>>> command_guards_;
   std::unique_ptr<comm::Reader<twr::Roster>> roster_;
   std::unique_ptr<comm::Reader<twr::WorldStatus>> world_;
   std::vector<std::unique_ptr<comm::Reader<twr::RobotState>>> states_;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "guard/sample_guard.hpp"
+
 namespace twr::monitor {
 namespace {
 
@@ -14,6 +16,12 @@ constexpr std::size_t kAlerts = 100;
 bool finite_state(const twr::RobotState& s) {
   return std::isfinite(s.x()) && std::isfinite(s.y()) && std::isfinite(s.psi()) &&
          std::isfinite(s.u()) && std::isfinite(s.r()) && std::isfinite(s.sim_time());
+}
+
+std::int64_t comm_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec * 1'000'000'000LL + ts.tv_nsec;
 }
 
 template <typename T>
@@ -39,6 +47,9 @@ const char* health_name(Health h) {
   }
   return "?";
 }
+
+const char* const kDropKeys[6] = {"non_finite",   "out_of_limits", "wrong_id",
+                                  "seq_repeated", "seq_backwards", "future_stamp"};
 
 Model::Model(Thresholds thresholds) : th_(thresholds) {}
 
@@ -73,9 +84,7 @@ void Model::on_roster(const twr::Roster& roster) {
     v.target = e.target();
     order_.push_back(e.id());
   }
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  const std::int64_t now = ts.tv_sec * 1'000'000'000LL + ts.tv_nsec;
+  const std::int64_t now = comm_now();
   if (changed) alert(now, "roster: " + std::to_string(order_.size()) + " robots");
   if (static_cast<int>(roster.state()) != old_state) {
     if (roster.state() == twr::RUN_FINISHED) alert(now, "run finished: " + roster.detail().to_string());
@@ -151,11 +160,34 @@ void Model::on_command(const twr::VelocityCommand& c, std::int64_t recv_ns) {
 
 void Model::on_status(const twr::TrackerStatus& s) {
   std::lock_guard lock(mutex_);
-  if (RobotView* v = find(s.id())) v->status = s;
+  RobotView* v = find(s.id());
+  if (v == nullptr) return;
+  const std::uint64_t before = v->status ? v->status->state_drops().total() : 0;
+  if (s.state_drops().total() > before) {
+    alert(comm_now(), "robot " + std::to_string(s.id()) + ": " +
+                          std::to_string(s.state_drops().total()) + " state samples dropped (" +
+                          s.state_drops().last_detail().to_string() + ")");
+  }
+  v->status = s;
+}
+
+void Model::on_dropped(std::uint32_t topic_id, const char* kind, twr::DropReason reason,
+                       std::int64_t recv_ns) {
+  std::lock_guard lock(mutex_);
+  RobotView* v = find(topic_id);
+  if (v == nullptr) return;
+  ++v->bad_samples;
+  alert(recv_ns, "robot " + std::to_string(topic_id) + ": " + kind + " sample dropped (" +
+                     guard::reason_name(reason) + ")");
 }
 
 void Model::on_world(const twr::WorldStatus& w) {
   std::lock_guard lock(mutex_);
+  const std::uint64_t before = world_ ? world_->cmd_drops().total() : 0;
+  if (w.cmd_drops().total() > before) {
+    alert(comm_now(), "world: " + std::to_string(w.cmd_drops().total()) + " commands dropped (" +
+                          w.cmd_drops().last_detail().to_string() + ")");
+  }
   world_ = w;
   for (const twr::RobotLink& l : w.robots()) {
     if (RobotView* v = find(l.id())) v->link = l;

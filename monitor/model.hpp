@@ -22,6 +22,10 @@ namespace twr::monitor {
 enum class Health { kOk, kStale, kLost, kStopped, kWaiting };
 const char* health_name(Health h);
 
+/// Drops of one reader as JSON-friendly names: "non_finite", "out_of_limits", "wrong_id",
+/// "seq_repeated", "seq_backwards", "future_stamp" (indexed by twr::DropReason).
+extern const char* const kDropKeys[6];
+
 struct Thresholds {
   double stale_periods = 3.0;      ///< no state for this many world periods: STALE
   double lost_s = 2.0;             ///< no state for this long: LOST [s]
@@ -92,6 +96,10 @@ class Model {
   void on_command(const twr::VelocityCommand& c, std::int64_t recv_ns);
   void on_status(const twr::TrackerStatus& s);
   void on_world(const twr::WorldStatus& w);
+  /// A sample on robot `topic_id`'s topic that the link's checks dropped (`kind`: "state",
+  /// "command"): counted in bad_samples, with an alert.
+  void on_dropped(std::uint32_t topic_id, const char* kind, twr::DropReason reason,
+                  std::int64_t recv_ns);
 
   /// Re-derives health and raises alerts for time passing with no data (call ~10 Hz).
   void tick(std::int64_t now_ns);

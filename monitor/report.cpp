@@ -11,6 +11,13 @@ nlohmann::json latency(const LatencySummary& h) {
           {"p999_us", h.p999}, {"max_us", h.max}, {"mean_us", h.mean}};
 }
 
+nlohmann::json drops(const twr::SampleDrops& d) {
+  nlohmann::json out{{"total", d.total()}};
+  for (std::size_t i = 0; i < 6; ++i) out[kDropKeys[i]] = d.by_reason()[i];
+  out["last"] = d.last_detail().to_string();
+  return out;
+}
+
 // NaN is not JSON: null instead.
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
@@ -32,7 +39,8 @@ std::string json_report(const Snapshot& s, int domain, double duration_s) {
                     {"late_steps", s.world->late_steps()},
                     {"overruns", s.world->overruns()},
                     {"loop_p50_us", s.world->loop_p50_us()},
-                    {"loop_p99_us", s.world->loop_p99_us()}};
+                    {"loop_p99_us", s.world->loop_p99_us()},
+                    {"cmd_drops", drops(s.world->cmd_drops())}};
   }
   nlohmann::json robots = nlohmann::json::array();
   for (const RobotView& v : s.robots) {
@@ -62,9 +70,15 @@ std::string json_report(const Snapshot& s, int domain, double duration_s) {
     if (v.cmd && v.cmd->has_error()) {
       r["last_error"] = {{"x_e", v.cmd->x_e()}, {"y_e", v.cmd->y_e()}, {"psi_e", v.cmd->psi_e()}};
     }
-    if (v.link) r["late_steps"] = v.link->late_steps();
+    if (v.link) {
+      r["late_steps"] = v.link->late_steps();
+      r["cmd_drops"] = v.link->cmd_drops();
+    }
     if (v.status) {
       r["controller"] = v.status->controller().to_string();
+      r["status_health"] = static_cast<int>(v.status->health());
+      r["status_detail"] = v.status->detail().to_string();
+      r["state_drops"] = drops(v.status->state_drops());
       r["commands_sent"] = v.status->commands_sent();
       r["tracker_loop_mean_us"] = v.status->loop_mean_us();
       r["tracker_loop_max_us"] = v.status->loop_max_us();

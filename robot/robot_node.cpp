@@ -1,11 +1,14 @@
 #include "robot/robot_node.hpp"
 
+#include <time.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
-#include <time.h>
 
 #include "cli/shutdown.hpp"
 #include "cli/text.hpp"
@@ -17,6 +20,24 @@ namespace twr::robot {
 using Clock = std::chrono::steady_clock;
 
 namespace {
+
+guard::StateLimits state_limits(const comm::Transport& t, double max_wheel_speed,
+                                double track_width) {
+  guard::StateLimits l;
+  l.max_wheel_speed = max_wheel_speed;
+  l.track_width = track_width;
+  // CLOCK_MONOTONIC stamps compare only between processes of one host.
+  l.check_stamps = t.kind != comm::TransportKind::kUdpInterface;
+  return l;
+}
+
+// "twr-follower (pid 1234)": the other process, from /proc (same host).
+std::string process_text(std::uint32_t pid) {
+  std::string name;
+  std::getline(std::ifstream("/proc/" + std::to_string(pid) + "/comm"), name);
+  return (name.empty() ? std::string("process") : name) + " (pid " + std::to_string(pid) + ")";
+}
+
 }  // namespace
 
 RobotNode::RobotNode(const NodeConfig& config, ControlFn control, TargetFn on_target)
@@ -25,9 +46,21 @@ RobotNode::RobotNode(const NodeConfig& config, ControlFn control, TargetFn on_ta
       on_target_(std::move(on_target)),
       participant_(config.domain, config.process_name, config.transport),
       cmd_writer_(participant_, comm::cmd_topic(config.id), comm::kCmdProfile),
-      status_writer_(participant_, comm::status_topic(config.id), comm::kStatusProfile) {
+      status_writer_(participant_, comm::status_topic(config.id), comm::kStatusProfile),
+      own_guard_(config.id, state_limits(config.transport, INFINITY, 0.3)),
+      target_guard_(config.target.value_or(0), state_limits(config.transport, INFINITY, 0.3)),
+      last_status_write_(Clock::now()),
+      claim_ns_(comm::monotonic_ns()),
+      pid_(static_cast<std::uint32_t>(getpid())) {
   if (!(config.rate_hz == 0.0 || config.rate_hz >= 0.1) || !std::isfinite(config.rate_hz)) {
     throw std::invalid_argument("control rate must be 0 or >= 0.1 Hz (got " + cli::number_text(config.rate_hz) + ")");
+  }
+  claim_reader_ = std::make_unique<comm::Reader<twr::TrackerStatus>>(
+      participant_, comm::status_topic(config.id), comm::kStatusProfile, comm::ReaderOptions{},
+      [this](const twr::TrackerStatus& s) { on_claim(s); });
+  {
+    std::lock_guard lock(mutex_);
+    refresh_status_locked();  // the claim, and "waiting for the world"
   }
   roster_reader_ = std::make_unique<comm::Reader<twr::Roster>>(
       participant_, comm::roster_topic(), comm::kRosterProfile, comm::ReaderOptions{},
@@ -54,6 +87,7 @@ RobotNode::~RobotNode() {
   target_reader_.reset();
   own_reader_.reset();
   roster_reader_.reset();
+  claim_reader_.reset();
   {
     std::lock_guard lock(mutex_);
     stop_ = true;
@@ -64,6 +98,16 @@ RobotNode::~RobotNode() {
 
 void RobotNode::on_roster(const twr::Roster& roster) {
   std::lock_guard lock(mutex_);
+  // The world's wheel limits bound the states it sends; a new run starts at seq 0.
+  const guard::StateLimits limits =
+      state_limits(config_.transport, roster.max_wheel_speed(), roster.track_width());
+  own_guard_.set_limits(limits);
+  target_guard_.set_limits(limits);
+  if (roster.epoch() != roster_epoch_) {
+    roster_epoch_ = roster.epoch();
+    own_guard_.reset();
+    target_guard_.reset();
+  }
   bool listed = false;
   for (const twr::RosterEntry& e : roster.robots()) {
     if (e.id() != config_.id) continue;
@@ -84,12 +128,35 @@ void RobotNode::on_roster(const twr::Roster& roster) {
   cv_.notify_all();
 }
 
+void RobotNode::on_claim(const twr::TrackerStatus& other) {
+  // Not mutex_: the node's own status writes (made with mutex_ held) come back here on
+  // the writing thread.
+  std::lock_guard lock(claim_mutex_);
+  if (other.pid() == pid_ && other.claim_ns() == claim_ns_) return;  // this node's own
+  const bool earlier =
+      other.claim_ns() < claim_ns_ || (other.claim_ns() == claim_ns_ && other.pid() < pid_);
+  if (!earlier || !claim_lost_.empty()) return;
+  const double ahead_s = static_cast<double>(claim_ns_ - other.claim_ns()) * 1e-9;
+  claim_lost_ = "robot id " + std::to_string(config_.id) + " is already taken by " +
+                process_text(other.pid()) + ", started " + cli::number_text(ahead_s) +
+                " s before this one; this process does not start";
+  cv_.notify_all();
+}
+
+std::string RobotNode::claim_lost() const {
+  std::lock_guard lock(claim_mutex_);
+  return claim_lost_;
+}
+
 void RobotNode::on_state(bool own, const twr::RobotState& state) {
   std::lock_guard lock(mutex_);
+  guard::StateGuard& guard = own ? own_guard_ : target_guard_;
+  const guard::Verdict verdict = guard.check(state, comm::monotonic_ns());
+  if (verdict.kind == guard::Verdict::kDrop) return;  // counted; nothing acts on it
   last_state_ = Clock::now();
   got_state_ = true;
   auto& slot = own ? own_ : target_;
-  const bool newer = !slot || state.seq() > slot->seq();
+  const bool newer = verdict.kind == guard::Verdict::kNew;
   if (own && newer) {
     const std::int64_t now = comm::monotonic_ns();
     hop_.add(static_cast<double>(now - state.stamp_ns()) * 1e-3);
@@ -111,6 +178,7 @@ void RobotNode::on_state(bool own, const twr::RobotState& state) {
 }
 
 void RobotNode::answer_locked(bool resend) {
+  if (!claim_settled_) return;
   if (!own_ || (config_.target && (!target_ || target_->seq() != own_->seq()))) return;
   const std::uint64_t k = own_->seq();
   if (answered_ && k < *answered_) return;
@@ -163,7 +231,8 @@ void RobotNode::timer_loop() {
     due += period;
     lock.lock();
     // The newest states, whatever their steps; only when the world has moved on.
-    if (own_ && (!config_.target || target_) && (!answered_ || own_->seq() > *answered_)) {
+    if (claim_settled_ && own_ && (!config_.target || target_) &&
+        (!answered_ || own_->seq() > *answered_)) {
       compute_locked();
     }
   }
@@ -174,15 +243,23 @@ void RobotNode::publish_status(const twr::RobotState& own, const Decision& d) {
   const auto tick = static_cast<std::int64_t>(std::floor(own.sim_time() * 10.0 + 1e-9));
   if (tick == last_status_tick_) return;
   last_status_tick_ = tick;
-  twr::TrackerStatus s;
-  s.id(config_.id);
-  s.target(config_.target ? static_cast<std::int32_t>(*config_.target) : -1);
+  twr::TrackerStatus& s = last_status_;
+  fill_status_locked(s);
   s.state_seq(own.seq());
   s.sim_time(own.sim_time());
   s.x_e(d.command.x_e());
   s.y_e(d.command.y_e());
   s.psi_e(d.command.psi_e());
   s.gap(d.gap);
+  s.health(d.command.mode() == twr::TRACK ? twr::OK : twr::NO_COMMAND);
+  s.detail("");
+  status_writer_.write(s);
+  last_status_write_ = Clock::now();
+}
+
+void RobotNode::fill_status_locked(twr::TrackerStatus& s) const {
+  s.id(config_.id);
+  s.target(config_.target ? static_cast<std::int32_t>(*config_.target) : -1);
   s.controller(config_.controller.substr(0, 31));
   s.commands_sent(commands_sent_);
   s.loop_mean_us(commands_sent_ ? loop_sum_us_ / static_cast<double>(commands_sent_) : 0.0);
@@ -192,8 +269,47 @@ void RobotNode::publish_status(const twr::RobotState& own, const Decision& d) {
   s.hop_max_us(hop_.max());
   s.jitter_us(interarrival_.stddev());
   s.jitter_p99_p50_us(interarrival_.percentile(0.99) - interarrival_.percentile(0.5));
-  s.health(d.command.mode() == twr::TRACK ? twr::OK : twr::NO_COMMAND);
+  const guard::DropCounts drops =
+      guard::DropCounts::merged(target_guard_.drops(), own_guard_.drops());
+  // merged() keeps the own topic's last drop when it has any.
+  const bool own_last = own_guard_.drops().total > 0 || target_guard_.drops().total == 0;
+  const std::string topic = own_last || !config_.target ? comm::state_topic(config_.id)
+                                                        : comm::state_topic(*config_.target);
+  guard::to_idl(drops, topic.c_str(), s.state_drops());
+  s.claim_ns(claim_ns_);
+  s.pid(pid_);
+}
+
+void RobotNode::refresh_status_locked() {
+  const guard::DropCounts& a = own_guard_.drops();
+  const guard::DropCounts& b = target_guard_.drops();
+  const std::uint64_t drops = a.total + b.total;
+  twr::TrackerStatus& s = last_status_;
+  if (commands_sent_ == 0) {
+    // Waiting: what for, every half second and on each drop.
+    if (drops == drops_reported_ &&
+        Clock::now() - last_status_write_ < std::chrono::milliseconds(500) &&
+        s.health() == twr::WAITING) {
+      return;
+    }
+    fill_status_locked(s);
+    s.health(twr::WAITING);
+    if (!got_state_ && roster_epoch_ == 0) {
+      s.detail("waiting for the world");
+    } else if (config_.target && !target_) {
+      s.detail("waiting for target " + std::to_string(*config_.target));
+    } else if (!own_) {
+      s.detail("waiting for its own state");
+    } else {
+      s.detail("waiting for the world to step");
+    }
+  } else {
+    if (drops == drops_reported_) return;
+    fill_status_locked(s);
+  }
+  drops_reported_ = drops;
   status_writer_.write(s);
+  last_status_write_ = Clock::now();
 }
 
 int RobotNode::run() {
@@ -201,7 +317,10 @@ int RobotNode::run() {
   std::unique_lock lock(mutex_);
   for (;;) {
     cv_.wait_for(lock, std::chrono::milliseconds(50));
+    if (const std::string lost = claim_lost(); !lost.empty()) throw IdInUse(lost);
     if (!roster_error_.empty()) throw std::runtime_error(roster_error_);
+    if (!claim_settled_ && Clock::now() - started >= kClaimWindow) claim_settled_ = true;
+    refresh_status_locked();
     if (run_end_ >= 0) {
       if (run_end_ == 2) {
         std::fprintf(stderr, "%s: the world aborted the run: %s\n", config_.process_name.c_str(),

@@ -10,6 +10,16 @@
 // listener thread (Executor::kListener) or on a thread of the node's own woken by the
 // listener (kThread). With rate_hz > 0 a timer thread of the node's own runs the
 // controller at that rate on the newest states instead (real-time worlds only).
+//
+// Every received state passes guard::StateGuard first: a dropped sample changes nothing
+// (the robot keeps its last command) and is counted in the status. Until the first
+// command the status says what the robot waits for ("waiting for the world", "waiting
+// for target 2").
+//
+// One process per robot id: each node announces its claim (CLOCK_MONOTONIC start and
+// pid) in its status and reads the other statuses of its id. The earliest claim keeps
+// the id (the lower pid on a tie); a node that sees an earlier one exits (run() throws
+// IdInUse) and writes no command before its claim has stood for kClaimWindow.
 
 #include <atomic>
 #include <chrono>
@@ -20,13 +30,15 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <thread>
 
 #include "comm/participant.hpp"
-#include "core/latency.hpp"
 #include "comm/reader.hpp"
 #include "comm/writer.hpp"
+#include "core/latency.hpp"
+#include "guard/sample_guard.hpp"
 
 namespace twr::robot {
 
@@ -41,6 +53,14 @@ enum class Executor {
   kListener,  ///< on the DDS listener thread, no hand-off
   kThread,    ///< on the node's own thread, woken by the listener
 };
+
+/// Another process holds this robot's id.
+struct IdInUse : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+/// How long a node's claim must stand before it writes commands.
+inline constexpr std::chrono::milliseconds kClaimWindow{1000};
 
 struct NodeConfig {
   std::string process_name;         ///< participant name, e.g. "twr-follower-3"
@@ -83,6 +103,13 @@ class RobotNode {
   // With mutex_ held: run the controller on own_ (and target_) and write the command.
   void compute_locked();
   void publish_status(const twr::RobotState& own, const Decision& d);
+  // With mutex_ held: id, target, controller, loop statistics, drops and claim.
+  void fill_status_locked(twr::TrackerStatus& s) const;
+  // With mutex_ held: before the first command, what the node waits for; after it, the
+  // last status again when the drop count changed.
+  void refresh_status_locked();
+  void on_claim(const twr::TrackerStatus& other);
+  std::string claim_lost() const;
   void worker_loop();
   void timer_loop();
 
@@ -108,12 +135,25 @@ class RobotNode {
   bool got_state_ = false;
   int run_end_ = -1;  // 0 finished, 2 aborted
   std::string end_detail_, roster_error_;
+  // Sample checks of the own and the target's state topic.
+  guard::StateGuard own_guard_, target_guard_;
+  std::uint64_t roster_epoch_ = 0;
+  std::uint64_t drops_reported_ = 0;
+  twr::TrackerStatus last_status_;
+  std::chrono::steady_clock::time_point last_status_write_;
+  // This process's claim on the id.
+  std::int64_t claim_ns_ = 0;
+  std::uint32_t pid_ = 0;
+  bool claim_settled_ = false;
+  mutable std::mutex claim_mutex_;  // for claim_lost_ (on_claim does not take mutex_)
+  std::string claim_lost_;
   std::condition_variable work_cv_;  // kThread: wakes the worker
   bool work_ = false, resend_ = false, stop_ = false;
   std::thread thread_;  // kThread worker or rate timer
 
   // Readers last: their callbacks use the members above and stop when they are destroyed.
   std::unique_ptr<comm::Reader<twr::Roster>> roster_reader_;
+  std::unique_ptr<comm::Reader<twr::TrackerStatus>> claim_reader_;
   std::unique_ptr<comm::Reader<twr::RobotState>> own_reader_, target_reader_;
 };
 

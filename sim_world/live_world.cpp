@@ -1,6 +1,7 @@
 #include "sim_world/live_world.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <limits>
@@ -110,8 +111,27 @@ class Stepper {
     track_proximity(world_.states(), world_.time(), proximity_);
     step_start_ = Clock::now();
     link_->publish_states(world_, k_);
+    const auto tick = static_cast<std::int64_t>(std::floor(world_.time() * 10.0 + 1e-9));
+    if (tick != status_tick_) {  // world status (the command drops) at 10 Hz of sim time
+      status_tick_ = tick;
+      publish_status_locked();
+    }
   }
 
+ public:
+  // The world status of the current step: seq, sim time and the command drops.
+  void publish_status_locked() {
+    twr::WorldStatus status;
+    status.seq(k_);
+    status.sim_time(world_.time());
+    link_->publish_world_status(status);
+  }
+  void publish_status() {
+    std::lock_guard lock(mutex_);
+    if (link_ != nullptr) publish_status_locked();
+  }
+
+ private:
   const LiveConfig& c_;
   World& world_;
   const std::size_t n_;
@@ -119,6 +139,7 @@ class Stepper {
   std::condition_variable cv_;
   WorldLink* link_ = nullptr;
   std::uint64_t k_ = 0, last_recorded_ = 0;
+  std::int64_t status_tick_ = -1;
   bool done_ = false;
   std::vector<std::optional<twr::VelocityCommand>> answer_;
   std::vector<Clock::time_point> last_heard_;
@@ -176,6 +197,8 @@ LiveSummary run_lockstep_world(const LiveConfig& c) {
   summary.wall_s = std::chrono::duration<double>(Clock::now() - loop_start).count();
   summary.interrupted = cli::shutdown_requested();
   stepper.fill(summary);
+  stepper.publish_status();  // the final command drops
+  summary.cmd_drops = link.command_drops();
   summary.collision = summary.proximity.min_distance < 2.0 * c.robot_radius;
   const bool aborted = !abort_reason.empty();
   link.publish_roster(aborted ? twr::RUN_ABORTED : twr::RUN_FINISHED,

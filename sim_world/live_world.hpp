@@ -56,6 +56,7 @@ struct LiveSummary {
   std::uint64_t overruns = 0;       ///< real-time: steps started after their deadline
   double max_lateness_us = 0.0;     ///< real-time: worst step start after its deadline [us]
   std::uint64_t braking_steps = 0;  ///< real-time: robot-steps braked for a stale command
+  std::uint64_t cmd_drops = 0;      ///< commands dropped by the sample checks (never applied)
   /// Latency percentiles [us] and sample count.
   struct Percentiles {
     std::uint64_t n = 0;

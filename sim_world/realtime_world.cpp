@@ -165,10 +165,12 @@ LiveSummary run_realtime_world(const LiveConfig& c) {
       next_progress += 2'000'000'000;
     }
   }
+  link.publish_world_status(status);  // the final command drops
   summary.wall_s = static_cast<double>(comm::monotonic_ns() - t0) * 1e-9;
   summary.interrupted = cli::shutdown_requested();
   summary.collision = summary.proximity.min_distance < 2.0 * c.robot_radius;
   for (auto l : summary.late_per_robot) summary.late_steps += l;
+  summary.cmd_drops = link.command_drops();
   {
     std::lock_guard lock(latest.mutex);
     summary.loop = percentiles(latest.loop);

@@ -13,10 +13,6 @@
 #include "comm/topics.hpp"
 
 namespace twr::sim {
-namespace {
-
-
-}  // namespace
 
 WorldLink::WorldLink(const LiveConfig& c, bool lockstep, CommandSink sink)
     : config_(c),
@@ -48,12 +44,25 @@ WorldLink::WorldLink(const LiveConfig& c, bool lockstep, CommandSink sink)
   states_.reserve(c.robots.size());
   last_states_.resize(c.robots.size());
   commands_.reserve(c.robots.size());
+  guard::CommandLimits limits;
+  // CLOCK_MONOTONIC stamps compare only between processes of one host.
+  limits.check_stamps = c.transport.kind != comm::TransportKind::kUdpInterface;
+  for (const ScenarioRobot& r : c.robots)
+    guards_.emplace_back(static_cast<std::uint32_t>(r.id), limits);
   for (std::size_t i = 0; i < c.robots.size(); ++i) {
     const auto id = static_cast<std::uint32_t>(c.robots[i].id);
     states_.emplace_back(participant_, comm::state_topic(id), comm::kStateProfile);
     commands_.emplace_back(participant_, comm::cmd_topic(id), comm::kCmdProfile,
-                           comm::ReaderOptions{}, [sink, i](const twr::VelocityCommand& cmd) {
-                             sink(i, cmd, comm::monotonic_ns());
+                           comm::ReaderOptions{}, [this, sink, i](const twr::VelocityCommand& cmd) {
+                             const std::int64_t now = comm::monotonic_ns();
+                             {
+                               std::lock_guard lock(guards_mutex_);
+                               if (guards_[i].check(cmd, now).kind == guard::Verdict::kDrop) {
+                                 last_dropped_ = i;
+                                 return;
+                               }
+                             }
+                             sink(i, cmd, now);
                            });
   }
 }
@@ -82,6 +91,8 @@ void WorldLink::publish_roster(twr::RunState state, const std::string& detail) {
   roster.state(state);
   roster.final_seq(config_.steps);
   roster.detail(detail.substr(0, 128));
+  roster.max_wheel_speed(config_.limits.max_wheel_speed);
+  roster.track_width(config_.limits.track_width);
   roster_.write(roster);
 }
 
@@ -148,7 +159,32 @@ void WorldLink::republish_states() {
   }
 }
 
-void WorldLink::publish_world_status(const twr::WorldStatus& status) { status_.write(status); }
+void WorldLink::publish_world_status(twr::WorldStatus& status) {
+  if (status.robots().empty()) {
+    status.robots().resize(size());
+    for (std::size_t i = 0; i < size(); ++i)
+      status.robots()[i].id(static_cast<std::uint32_t>(config_.robots[i].id));
+  }
+  {
+    std::lock_guard lock(guards_mutex_);
+    guard::DropCounts all;
+    for (std::size_t i = 0; i < guards_.size(); ++i) {
+      if (i < status.robots().size()) status.robots()[i].cmd_drops(guards_[i].drops().total);
+      if (i != last_dropped_) all = guard::DropCounts::merged(all, guards_[i].drops());
+    }
+    all = guard::DropCounts::merged(all,
+                                    guards_[last_dropped_].drops());  // its last drop is the newest
+    guard::to_idl(all, commands_[last_dropped_].topic().c_str(), status.cmd_drops());
+  }
+  status_.write(status);
+}
+
+std::uint64_t WorldLink::command_drops() const {
+  std::lock_guard lock(guards_mutex_);
+  std::uint64_t n = 0;
+  for (const guard::CommandGuard& g : guards_) n += g.drops().total;
+  return n;
+}
 
 void WorldLink::record(const World& world,
                        const std::vector<std::optional<core::PostureError>>& errors,

@@ -16,14 +16,15 @@
 #include "comm/participant.hpp"
 #include "comm/reader.hpp"
 #include "comm/writer.hpp"
+#include "guard/sample_guard.hpp"
 #include "sim_world/live_world.hpp"
 
 namespace twr::sim {
 
 class WorldLink {
  public:
-  /// Called on the DDS listener thread for each command of robot index i, with its
-  /// CLOCK_MONOTONIC receive time [ns].
+  /// Called on the DDS listener thread for each command of robot index i that passed the
+  /// checks, with its CLOCK_MONOTONIC receive time [ns].
   using CommandSink = std::function<void(std::size_t i, const twr::VelocityCommand&, std::int64_t)>;
 
   /// Creates every endpoint and opens the recording. Throws std::runtime_error naming
@@ -41,7 +42,11 @@ class WorldLink {
   void publish_states(const World& world, std::uint64_t k);
   /// Publishes the last step's states again, unchanged (same noise, new stamps).
   void republish_states();
-  void publish_world_status(const twr::WorldStatus& status);
+  /// Publishes `status` with the command drops filled in (cmd_drops, robots[i].cmd_drops;
+  /// robots[i].id set when robots is empty).
+  void publish_world_status(twr::WorldStatus& status);
+  /// Commands dropped so far, over every robot.
+  std::uint64_t command_drops() const;
   /// Appends the rows of step k; `extra(i)` gives robot i's extra columns (real-time).
   void record(const World& world, const std::vector<std::optional<core::PostureError>>& errors,
               const std::function<std::string(std::size_t)>& extra = {});
@@ -63,6 +68,9 @@ class WorldLink {
   comm::Writer<twr::WorldStatus> status_;
   std::vector<comm::Writer<twr::RobotState>> states_;
   std::vector<twr::RobotState> last_states_;  // as published, for republish_states()
+  mutable std::mutex guards_mutex_;
+  std::vector<guard::CommandGuard> guards_;  // per robot index; guards_mutex_
+  std::size_t last_dropped_ = 0;             // index of the robot with the newest drop
   std::vector<comm::Reader<twr::VelocityCommand>> commands_;  // last: they call the sink
 };
 

@@ -1,4 +1,5 @@
 add_subdirectory(core)
+add_subdirectory(guard)
 add_subdirectory(sim_world)
 add_subdirectory(comm)
 add_subdirectory(integration)

@@ -1,13 +1,18 @@
 # Multi-process integration tests. Each test gets its own DDS domain id (100-199 are the
 # tests'; this directory uses 120-139), a TIMEOUT, and the "dds" resource lock so that its
 # /dev/shm check sees only its own processes.
-add_executable(twr_integration_test cli_test.cpp launcher_test.cpp lockstep_test.cpp
+# Test-only: writes crafted bad samples on one robot's topics (bad_input_test.cpp).
+add_executable(twr-injector injector_main.cpp)
+target_link_libraries(twr-injector PRIVATE twr_comm twr_guard CLI11::CLI11)
+twr_warnings(twr-injector)
+
+add_executable(twr_integration_test bad_input_test.cpp cli_test.cpp launcher_test.cpp lockstep_test.cpp
   monitor_test.cpp process_group.cpp realtime_test.cpp)
 target_link_libraries(twr_integration_test PRIVATE twr_launch nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(twr_integration_test PRIVATE
   TWR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
 )
-twr_program_paths(twr_integration_test twr-sim twr-leader twr-follower twr-monitor twr-convoy)
+twr_program_paths(twr_integration_test twr-sim twr-leader twr-follower twr-monitor twr-convoy twr-injector)
 twr_warnings(twr_integration_test)
 
 # twr_integration_test_case(NAME FILTER DOMAIN TIMEOUT [LOCKS...])
@@ -47,6 +52,16 @@ twr_integration_test_case(launcher.restart_killed_child
   Launcher.AKilledChildIsRestartedAndItsSegmentsRemoved 133 180 realtime)
 twr_integration_test_case(launcher.bad_yaml Launcher.BadYamlNamesFileLineAndColumn 131 60)
 twr_integration_test_case(launcher.busy_domain Launcher.RefusesABusyDomainUnlessForced 132 90)
+
+# Bad input (issue 9): domains 170-189.
+twr_integration_test_case(bad_input.samples
+  BadInput.CraftedSamplesAreDroppedCountedAndMoveNoRobot 170 120)
+twr_integration_test_case(bad_input.duplicate_id_second
+  BadInput.ASecondFollowerWithATakenIdRefusesToStart 171 60)
+twr_integration_test_case(bad_input.duplicate_id_at_once
+  BadInput.TwoFollowersStartedAtOnceWithOneIdLeaveExactlyOne 172 60)
+twr_integration_test_case(bad_input.missing_target
+  BadInput.AFollowerWhoseTargetIsMissingWaitsAndDoesNotMove 173 60)
 
 add_test(NAME cli.command_lines COMMAND twr_integration_test --gtest_filter=CommandLine.*)
 set_tests_properties(cli.command_lines PROPERTIES TIMEOUT 120 LABELS "integration")

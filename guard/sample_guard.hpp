@@ -1,0 +1,115 @@
+#pragma once
+// Checks on every received RobotState (at the robots) and VelocityCommand (at the world)
+// before anything acts on it. Pure: no DDS, no clock of its own (the caller passes
+// CLOCK_MONOTONIC now), no allocation per sample.
+//
+// A sample is dropped, and counted per reason (twr::DropReason), when
+//   - a field is NaN or Inf;
+//   - a value is beyond the limits: a state's wheel speeds |u| + |r| b / 2 above the
+//     world's wheel limit by more than the margin (or, with no limit known, |u| or |r|
+//     beyond what no two-wheeled robot does: kMaxPlausibleSpeed, kMaxPlausibleYawRate);
+//     a command's |u| or |r| beyond those plausibility bounds (the world saturates
+//     commands to its wheel limits itself), or a mode outside the enum;
+//   - its id is not the id of the robot the topic belongs to;
+//   - its seq equals the last accepted one with other content, or is lower;
+//   - a stamp is later than now + the tolerance (one host shares CLOCK_MONOTONIC).
+// A sample equal to the last accepted one is a repeat, not an error: the lockstep world
+// re-sends state k (with a new stamp) until every answer is in, and a robot re-sends
+// the same command for it.
+
+#include <twr.h>
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <optional>
+
+namespace twr::guard {
+
+inline constexpr std::size_t kReasons = 6;             ///< values of twr::DropReason
+inline constexpr double kMaxPlausibleSpeed = 100.0;    ///< [m/s]
+inline constexpr double kMaxPlausibleYawRate = 1.0e4;  ///< [rad/s]
+inline constexpr double kMaxPosition = 1.0e6;          ///< |x|, |y| [m]
+
+/// "non-finite", "out of limits", "wrong id", "seq repeated", "seq backwards",
+/// "future stamp"; "?" for a value outside the enum.
+const char* reason_name(twr::DropReason reason) noexcept;
+
+/// What to do with a sample.
+struct Verdict {
+  enum Kind { kNew, kRepeat, kDrop } kind = kNew;
+  twr::DropReason reason = twr::DROP_NON_FINITE;  ///< kDrop only
+};
+
+/// Drops per reason, and the last one.
+struct DropCounts {
+  std::array<std::uint64_t, kReasons> by_reason{};
+  std::uint64_t total = 0;
+  twr::DropReason last_reason = twr::DROP_NON_FINITE;
+  std::uint64_t last_seq = 0;       ///< seq of the last dropped sample
+  std::uint64_t last_good_seq = 0;  ///< seq of the last accepted sample before it
+
+  void add(twr::DropReason reason, std::uint64_t seq, std::uint64_t good_seq) noexcept;
+  /// The sum of two counts; the last drop is b's when b has any.
+  static DropCounts merged(const DropCounts& a, const DropCounts& b) noexcept;
+};
+
+/// Fills the IDL form; `topic` names the reader in last_detail ("twr/1/state").
+void to_idl(const DropCounts& counts, const char* topic, twr::SampleDrops& out);
+
+struct StateLimits {
+  double max_wheel_speed = std::numeric_limits<double>::infinity();  ///< [m/s]; inf: none known
+  double track_width = 0.3;                                          ///< [m]
+  double margin = 0.05;                           ///< relative slack over the wheel limit [-]
+  bool check_stamps = true;                       ///< false when writers may be on other hosts
+  std::int64_t future_tolerance_ns = 50'000'000;  ///< [ns]
+};
+
+/// One robot's state topic.
+class StateGuard {
+ public:
+  explicit StateGuard(std::uint32_t topic_id, StateLimits limits = {}) noexcept
+      : id_(topic_id), limits_(limits) {}
+  void set_limits(const StateLimits& limits) noexcept { limits_ = limits; }
+  /// Forgets the last accepted sample (a new run of the world starts at seq 0).
+  void reset() noexcept { last_.reset(); }
+  /// Classifies `s` received at `now_ns`; remembers it when new, counts it when dropped.
+  Verdict check(const twr::RobotState& s, std::int64_t now_ns) noexcept;
+  const DropCounts& drops() const noexcept { return drops_; }
+
+ private:
+  std::optional<twr::DropReason> fault(const twr::RobotState& s,
+                                       std::int64_t now_ns) const noexcept;
+  std::uint32_t id_;
+  StateLimits limits_;
+  std::optional<twr::RobotState> last_;
+  DropCounts drops_;
+};
+
+struct CommandLimits {
+  double max_speed = kMaxPlausibleSpeed;       ///< |u| [m/s]
+  double max_yaw_rate = kMaxPlausibleYawRate;  ///< |r| [rad/s]
+  bool check_stamps = true;
+  std::int64_t future_tolerance_ns = 50'000'000;  ///< [ns]
+};
+
+/// One robot's command topic.
+class CommandGuard {
+ public:
+  explicit CommandGuard(std::uint32_t topic_id, CommandLimits limits = {}) noexcept
+      : id_(topic_id), limits_(limits) {}
+  /// Forgets the last accepted command (a new run).
+  void reset() noexcept { last_.reset(); }
+  Verdict check(const twr::VelocityCommand& c, std::int64_t now_ns) noexcept;
+  const DropCounts& drops() const noexcept { return drops_; }
+
+ private:
+  std::optional<twr::DropReason> fault(const twr::VelocityCommand& c,
+                                       std::int64_t now_ns) const noexcept;
+  std::uint32_t id_;
+  CommandLimits limits_;
+  std::optional<twr::VelocityCommand> last_;
+  DropCounts drops_;
+};
+
+}  // namespace twr::guard

@@ -1,0 +1,172 @@
+// The sample checks: each reason, the lockstep re-send, and the counts.
+
+#include "guard/sample_guard.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace twr::guard {
+namespace {
+
+constexpr std::int64_t kNow = 5'000'000'000;  // [ns]
+
+twr::RobotState state(std::uint32_t id, std::uint64_t seq) {
+  twr::RobotState s;
+  s.id(id);
+  s.seq(seq);
+  s.sim_time(static_cast<double>(seq) * 0.001);
+  s.stamp_ns(kNow - 1000);
+  s.x(1.0);
+  s.y(2.0);
+  s.psi(0.5);
+  s.u(1.0);
+  s.r(0.2);
+  return s;
+}
+
+twr::VelocityCommand command(std::uint32_t id, std::uint64_t seq) {
+  twr::VelocityCommand c;
+  c.id(id);
+  c.seq(seq);
+  c.state_seq(seq);
+  c.state_stamp_ns(kNow - 2000);
+  c.stamp_ns(kNow - 1000);
+  c.u(1.0);
+  c.r(-0.5);
+  c.mode(twr::TRACK);
+  return c;
+}
+
+TEST(StateGuard, AcceptsIncreasingSeqsAndTreatsARestampedResendAsARepeat) {
+  StateGuard g(3);
+  EXPECT_EQ(g.check(state(3, 0), kNow).kind, Verdict::kNew);
+  EXPECT_EQ(g.check(state(3, 1), kNow).kind, Verdict::kNew);
+  twr::RobotState again = state(3, 1);
+  again.stamp_ns(kNow - 10);  // the world's re-send: same state, new stamp
+  EXPECT_EQ(g.check(again, kNow).kind, Verdict::kRepeat);
+  EXPECT_EQ(g.drops().total, 0u);
+}
+
+TEST(StateGuard, DropsEachBadKindAndCountsItsReason) {
+  // Given a guard on robot 3's topic with a 1.5 m/s wheel limit, b = 0.3 m, 5 % margin
+  // (|u| + |r| b / 2 may reach 1.575 m/s), holding seq 10.
+  StateGuard g(3, {1.5, 0.3, 0.05, true, 50'000'000});
+  ASSERT_EQ(g.check(state(3, 10), kNow).kind, Verdict::kNew);
+  struct Case {
+    twr::RobotState s;
+    twr::DropReason reason;
+  };
+  twr::RobotState nan = state(3, 11);
+  nan.x(std::numeric_limits<double>::quiet_NaN());
+  twr::RobotState inf = state(3, 11);
+  inf.r(std::numeric_limits<double>::infinity());
+  twr::RobotState fast = state(3, 11);
+  fast.u(1.5);
+  fast.r(1.0);  // 1.5 + 1.0 * 0.15 = 1.65 m/s > 1.575
+  twr::RobotState repeated = state(3, 10);
+  repeated.x(1.5);
+  twr::RobotState future = state(3, 11);
+  future.stamp_ns(kNow + 60'000'000);  // 60 ms ahead, tolerance 50 ms
+  const Case cases[] = {
+      {nan, twr::DROP_NON_FINITE},        {inf, twr::DROP_NON_FINITE},
+      {fast, twr::DROP_OUT_OF_LIMITS},    {state(4, 11), twr::DROP_WRONG_ID},
+      {repeated, twr::DROP_SEQ_REPEATED}, {state(3, 9), twr::DROP_SEQ_BACKWARDS},
+      {future, twr::DROP_FUTURE_STAMP},
+  };
+  for (const Case& c : cases) {
+    const Verdict v = g.check(c.s, kNow);
+    EXPECT_EQ(v.kind, Verdict::kDrop) << reason_name(c.reason);
+    EXPECT_EQ(v.reason, c.reason) << reason_name(c.reason);
+  }
+  EXPECT_EQ(g.drops().total, 7u);
+  EXPECT_EQ(g.drops().by_reason[twr::DROP_NON_FINITE], 2u);
+  EXPECT_EQ(g.drops().by_reason[twr::DROP_FUTURE_STAMP], 1u);
+  EXPECT_EQ(g.drops().last_reason, twr::DROP_FUTURE_STAMP);
+  // Then nothing dropped was taken as the last good sample: seq 11 is still new.
+  EXPECT_EQ(g.check(state(3, 11), kNow).kind, Verdict::kNew);
+}
+
+TEST(StateGuard, WithinTheMarginAndWithoutALimitIsAccepted) {
+  StateGuard limited(1, {1.5, 0.3, 0.05, true, 50'000'000});
+  twr::RobotState s = state(1, 0);
+  s.u(1.5);
+  s.r(0.5);  // 1.5 + 0.075 = 1.575 m/s: on the margin
+  EXPECT_EQ(limited.check(s, kNow).kind, Verdict::kNew);
+  StateGuard unlimited(1);
+  s.seq(1);
+  s.r(-72.0);  // the paper's first 2c command, no limits
+  EXPECT_EQ(unlimited.check(s, kNow).kind, Verdict::kNew);
+  s.seq(2);
+  s.u(kMaxPlausibleSpeed * 2);
+  EXPECT_EQ(unlimited.check(s, kNow).reason, twr::DROP_OUT_OF_LIMITS);
+}
+
+TEST(StateGuard, StampsAreNotJudgedWhenWritersMayBeOnOtherHosts) {
+  StateLimits l;
+  l.check_stamps = false;
+  StateGuard g(1, l);
+  twr::RobotState s = state(1, 0);
+  s.stamp_ns(kNow + 3'600'000'000'000);
+  EXPECT_EQ(g.check(s, kNow).kind, Verdict::kNew);
+}
+
+TEST(StateGuard, ResetStartsTheSeqOver) {
+  StateGuard g(1);
+  ASSERT_EQ(g.check(state(1, 100), kNow).kind, Verdict::kNew);
+  g.reset();
+  EXPECT_EQ(g.check(state(1, 0), kNow).kind, Verdict::kNew);
+}
+
+TEST(CommandGuard, AnIdenticalResendIsARepeatAnOtherWithTheSameSeqIsDropped) {
+  CommandGuard g(2);
+  ASSERT_EQ(g.check(command(2, 4), kNow).kind, Verdict::kNew);
+  EXPECT_EQ(g.check(command(2, 4), kNow).kind, Verdict::kRepeat);
+  twr::VelocityCommand other = command(2, 4);
+  other.u(0.9);
+  EXPECT_EQ(g.check(other, kNow).reason, twr::DROP_SEQ_REPEATED);
+  EXPECT_EQ(g.check(command(2, 3), kNow).reason, twr::DROP_SEQ_BACKWARDS);
+  EXPECT_EQ(g.check(command(2, 5), kNow).kind, Verdict::kNew);
+}
+
+TEST(CommandGuard, DropsBadNumbersIdsModesAndStamps) {
+  CommandGuard g(2);
+  twr::VelocityCommand nan = command(2, 1);
+  nan.r(std::nan(""));
+  twr::VelocityCommand bad_error = command(2, 1);
+  bad_error.has_error(true);
+  bad_error.y_e(std::numeric_limits<double>::infinity());
+  twr::VelocityCommand huge = command(2, 1);
+  huge.u(1e6);
+  twr::VelocityCommand mode = command(2, 1);
+  mode.mode(static_cast<twr::CommandMode>(7));
+  twr::VelocityCommand future_state = command(2, 1);
+  future_state.state_stamp_ns(kNow + 1'000'000'000);
+  EXPECT_EQ(g.check(nan, kNow).reason, twr::DROP_NON_FINITE);
+  EXPECT_EQ(g.check(bad_error, kNow).reason, twr::DROP_NON_FINITE);
+  EXPECT_EQ(g.check(huge, kNow).reason, twr::DROP_OUT_OF_LIMITS);
+  EXPECT_EQ(g.check(mode, kNow).reason, twr::DROP_OUT_OF_LIMITS);
+  EXPECT_EQ(g.check(command(1, 1), kNow).reason, twr::DROP_WRONG_ID);
+  EXPECT_EQ(g.check(future_state, kNow).reason, twr::DROP_FUTURE_STAMP);
+  EXPECT_EQ(g.drops().total, 6u);
+}
+
+TEST(DropCounts, MergedSumsAndKeepsTheLaterLastDrop) {
+  DropCounts a, b;
+  a.add(twr::DROP_WRONG_ID, 5, 4);
+  b.add(twr::DROP_SEQ_BACKWARDS, 2, 9);
+  b.add(twr::DROP_SEQ_BACKWARDS, 3, 9);
+  const DropCounts m = DropCounts::merged(a, b);
+  EXPECT_EQ(m.total, 3u);
+  EXPECT_EQ(m.by_reason[twr::DROP_WRONG_ID], 1u);
+  EXPECT_EQ(m.by_reason[twr::DROP_SEQ_BACKWARDS], 2u);
+  EXPECT_EQ(m.last_reason, twr::DROP_SEQ_BACKWARDS);
+  twr::SampleDrops idl;
+  to_idl(m, "twr/1/state", idl);
+  EXPECT_EQ(idl.total(), 3u);
+  EXPECT_EQ(idl.last_detail().to_string(), "twr/1/state: seq backwards, seq 3 (last good 9)");
+}
+
+}  // namespace
+}  // namespace twr::guard

@@ -1,0 +1,169 @@
+// twr-injector (tests only): writes crafted bad samples on one robot's state and
+// command topics during a live run, next to the world and the robot, and prints how many
+// of each kind it wrote.
+//
+//   twr-injector --domain D --robot 1 --from-seq 500 --to-seq 5000 --every 150
+//
+// From the genuine samples it reads (its own checks keep out what it writes itself), at
+// every `every`-th world step in [from, to) it writes one bad state and one bad command,
+// cycling through: NaN, beyond the limits, another id, the same seq with other content,
+// a lower seq, a stamp 10 s ahead. A state is copied from the newest genuine state k once
+// the robot has answered k; a command from the robot's newest genuine command, aimed at
+// the next step (state_seq k + 1) so that the world would apply it if it took it. It
+// also reads every state topic of the roster, so a world started with --monitors waits
+// for it. Exits when the roster says the run ended; prints "state|command <reason> <n>" per
+// twr::DropReason value.
+
+#include <CLI/CLI.hpp>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "comm/clock.hpp"
+#include "comm/participant.hpp"
+#include "comm/reader.hpp"
+#include "comm/topics.hpp"
+#include "comm/writer.hpp"
+#include "guard/sample_guard.hpp"
+
+namespace {
+
+constexpr std::int64_t kAhead = 10'000'000'000;  // future stamps [ns]
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+twr::RobotState bad_state(twr::RobotState s, twr::DropReason kind, std::uint32_t other_id) {
+  switch (kind) {
+    case twr::DROP_NON_FINITE:
+      s.x(kNaN);
+      break;
+    case twr::DROP_OUT_OF_LIMITS:
+      s.u(500.0);
+      s.seq(s.seq() + 1);
+      break;
+    case twr::DROP_WRONG_ID:
+      s.id(other_id);
+      s.seq(s.seq() + 1);
+      break;
+    case twr::DROP_SEQ_REPEATED:
+      s.x(s.x() + 1.0);
+      break;
+    case twr::DROP_SEQ_BACKWARDS:
+      s.seq(s.seq() - 1);
+      break;
+    case twr::DROP_FUTURE_STAMP:
+      s.seq(s.seq() + 1);
+      s.stamp_ns(twr::comm::monotonic_ns() + kAhead);
+      break;
+  }
+  return s;
+}
+
+twr::VelocityCommand bad_command(twr::VelocityCommand c, twr::DropReason kind,
+                                 std::uint32_t other_id) {
+  c.state_seq(c.state_seq() + 1);  // the step the world waits for next
+  c.stamp_ns(twr::comm::monotonic_ns());
+  c.u(c.u() + 0.5);
+  const std::uint64_t seq = c.seq();
+  c.seq(seq + 1);
+  switch (kind) {
+    case twr::DROP_NON_FINITE:
+      c.r(kNaN);
+      break;
+    case twr::DROP_OUT_OF_LIMITS:
+      c.u(1e6);
+      break;
+    case twr::DROP_WRONG_ID:
+      c.id(other_id);
+      break;
+    case twr::DROP_SEQ_REPEATED:
+      c.seq(seq);
+      break;
+    case twr::DROP_SEQ_BACKWARDS:
+      c.seq(seq - 1);
+      break;
+    case twr::DROP_FUTURE_STAMP:
+      c.stamp_ns(twr::comm::monotonic_ns() + kAhead);
+      break;
+  }
+  return c;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"twr-injector: bad samples on one robot's topics (tests only)"};
+  int domain = 0;
+  unsigned robot = 1, every = 150;
+  std::uint64_t from = 500, to = 5000;
+  double timeout_s = 60.0;
+  app.add_option("--domain", domain)->required();
+  app.add_option("--robot", robot);
+  app.add_option("--from-seq", from);
+  app.add_option("--to-seq", to);
+  app.add_option("--every", every)->check(CLI::PositiveNumber);
+  app.add_option("--timeout", timeout_s);
+  CLI11_PARSE(app, argc, argv);
+
+  twr::comm::Participant p(domain, "twr-injector");
+  twr::comm::Writer<twr::RobotState> state_out(p, twr::comm::state_topic(robot),
+                                               twr::comm::kStateProfile);
+  twr::comm::Writer<twr::VelocityCommand> cmd_out(p, twr::comm::cmd_topic(robot),
+                                                  twr::comm::kCmdProfile);
+  twr::comm::Reader<twr::Roster> roster(p, twr::comm::roster_topic(), twr::comm::kRosterProfile);
+  twr::comm::Reader<twr::VelocityCommand> cmd_in(p, twr::comm::cmd_topic(robot),
+                                                 twr::comm::kCmdProfile);
+  std::vector<std::unique_ptr<twr::comm::Reader<twr::RobotState>>> states;
+  std::size_t own = 0;  // index in states of the robot's topic
+
+  twr::guard::StateGuard state_filter(robot);
+  twr::guard::CommandGuard cmd_filter(robot);
+  std::optional<twr::RobotState> state;
+  std::optional<twr::VelocityCommand> cmd;
+  std::array<int, twr::guard::kReasons> states_sent{}, cmds_sent{};
+  std::uint64_t next = from;
+  std::size_t kind = 0;
+  const std::int64_t end = twr::comm::monotonic_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
+  bool finished = false;
+  while (!finished && twr::comm::monotonic_ns() < end) {
+    for (twr::Roster r; roster.take(r);) {
+      if (states.empty() && !r.robots().empty()) {
+        for (const twr::RosterEntry& e : r.robots()) {
+          states.push_back(std::make_unique<twr::comm::Reader<twr::RobotState>>(
+              p, twr::comm::state_topic(e.id()), twr::comm::kStateProfile));
+          if (e.id() == robot) own = states.size() - 1;
+        }
+      }
+      finished = r.state() == twr::RUN_FINISHED || r.state() == twr::RUN_ABORTED;
+    }
+    const std::int64_t now = twr::comm::monotonic_ns();
+    for (std::size_t i = 0; i < states.size(); ++i) {  // the others: read to be counted as a reader
+      for (twr::RobotState s; states[i]->take(s);) {
+        if (i == own && state_filter.check(s, now).kind == twr::guard::Verdict::kNew) state = s;
+      }
+    }
+    for (twr::VelocityCommand c; cmd_in.take(c);) {
+      if (cmd_filter.check(c, now).kind == twr::guard::Verdict::kNew) cmd = c;
+    }
+    // Once the robot has answered state k: k is what it holds.
+    if (state && cmd && cmd->state_seq() >= state->seq() && state->seq() >= next &&
+        state->seq() < to) {
+      const auto reason = static_cast<twr::DropReason>(kind);
+      state_out.write(bad_state(*state, reason, robot + 7));
+      cmd_out.write(bad_command(*cmd, reason, robot + 7));
+      ++states_sent[kind];
+      ++cmds_sent[kind];
+      kind = (kind + 1) % twr::guard::kReasons;
+      next = state->seq() + every;
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  for (std::size_t i = 0; i < twr::guard::kReasons; ++i) {
+    std::printf("state %zu %d\ncommand %zu %d\n", i, states_sent[i], i, cmds_sent[i]);
+  }
+  return finished ? 0 : 1;
+}
