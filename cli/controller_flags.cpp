@@ -1,6 +1,9 @@
 #include "cli/controller_flags.hpp"
 
+#include <cmath>
 #include <stdexcept>
+
+#include "cli/text.hpp"
 
 namespace twr::cli {
 
@@ -38,7 +41,30 @@ void add_controller_flags(CLI::App& app, ControllerFlags& f) {
       ->group(group);
 }
 
+namespace {
+
+// A gain flag given as a number that is not finite, or <= 0 where > 0 is required.
+void require(const char* flag, const std::optional<double>& v, bool positive) {
+  if (!v) return;
+  if (!std::isfinite(*v) || (positive && !(*v > 0.0))) {
+    throw std::invalid_argument(std::string(flag) + " must be " +
+                                (positive ? "finite and > 0" : "finite") + " (got " +
+                                number_text(*v) + ")");
+  }
+}
+
+}  // namespace
+
 core::ControllerSpec controller_spec(const ControllerFlags& f) {
+  // tau, zeta, omega_n and u_design may break the criteria (30) only together: the
+  // design below names them; the GAS gains must each be > 0.
+  require("--tau", f.tau, false);
+  require("--zeta", f.zeta, false);
+  require("--omega-n", f.omega_n, false);
+  require("--u-design", f.u_design, false);
+  require("--c0", f.c0, true);
+  require("--c1", f.c1, true);
+  require("--c2", f.c2, true);
   const bool custom_las = f.tau || f.zeta || f.omega_n || f.u_design;
   const bool custom_gas = f.c0 || f.c1 || f.c2;
   if (custom_las && custom_gas) {
@@ -55,6 +81,14 @@ core::ControllerSpec controller_spec(const ControllerFlags& f) {
     p.zeta = f.zeta.value_or(p.zeta);
     p.omega_n = f.omega_n.value_or(p.omega_n);
     p.u_design = f.u_design.value_or(p.u_design);
+    try {
+      (void)core::design_las_gains(p);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("--tau " + number_text(p.tau) + " --zeta " + number_text(p.zeta) +
+                                  " --omega-n " + number_text(p.omega_n) + " --u-design " +
+                                  number_text(p.u_design) +
+                                  " give no stable LAS design: " + e.what());
+    }
     return {"custom-las", p};
   }
   if (custom_gas) {

@@ -57,6 +57,16 @@ core::WaypointProfile read_waypoints(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument("--waypoints " + path + ": " + e.what());
   }
+  if (!root.IsMap())
+    throw std::invalid_argument("--waypoints " + path + ": needs a map with a 'points' list");
+  for (const auto& kv : root) {
+    if (kv.first.Scalar() != "points") {
+      throw std::invalid_argument("--waypoints " + path + ":" +
+                                  std::to_string(kv.first.Mark().line + 1) + ":" +
+                                  std::to_string(kv.first.Mark().column + 1) + ": unknown key '" +
+                                  kv.first.Scalar() + "' (known: points)");
+    }
+  }
   const YAML::Node points = root["points"];
   if (!points || !points.IsSequence()) {
     throw std::invalid_argument("--waypoints " + path + ": needs a 'points' list of [x, y]");

@@ -3,14 +3,15 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <csignal>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <thread>
 
+#include "cli/exit_codes.hpp"
 #include "cli/shutdown.hpp"
 #include "comm/participant.hpp"
 #include "comm/transport.hpp"
@@ -223,7 +224,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return twr::cli::parse_exit(app, e);
   }
   try {
     LaunchConfig c = file.empty() ? LaunchConfig{} : twr::launch::read_launch_file(file);
@@ -249,7 +250,6 @@ int main(int argc, char** argv) {
     if (given("--grace")) c.grace_s = flags.grace_s;
     return run(c);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "twr-convoy: error: %s\n", e.what());
-    return 1;
+    return twr::cli::error_exit("twr-convoy", e);
   }
 }

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "cli/dds_flags.hpp"
+#include "cli/exit_codes.hpp"
 #include "cli/shutdown.hpp"
 #include "comm/clock.hpp"
 #include "comm/transport.hpp"
@@ -57,15 +58,15 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return twr::cli::parse_exit(app, e);
   }
   if (!headless && !isatty(STDOUT_FILENO)) {
     std::fprintf(stderr, "twr-monitor: error: stdout is not a terminal; use --headless\n");
-    return 1;
+    return twr::cli::kExitConfig;
   }
   if (headless && !duration && !until_finished) {
     std::fprintf(stderr, "twr-monitor: error: --headless needs --duration S or --until-finished\n");
-    return 1;
+    return twr::cli::kExitConfig;
   }
   try {
     twr::cli::install_shutdown_handlers();
@@ -118,7 +119,6 @@ int main(int argc, char** argv) {
     }
     return 0;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "twr-monitor: error: %s\n", e.what());
-    return 1;
+    return twr::cli::error_exit("twr-monitor", e);
   }
 }

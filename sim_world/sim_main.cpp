@@ -11,6 +11,7 @@
 #include "cli/controller_flags.hpp"
 #include "cli/convoy_flags.hpp"
 #include "cli/dds_flags.hpp"
+#include "cli/exit_codes.hpp"
 #include "cli/shutdown.hpp"
 #include "comm/transport.hpp"
 #include "sim_world/live_world.hpp"
@@ -178,6 +179,10 @@ int run_live_command(const Flags& f, const twr::sim::Scenario& scenario) {
                "N %llu\n", s.loop.p90, s.loop.p999, static_cast<unsigned long long>(s.loop.n),
                s.cmd_hop.p50, s.cmd_hop.p90, s.cmd_hop.p99, s.cmd_hop.p999, s.cmd_hop.max,
                static_cast<unsigned long long>(s.cmd_hop.n));
+  if (s.cmd_drops > 0) {
+    std::fprintf(stderr, "twr-sim: %llu commands dropped by the sample checks (never applied)\n",
+                 static_cast<unsigned long long>(s.cmd_drops));
+  }
   const int prox = report_proximity(s.proximity, c.robot_radius);
   if (s.interrupted) return 128 + twr::cli::shutdown_signal();
   return prox;
@@ -255,7 +260,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return twr::cli::parse_exit(app, e);
   }
   f.spacing_given = app.count("--gap-s") + app.count("--d0") + app.count("--gap-m") > 0;
   f.wheel_speed_given = app.count("--max-wheel-speed") > 0;
@@ -264,7 +269,6 @@ int main(int argc, char** argv) {
     const twr::sim::Scenario scenario = make_scenario(f);
     return f.offline ? run_offline_command(f, scenario) : run_live_command(f, scenario);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "twr-sim: error: %s\n", e.what());
-    return 1;
+    return twr::cli::error_exit("twr-sim", e);
   }
 }

@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
+#include <initializer_list>
 #include <set>
 #include <stdexcept>
 
@@ -9,15 +11,38 @@ namespace twr::sim {
 namespace {
 
 [[noreturn]] void bad(const std::string& path, const YAML::Node& node, const std::string& what) {
-  throw std::invalid_argument(path + ":" + std::to_string(node.Mark().line + 1) + ": " + what);
+  const YAML::Mark m = node.Mark();
+  if (m.is_null()) throw std::invalid_argument(path + ": " + what);
+  throw std::invalid_argument(path + ":" + std::to_string(m.line + 1) + ":" +
+                              std::to_string(m.column + 1) + ": " + what);
+}
+
+// Every key of map `node` (named `where`) must be one of `known` (a list for messages).
+void known_keys(const std::string& path, const YAML::Node& node, const std::string& where,
+                std::initializer_list<const char*> known) {
+  if (!node.IsMap()) bad(path, node, where + " must be a map");
+  for (const auto& kv : node) {
+    const std::string key = kv.first.Scalar();
+    bool ok = false;
+    std::string list;
+    for (const char* k : known) {
+      ok = ok || key == k;
+      list += (list.empty() ? "" : ", ") + std::string(k);
+    }
+    if (!ok)
+      bad(path, kv.first, "unknown key '" + key + "' in " + where + " (known: " + list + ")");
+  }
 }
 
 double number(const std::string& path, const YAML::Node& node, const std::string& field) {
+  double v = NAN;
   try {
-    return node.as<double>();
+    v = node.as<double>();
   } catch (const YAML::Exception&) {
-    bad(path, node, field + " must be a number (got '" + YAML::Dump(node) + "')");
   }
+  if (!std::isfinite(v))
+    bad(path, node, field + " must be a finite number (got '" + YAML::Dump(node) + "')");
+  return v;
 }
 
 }  // namespace
@@ -29,7 +54,13 @@ Scenario read_world_file(const std::string& path, Scenario s) {
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument(path + ": " + e.what());
   }
-  if (const YAML::Node r = root["robot_radius"]) s.robot_radius = number(path, r, "robot_radius");
+  known_keys(path, root, "the robots file", {"robot_radius", "limits", "robots"});
+  if (const YAML::Node r = root["robot_radius"]) {
+    s.robot_radius = number(path, r, "robot_radius");
+    if (!std::isfinite(s.robot_radius) || s.robot_radius <= 0) {
+      bad(path, r, "robot_radius must be a number > 0 (got " + YAML::Dump(r) + ")");
+    }
+  }
   if (const YAML::Node l = root["limits"]) {
     for (const auto& kv : l) {
       const std::string key = kv.first.as<std::string>();
@@ -60,6 +91,7 @@ Scenario read_world_file(const std::string& path, Scenario s) {
   for (std::size_t i = 0; i < robots.size(); ++i) {
     const YAML::Node r = robots[i];
     const std::string where = "robots[" + std::to_string(i) + "]";
+    known_keys(path, r, where, {"id", "target", "pose"});
     if (!r["id"]) bad(path, r, where + " needs an id");
     ScenarioRobot robot;
     robot.id = static_cast<int>(number(path, r["id"], where + ".id"));

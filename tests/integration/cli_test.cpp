@@ -1,8 +1,10 @@
-// The programs' command lines: help, and clear errors naming the flag and value. None of
-// these start DDS (each fails or exits before creating a participant).
+// The programs' command lines and configuration files: help, and clear errors naming the
+// field and value with exit code 2. None of these start DDS (each fails or exits before
+// creating a participant); the launcher starts no child.
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -34,28 +36,76 @@ TEST(CommandLine, EveryProgramHasHelp) {
   }
 }
 
-TEST(CommandLine, BadInputIsNamedAndExitsNonZero) {
+// A file of this test's with `text`, for the programs that read YAML.
+std::string write(const std::filesystem::path& dir, const std::string& name,
+                  const std::string& text) {
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / name) << text;
+  return (dir / name).string();
+}
+
+TEST(CommandLine, BadConfigurationIsNamedAndExitsWith2) {
   struct Case {
     std::vector<std::string> argv;
     std::string needle;
   };
+  const auto dir = test_dir("cli_files");
+  const std::string robots =
+      write(dir, "robots.yaml", "robots:\n  - {id: 0, pose: [0, 0, 0], colour: red}\n");
+  const std::string world_key = write(dir, "world_key.yaml", "robots: []\nrobot_radiu: 1\n");
+  const std::string points = write(dir, "points.yaml", "points: [[0, 0], [1, 0]]\nspeed: 2\n");
+  const std::string convoy_key =
+      write(dir, "convoy_key.yaml", "world:\n  mode: lockstep\n  colour: red\n");
+  const std::string convoy_gap = write(dir, "convoy_gap.yaml", "followers: {gap_s: -1}\n");
+  const std::string convoy_dt = write(dir, "convoy_dt.yaml", "world: {dt: 0}\n");
+  const std::string convoy_ctrl = write(dir, "convoy_ctrl.yaml", "followers: {controller: 7x}\n");
+  const std::string convoy_bad =
+      write(dir, "convoy_bad.yaml", "world: {mode: lockstep\nleader: [\n");
+  const std::string out = "--out-dir=" + (dir / "convoy_out").string();
   const std::vector<Case> cases{
       {{TWR_SIM_BIN, "--dt", "0.01"}, "--dt is for --lockstep and --offline"},
       {{TWR_SIM_BIN, "--offline", "--controller", "9z"}, "unknown controller '9z'"},
+      {{TWR_SIM_BIN, "--offline", "--tau", "-1"}, "--tau -1 --zeta "},
       {{TWR_SIM_BIN, "--offline", "--tau", "-1"}, "k11 > 0 fails: k11 = -1"},
+      {{TWR_SIM_BIN, "--offline", "--tau", "0"}, "--tau 0 "},
       {{TWR_SIM_BIN, "--offline", "--dt", "0"}, "--dt"},
+      {{TWR_SIM_BIN, "--lockstep", "--dt", "-0.001"}, "--dt"},
+      {{TWR_SIM_BIN, "--rate", "0"}, "--rate"},
+      {{TWR_SIM_BIN, "--robots", robots}, "robots.yaml:2:30: unknown key 'colour' in robots[0]"},
+      {{TWR_SIM_BIN, "--robots", world_key}, "unknown key 'robot_radiu'"},
       {{TWR_LEADER_BIN, "--profile", "circle", "--radius", "0"}, "circle.radius"},
       {{TWR_LEADER_BIN, "--profile", "waypoints"}, "--profile waypoints needs --waypoints FILE"},
+      {{TWR_LEADER_BIN, "--profile", "waypoints", "--waypoints", points},
+       "points.yaml:2:1: unknown key 'speed'"},
       {{TWR_FOLLOWER_BIN, "--id", "2", "--target", "2"}, "--target must differ from --id (2)"},
       {{TWR_FOLLOWER_BIN, "--id", "1", "--gap-m", "1", "--d0", "2"}, "excludes"},
       {{TWR_FOLLOWER_BIN, "--id", "1", "--transport", "carrier-pigeon"}, "carrier-pigeon"},
+      {{TWR_FOLLOWER_BIN, "--id", "1", "--zeta", "-0.5"}, "k23 > 0 fails"},
+      {{TWR_FOLLOWER_BIN, "--id", "1", "--c1", "0"}, "--c1 must be finite and > 0 (got 0)"},
+      {{TWR_FOLLOWER_BIN, "--id", "1", "--controller", "4a"}, "unknown controller '4a'"},
+      {{TWR_FOLLOWER_BIN, "--id", "1", "--gap-s", "-1"}, "--gap-s"},
+      {{TWR_FOLLOWER_BIN, "--id", "1", "--d0", "-0.5"}, "--d0"},
+      {{TWR_FOLLOWER_BIN, "--id", "1", "--rate", "-1"}, "--rate"},
+      {{TWR_FOLLOWER_BIN, "--id", "1", "--colour", "red"}, "--colour"},
+      {{TWR_MONITOR_BIN, "--headless"}, "--headless needs --duration S or --until-finished"},
+      {{TWR_CONVOY_BIN, "run", convoy_key, out},
+       "convoy_key.yaml:3:3: unknown key 'colour' in world"},
+      {{TWR_CONVOY_BIN, "run", convoy_gap, out}, "followers.gap_s must be a number >= 0 (got -1)"},
+      {{TWR_CONVOY_BIN, "run", convoy_dt, out}, "world.dt must be a number > 0 (got 0)"},
+      {{TWR_CONVOY_BIN, "run", convoy_ctrl, out}, "followers.controller must be one of"},
+      {{TWR_CONVOY_BIN, "run", convoy_bad, out}, "YAML syntax error"},
+      {{TWR_CONVOY_BIN, "run", "--followers", "0", out}, "--followers"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.needle);
     const Outcome r = run_program("bad", c.argv);
-    EXPECT_NE(r.code, 0);
+    EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_NE(r.output.find(c.needle), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("processes on domain"), std::string::npos)
+        << "the launcher started children";
   }
+  EXPECT_FALSE(std::filesystem::exists(dir / "convoy_out" / "logs"))
+      << "the launcher started children";
 }
 
 }  // namespace

@@ -45,8 +45,17 @@ TEST(WorldFile, NamesTheLineAndFieldOfBadInput) {
     const char* needle;
   };
   const Case cases[] = {
-      {"robots:\n  - {id: 0, pose: [0, 0]}\n", ":2: robots[0].pose must be [x, y, psi]"},
-      {"robots:\n  - {id: 0, pose: [0, zero, 0]}\n", "robots[0].pose[1] must be a number (got 'zero')"},
+      {"robots:\n  - {id: 0, pose: [0, 0]}\n", ":2:5: robots[0].pose must be [x, y, psi]"},
+      {"robots:\n  - {id: 0, pose: [0, zero, 0]}\n",
+       "robots[0].pose[1] must be a finite number (got 'zero')"},
+      {"robots:\n  - {id: 0, pose: [0, .nan, 0]}\n",
+       ":2:23: robots[0].pose[1] must be a finite number (got '.nan')"},
+      {"robots:\n  - {id: 0, pose: [0, 0, 0], size: 2}\n",
+       ":2:30: unknown key 'size' in robots[0] (known: id"},
+      {"robot: []\n",
+       ":1:1: unknown key 'robot' in the robots file (known: robot_radius, limits, robots)"},
+      {"robot_radius: 0\nrobots:\n  - {id: 0, pose: [0, 0, 0]}\n",
+       "robot_radius must be a number > 0 (got 0)"},
       {"robots:\n  - {id: 0, pose: [0, 0, 0]}\n  - {id: 0, target: 0, pose: [1, 0, 0]}\n",
        "robots[1].id 0 is negative or repeated"},
       {"robots:\n  - {id: 0, pose: [0, 0, 0]}\n  - {id: 1, target: 5, pose: [1, 0, 0]}\n",
