@@ -22,6 +22,7 @@ void known_keys(const std::string& path, const YAML::Node& node, const std::stri
                 std::initializer_list<const char*> known) {
   if (!node.IsMap()) bad(path, node, where + " must be a map");
   for (const auto& kv : node) {
+    if (!kv.first.IsScalar()) bad(path, kv.first, "keys in " + where + " must be names");
     const std::string key = kv.first.Scalar();
     bool ok = false;
     std::string list;
@@ -63,7 +64,7 @@ Scenario read_world_file(const std::string& path, Scenario s) {
   }
   if (const YAML::Node l = root["limits"]) {
     for (const auto& kv : l) {
-      const std::string key = kv.first.as<std::string>();
+      const std::string key = kv.first.Scalar();
       const double v = number(path, kv.second, "limits." + key);
       if (key == "max_wheel_speed") {
         s.limits.max_wheel_speed = v;

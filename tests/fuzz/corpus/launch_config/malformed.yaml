@@ -1,0 +1,2 @@
+world: {mode: lockstep
+leader: [

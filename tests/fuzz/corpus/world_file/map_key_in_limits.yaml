@@ -1,0 +1,2 @@
+limits: {[1]: 2}
+robots: []
