@@ -31,12 +31,6 @@ Verdict by_seq(std::optional<T>& last, const T& s, bool same) noexcept {
   return {};
 }
 
-template <class T>
-Verdict counted(Verdict v, DropCounts& drops, const T& s, const std::optional<T>& last) noexcept {
-  if (v.kind == Verdict::kDrop) drops.add(v.reason, s.seq(), last ? last->seq() : 0);
-  return v;
-}
-
 }  // namespace
 
 const char* reason_name(twr::DropReason reason) noexcept {
@@ -88,57 +82,66 @@ void to_idl(const DropCounts& c, const char* topic, twr::SampleDrops& out) {
   out.last_detail(buf);
 }
 
-std::optional<twr::DropReason> StateGuard::fault(const twr::RobotState& s,
-                                                 std::int64_t now_ns) const noexcept {
+namespace {
+
+std::optional<twr::DropReason> fault(const twr::RobotState& s, std::uint32_t id,
+                                     const StateLimits& l, std::int64_t now_ns) noexcept {
   if (!finite({s.sim_time(), s.x(), s.y(), s.psi(), s.u(), s.r()})) return twr::DROP_NON_FINITE;
-  if (s.id() != id_) return twr::DROP_WRONG_ID;
-  const double wheel = std::abs(s.u()) + std::abs(s.r()) * limits_.track_width / 2.0;
-  const bool known = std::isfinite(limits_.max_wheel_speed);
+  if (s.id() != id) return twr::DROP_WRONG_ID;
+  const double wheel = std::abs(s.u()) + std::abs(s.r()) * l.track_width / 2.0;
+  const bool known = std::isfinite(l.max_wheel_speed);
   if (s.sim_time() < 0.0 || std::abs(s.x()) > kMaxPosition || std::abs(s.y()) > kMaxPosition ||
       std::abs(s.u()) > kMaxPlausibleSpeed || std::abs(s.r()) > kMaxPlausibleYawRate ||
-      (known && wheel > limits_.max_wheel_speed * (1.0 + limits_.margin) + 1e-9)) {
+      (known && wheel > l.max_wheel_speed * (1.0 + l.margin) + 1e-9)) {
     return twr::DROP_OUT_OF_LIMITS;
   }
-  if (future(s.stamp_ns(), now_ns, limits_.check_stamps, limits_.future_tolerance_ns)) {
+  if (future(s.stamp_ns(), now_ns, l.check_stamps, l.future_tolerance_ns))
     return twr::DROP_FUTURE_STAMP;
-  }
   return std::nullopt;
 }
 
-Verdict StateGuard::check(const twr::RobotState& s, std::int64_t now_ns) noexcept {
-  if (const auto reason = fault(s, now_ns))
-    return counted({Verdict::kDrop, *reason}, drops_, s, last_);
-  bool same = false;
-  if (last_) {
-    twr::RobotState restamped = s;  // a re-send carries a new stamp
-    restamped.stamp_ns(last_->stamp_ns());
-    same = restamped == *last_;
-  }
-  return counted(by_seq(last_, s, same), drops_, s, last_);
-}
-
-std::optional<twr::DropReason> CommandGuard::fault(const twr::VelocityCommand& c,
-                                                   std::int64_t now_ns) const noexcept {
+std::optional<twr::DropReason> fault(const twr::VelocityCommand& c, std::uint32_t id,
+                                     const CommandLimits& l, std::int64_t now_ns) noexcept {
   if (!finite({c.u(), c.r()}) || (c.has_error() && !finite({c.x_e(), c.y_e(), c.psi_e()}))) {
     return twr::DROP_NON_FINITE;
   }
-  if (c.id() != id_) return twr::DROP_WRONG_ID;
-  if (std::abs(c.u()) > limits_.max_speed || std::abs(c.r()) > limits_.max_yaw_rate ||
+  if (c.id() != id) return twr::DROP_WRONG_ID;
+  if (std::abs(c.u()) > l.max_speed || std::abs(c.r()) > l.max_yaw_rate ||
       (c.mode() != twr::TRACK && c.mode() != twr::BRAKE && c.mode() != twr::HOLD)) {
     return twr::DROP_OUT_OF_LIMITS;
   }
-  if (future(c.stamp_ns(), now_ns, limits_.check_stamps, limits_.future_tolerance_ns) ||
-      future(c.state_stamp_ns(), now_ns, limits_.check_stamps, limits_.future_tolerance_ns)) {
+  if (future(c.stamp_ns(), now_ns, l.check_stamps, l.future_tolerance_ns) ||
+      future(c.state_stamp_ns(), now_ns, l.check_stamps, l.future_tolerance_ns)) {
     return twr::DROP_FUTURE_STAMP;
   }
   return std::nullopt;
 }
 
-Verdict CommandGuard::check(const twr::VelocityCommand& c, std::int64_t now_ns) noexcept {
-  if (const auto reason = fault(c, now_ns))
-    return counted({Verdict::kDrop, *reason}, drops_, c, last_);
-  const bool same = last_ && c == *last_;
-  return counted(by_seq(last_, c, same), drops_, c, last_);
+// A re-sent state carries a new stamp; a re-sent command is the same sample.
+bool same(const twr::RobotState& s, const twr::RobotState& last) noexcept {
+  twr::RobotState restamped = s;
+  restamped.stamp_ns(last.stamp_ns());
+  return restamped == last;
 }
+bool same(const twr::VelocityCommand& c, const twr::VelocityCommand& last) noexcept {
+  return c == last;
+}
+
+}  // namespace
+
+template <class Sample, class Limits>
+Verdict SampleGuard<Sample, Limits>::check(const Sample& s, std::int64_t now_ns) noexcept {
+  Verdict v{Verdict::kDrop, twr::DROP_NON_FINITE};
+  if (const auto reason = fault(s, id_, limits_, now_ns)) {
+    v.reason = *reason;
+  } else {
+    v = by_seq(last_, s, last_ && same(s, *last_));
+  }
+  if (v.kind == Verdict::kDrop) drops_.add(v.reason, s.seq(), last_ ? last_->seq() : 0);
+  return v;
+}
+
+template class SampleGuard<twr::RobotState, StateLimits>;
+template class SampleGuard<twr::VelocityCommand, CommandLimits>;
 
 }  // namespace twr::guard

@@ -65,27 +65,6 @@ struct StateLimits {
   std::int64_t future_tolerance_ns = 50'000'000;  ///< [ns]
 };
 
-/// One robot's state topic.
-class StateGuard {
- public:
-  explicit StateGuard(std::uint32_t topic_id, StateLimits limits = {}) noexcept
-      : id_(topic_id), limits_(limits) {}
-  void set_limits(const StateLimits& limits) noexcept { limits_ = limits; }
-  /// Forgets the last accepted sample (a new run of the world starts at seq 0).
-  void reset() noexcept { last_.reset(); }
-  /// Classifies `s` received at `now_ns`; remembers it when new, counts it when dropped.
-  Verdict check(const twr::RobotState& s, std::int64_t now_ns) noexcept;
-  const DropCounts& drops() const noexcept { return drops_; }
-
- private:
-  std::optional<twr::DropReason> fault(const twr::RobotState& s,
-                                       std::int64_t now_ns) const noexcept;
-  std::uint32_t id_;
-  StateLimits limits_;
-  std::optional<twr::RobotState> last_;
-  DropCounts drops_;
-};
-
 struct CommandLimits {
   double max_speed = kMaxPlausibleSpeed;       ///< |u| [m/s]
   double max_yaw_rate = kMaxPlausibleYawRate;  ///< |r| [rad/s]
@@ -93,23 +72,31 @@ struct CommandLimits {
   std::int64_t future_tolerance_ns = 50'000'000;  ///< [ns]
 };
 
-/// One robot's command topic.
-class CommandGuard {
+/// The checks of one robot's topic of `Sample` (RobotState or VelocityCommand).
+template <class Sample, class Limits>
+class SampleGuard {
  public:
-  explicit CommandGuard(std::uint32_t topic_id, CommandLimits limits = {}) noexcept
+  explicit SampleGuard(std::uint32_t topic_id, Limits limits = {}) noexcept
       : id_(topic_id), limits_(limits) {}
-  /// Forgets the last accepted command (a new run).
+  void set_limits(const Limits& limits) noexcept { limits_ = limits; }
+  /// Forgets the last accepted sample (a new run of the world starts at seq 0).
   void reset() noexcept { last_.reset(); }
-  Verdict check(const twr::VelocityCommand& c, std::int64_t now_ns) noexcept;
+  /// Classifies `s` received at `now_ns`; remembers it when new, counts it when dropped.
+  Verdict check(const Sample& s, std::int64_t now_ns) noexcept;
   const DropCounts& drops() const noexcept { return drops_; }
 
  private:
-  std::optional<twr::DropReason> fault(const twr::VelocityCommand& c,
-                                       std::int64_t now_ns) const noexcept;
   std::uint32_t id_;
-  CommandLimits limits_;
-  std::optional<twr::VelocityCommand> last_;
+  Limits limits_;
+  std::optional<Sample> last_;
   DropCounts drops_;
 };
+
+/// A robot's state topic, at the robot (and the monitor).
+using StateGuard = SampleGuard<twr::RobotState, StateLimits>;
+/// A robot's command topic, at the world (and the monitor).
+using CommandGuard = SampleGuard<twr::VelocityCommand, CommandLimits>;
+extern template class SampleGuard<twr::RobotState, StateLimits>;
+extern template class SampleGuard<twr::VelocityCommand, CommandLimits>;
 
 }  // namespace twr::guard

@@ -47,78 +47,36 @@ std::string lat(const LatencySummary& h) {
 // In priority order: the first ones fit in 80 columns.
 const Column kColumns[] = {
     {"id", 4, [](const RobotView& v, std::int64_t) { return std::to_string(v.id); }},
-    {"role", 5,
-     [](const RobotView& v, std::int64_t) { return std::string(v.leader ? "lead" : "foll"); }},
-    {"tgt", 4,
-     [](const RobotView& v, std::int64_t) {
-       return v.leader ? std::string("-") : std::to_string(v.target);
-     }},
-    {"x", 8,
-     [](const RobotView& v, std::int64_t) {
-       return fmt("%.2f", state_field(v, &twr::RobotState::x));
-     }},
-    {"y", 8,
-     [](const RobotView& v, std::int64_t) {
-       return fmt("%.2f", state_field(v, &twr::RobotState::y));
-     }},
-    {"psi", 6,
-     [](const RobotView& v, std::int64_t) {
-       return fmt("%.2f", state_field(v, &twr::RobotState::psi));
-     }},
-    {"u", 6,
-     [](const RobotView& v, std::int64_t) {
-       return fmt("%.2f", state_field(v, &twr::RobotState::u));
-     }},
-    {"r", 6,
-     [](const RobotView& v, std::int64_t) {
-       return fmt("%.2f", state_field(v, &twr::RobotState::r));
-     }},
+    {"role", 5, [](const RobotView& v, std::int64_t) { return std::string(v.leader ? "lead" : "foll"); }},
+    {"tgt", 4, [](const RobotView& v, std::int64_t) { return v.leader ? std::string("-") : std::to_string(v.target); }},
+    {"x", 8, [](const RobotView& v, std::int64_t) { return fmt("%.2f", state_field(v, &twr::RobotState::x)); }},
+    {"y", 8, [](const RobotView& v, std::int64_t) { return fmt("%.2f", state_field(v, &twr::RobotState::y)); }},
+    {"psi", 6, [](const RobotView& v, std::int64_t) { return fmt("%.2f", state_field(v, &twr::RobotState::psi)); }},
+    {"u", 6, [](const RobotView& v, std::int64_t) { return fmt("%.2f", state_field(v, &twr::RobotState::u)); }},
+    {"r", 6, [](const RobotView& v, std::int64_t) { return fmt("%.2f", state_field(v, &twr::RobotState::r)); }},
     {"|e|", 7, [](const RobotView& v, std::int64_t) { return fmt("%.3f", err_dist(v)); }},
     {"gap", 6, [](const RobotView& v, std::int64_t) { return fmt("%.2f", v.gap_m); }},
     {"Hz", 5, [](const RobotView& v, std::int64_t) { return fmt("%.0f", v.state_rate_hz); }},
-    {"late", 6,
-     [](const RobotView& v, std::int64_t) {
-       return v.link ? std::to_string(v.link->late_steps()) : std::string("-");
-     }},
-    {"health", 8,
-     [](const RobotView& v, std::int64_t) { return std::string(health_name(v.health)); }},
+    {"late", 6, [](const RobotView& v, std::int64_t) { return v.link ? std::to_string(v.link->late_steps()) : std::string("-"); }},
+    {"health", 8, [](const RobotView& v, std::int64_t) { return std::string(health_name(v.health)); }},
     // Samples dropped by the checks: states at the robot / its commands at the world.
-    {"drop s/c", 9,
-     [](const RobotView& v, std::int64_t) {
-       return (v.status ? std::to_string(v.status->state_drops().total()) : std::string("-")) +
-              "/" + (v.link ? std::to_string(v.link->cmd_drops()) : std::string("-"));
-     }},
-    {"x_e", 7,
-     [](const RobotView& v, std::int64_t) {
-       return fmt("%.3f", err_field(v, &twr::VelocityCommand::x_e));
-     }},
-    {"y_e", 7,
-     [](const RobotView& v, std::int64_t) {
-       return fmt("%.3f", err_field(v, &twr::VelocityCommand::y_e));
-     }},
-    {"psi_e", 7,
-     [](const RobotView& v, std::int64_t) {
-       return fmt("%.3f", err_field(v, &twr::VelocityCommand::psi_e));
-     }},
+    {"drop s/c", 9, [](const RobotView& v, std::int64_t) {
+       return (v.status ? std::to_string(v.status->state_drops().total()) : std::string("-")) + "/" +
+              (v.link ? std::to_string(v.link->cmd_drops()) : std::string("-")); }},
+    {"x_e", 7, [](const RobotView& v, std::int64_t) { return fmt("%.3f", err_field(v, &twr::VelocityCommand::x_e)); }},
+    {"y_e", 7, [](const RobotView& v, std::int64_t) { return fmt("%.3f", err_field(v, &twr::VelocityCommand::y_e)); }},
+    {"psi_e", 7, [](const RobotView& v, std::int64_t) { return fmt("%.3f", err_field(v, &twr::VelocityCommand::psi_e)); }},
     // Measured by the robot where its tracker runs (from its status).
-    {"hop us", 10,
-     [](const RobotView& v, std::int64_t) {
-       return v.status ? fmt("%.0f", v.status->hop_p50_us()) + "/" + fmt("%.0f", v.status->hop_p99_us()) : std::string("-");
-     }},
-    {"jit us", 7,
-     [](const RobotView& v, std::int64_t) {
-       return v.status ? fmt("%.0f", v.status->jitter_us()) : std::string("-");
-     }},
+    {"hop us", 10, [](const RobotView& v, std::int64_t) {
+       return v.status ? fmt("%.0f", v.status->hop_p50_us()) + "/" + fmt("%.0f", v.status->hop_p99_us()) : std::string("-"); }},
+    {"jit us", 7, [](const RobotView& v, std::int64_t) {
+       return v.status ? fmt("%.0f", v.status->jitter_us()) : std::string("-"); }},
     // Measured by the monitor: the state's stamp -> the answering command here.
     {"loop us", 10, [](const RobotView& v, std::int64_t) { return lat(v.loop); }},
-    {"cmd age", 8,
-     [](const RobotView& v, std::int64_t now) {
-       return v.cmd ? fmt("%.0fms", static_cast<double>(now - v.cmd_recv_ns) * 1e-6) : std::string("-");
-     }},
-    {"ctrl loop us", 13,
-     [](const RobotView& v, std::int64_t) {
-       return v.status ? fmt("%.1f", v.status->loop_mean_us()) + "/" + fmt("%.0f", v.status->loop_max_us()) : std::string("-");
-     }},
+    {"cmd age", 8, [](const RobotView& v, std::int64_t now) {
+       return v.cmd ? fmt("%.0fms", static_cast<double>(now - v.cmd_recv_ns) * 1e-6) : std::string("-"); }},
+    {"ctrl loop us", 13, [](const RobotView& v, std::int64_t) {
+       return v.status ? fmt("%.1f", v.status->loop_mean_us()) + "/" + fmt("%.0f", v.status->loop_max_us()) : std::string("-"); }},
 };
 
 void put(int y, int x, const std::string& text, int width) {
@@ -371,17 +329,13 @@ void Dashboard::draw_detail(const Snapshot& s, int top, int height, int width) {
     const twr::SampleDrops& d = v.status->state_drops();
     std::string l = "states dropped at the robot " + std::to_string(d.total());
     for (std::size_t i = 0; i < 6; ++i) {
-      if (d.by_reason()[i] > 0)
-        l += std::string("  ") + kDropKeys[i] + " " + std::to_string(d.by_reason()[i]);
+      if (d.by_reason()[i] > 0) l += std::string("  ") + kDropKeys[i] + " " + std::to_string(d.by_reason()[i]);
     }
     if (d.total() > 0) l += "  last: " + d.last_detail().to_string();
     lines.push_back(l);
-    if (v.status->health() == twr::WAITING)
-      lines.push_back("robot: " + v.status->detail().to_string());
+    if (v.status->health() == twr::WAITING) lines.push_back("robot: " + v.status->detail().to_string());
   }
-  if (v.link) {
-    lines.push_back("world: commands dropped " + std::to_string(v.link->cmd_drops()));
-  }
+  if (v.link) lines.push_back("world: commands dropped " + std::to_string(v.link->cmd_drops()));
   if (v.link) {
     lines.push_back("world: late steps " + std::to_string(v.link->late_steps()) + (v.link->braking() ? "  BRAKING" : "") +
                     "   command age " + fmt("%.1f", v.link->cmd_age_ms()) + " ms");
