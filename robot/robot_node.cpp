@@ -178,7 +178,6 @@ void RobotNode::on_state(bool own, const twr::RobotState& state) {
 }
 
 void RobotNode::answer_locked(bool resend) {
-  if (!claim_settled_) return;
   if (!own_ || (config_.target && (!target_ || target_->seq() != own_->seq()))) return;
   const std::uint64_t k = own_->seq();
   if (answered_ && k < *answered_) return;
@@ -231,7 +230,7 @@ void RobotNode::timer_loop() {
     due += period;
     lock.lock();
     // The newest states, whatever their steps; only when the world has moved on.
-    if (claim_settled_ && own_ && (!config_.target || target_) &&
+    if (own_ && (!config_.target || target_) &&
         (!answered_ || own_->seq() > *answered_)) {
       compute_locked();
     }
@@ -319,7 +318,6 @@ int RobotNode::run() {
     cv_.wait_for(lock, std::chrono::milliseconds(50));
     if (const std::string lost = claim_lost(); !lost.empty()) throw IdInUse(lost);
     if (!roster_error_.empty()) throw std::runtime_error(roster_error_);
-    if (!claim_settled_ && Clock::now() - started >= kClaimWindow) claim_settled_ = true;
     refresh_status_locked();
     if (run_end_ >= 0) {
       if (run_end_ == 2) {

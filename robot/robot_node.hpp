@@ -19,7 +19,9 @@
 // One process per robot id: each node announces its claim (CLOCK_MONOTONIC start and
 // pid) in its status and reads the other statuses of its id. The earliest claim keeps
 // the id (the lower pid on a tie); a node that sees an earlier one exits (run() throws
-// IdInUse) and writes no command before its claim has stood for kClaimWindow.
+// IdInUse). Commands are not held back meanwhile: of two started at once, both answer
+// states until they have discovered each other's claim (the world takes the first
+// answer of each step), then the later one leaves.
 
 #include <atomic>
 #include <chrono>
@@ -58,9 +60,6 @@ enum class Executor {
 struct IdInUse : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
-
-/// How long a node's claim must stand before it writes commands.
-inline constexpr std::chrono::milliseconds kClaimWindow{1000};
 
 struct NodeConfig {
   std::string process_name;         ///< participant name, e.g. "twr-follower-3"
@@ -144,7 +143,6 @@ class RobotNode {
   // This process's claim on the id.
   std::int64_t claim_ns_ = 0;
   std::uint32_t pid_ = 0;
-  bool claim_settled_ = false;
   mutable std::mutex claim_mutex_;  // for claim_lost_ (on_claim does not take mutex_)
   std::string claim_lost_;
   std::condition_variable work_cv_;  // kThread: wakes the worker

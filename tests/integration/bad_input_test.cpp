@@ -111,7 +111,7 @@ TEST_F(BadInput, ASecondFollowerWithATakenIdRefusesToStart) {
   ProcessGroup g(dir);
   const std::vector<std::string> follower{TWR_FOLLOWER_BIN, "--id", "1", "--start-timeout", "30"};
   g.start("first", with_domain(follower));
-  // Let the first one's claim stand (its window), then start the second.
+  // The first one is running (its status, with its claim, published) when the second starts.
   std::this_thread::sleep_for(1500ms);
   g.start("second", with_domain(follower));
   ASSERT_TRUE(g.wait_for("second", 20s)) << g.report();
@@ -141,7 +141,7 @@ TEST_F(BadInput, TwoFollowersStartedAtOnceWithOneIdLeaveExactlyOne) {
   ASSERT_NE(g.exit_code(loser), -1) << "neither gave the id up\n" << g.report();
   EXPECT_EQ(g.exit_code(loser), 2) << g.report();
   EXPECT_NE(g.log(loser).find("robot id 1 is already taken by"), std::string::npos) << g.log(loser);
-  // The keeper stays: past its own claim window and the loser's, it is still running.
+  // The keeper stays: well after both have seen each other, it is still running.
   EXPECT_FALSE(g.wait_for(keeper, 2500ms)) << g.report();
   g.signal(keeper, SIGTERM);
   ASSERT_TRUE(g.wait_all(20s)) << g.report();

@@ -145,7 +145,7 @@ TEST_F(Launcher, BadYamlNamesFileLineAndColumn) {
   ProcessGroup g(dir / "proc");
   g.start("convoy", {TWR_CONVOY_BIN, "run", yaml.string(), "--domain", test_domain()});
   ASSERT_TRUE(g.wait_all(30s));
-  EXPECT_EQ(g.exit_code("convoy"), 1);
+  EXPECT_EQ(g.exit_code("convoy"), 2);  // a configuration error: nothing started
   EXPECT_NE(g.log("convoy").find(yaml.string() + ":3:3: unknown key 'rat_hz'"), std::string::npos)
       << g.log("convoy");
 }
