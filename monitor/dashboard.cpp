@@ -181,13 +181,18 @@ void Dashboard::draw_header(const Snapshot& s, int width) {
     h += std::string("  ") + (s.roster->lockstep() ? "lockstep" : "real time") + "  " +
          (st >= 0 && st < 4 ? state[st] : "?") + "  " + std::to_string(s.robots.size()) + " robots";
   }
-  if (s.world) {
+  if (s.world && s.world->rate_hz() > 0.0) {  // real time
     h += "  t " + fmt("%.1f", s.world->sim_time()) + " s  late " +
          std::to_string(s.world->late_steps()) + "  overruns " + std::to_string(s.world->overruns()) +
          "  loop p50/p99 " + fmt("%.0f", s.world->loop_p50_us()) + "/" +
          fmt("%.0f", s.world->loop_p99_us()) + " us";
+  } else if (s.world) {  // lockstep: the world status carries the step and the drops only
+    h += "  t " + fmt("%.2f", s.world->sim_time()) + " s";
   } else if (!s.robots.empty() && s.robots.front().state) {
     h += "  t " + fmt("%.2f", s.robots.front().state->sim_time()) + " s";
+  }
+  if (s.world && s.world->cmd_drops().total() > 0) {
+    h += "  commands dropped " + std::to_string(s.world->cmd_drops().total());
   }
   if (paused_) h += "  [PAUSED]";
   attron(A_BOLD);

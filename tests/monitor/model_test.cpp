@@ -133,5 +133,38 @@ TEST(MonitorReport, JsonCarriesThePerRobotFigures) {
   EXPECT_TRUE(j["robots"][1]["gap_m"].is_null());
 }
 
+TEST(MonitorModel, DropsFromStatusWorldAndItsOwnChecksAreCountedAlertedAndReported) {
+  Model m;
+  m.on_roster(roster(true));
+  twr::TrackerStatus st;
+  st.id(1);
+  st.state_drops().total(3);
+  st.state_drops().by_reason()[twr::DROP_WRONG_ID] = 3;
+  st.state_drops().last_detail("twr/1/state: wrong id, seq 7 (last good 6)");
+  m.on_status(st);
+  twr::WorldStatus w;
+  w.robots().resize(1);
+  w.robots()[0].id(2);
+  w.robots()[0].cmd_drops(2);
+  w.cmd_drops().total(2);
+  w.cmd_drops().by_reason()[twr::DROP_NON_FINITE] = 2;
+  m.on_world(w);
+  m.on_dropped(0, "state", twr::DROP_FUTURE_STAMP, 5 * kMs);
+  const Snapshot s = m.snapshot(10 * kMs);
+  std::string alerts;
+  for (const Alert& a : s.alerts) alerts += a.text + "\n";
+  EXPECT_NE(alerts.find("robot 1: 3 state samples dropped (twr/1/state: wrong id"),
+            std::string::npos)
+      << alerts;
+  EXPECT_NE(alerts.find("world: 2 commands dropped"), std::string::npos) << alerts;
+  EXPECT_NE(alerts.find("robot 0: state sample dropped (future stamp)"), std::string::npos)
+      << alerts;
+  const nlohmann::json j = nlohmann::json::parse(json_report(s, 7, 1.0));
+  EXPECT_EQ(j["world"]["cmd_drops"]["non_finite"], 2);
+  EXPECT_EQ(j["robots"][0]["bad_samples"], 1);
+  EXPECT_EQ(j["robots"][1]["state_drops"]["wrong_id"], 3);
+  EXPECT_EQ(j["robots"][2]["cmd_drops"], 2);
+}
+
 }  // namespace
 }  // namespace twr::monitor
