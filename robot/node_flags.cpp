@@ -6,8 +6,10 @@ namespace twr::robot {
 
 void add_node_flags(CLI::App& app, NodeFlags& f) {
   app.add_option("--start-timeout", f.start_timeout_s, "wait this long for the world's first state [s]")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--silence-timeout", f.silence_timeout_s, "exit if states stop for this long [s]")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cli::add_dds_flags(app, f.dds);
   cli::add_loop_flags(app, f.loop);

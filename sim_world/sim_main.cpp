@@ -243,9 +243,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--record", f.record, "live recording (CSV, the offline runner's columns)");
   app.add_option("--start-timeout", f.start_timeout, "live: wait this long for discovery [s]")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--silence-timeout", f.silence_timeout,
                  "lockstep: abort when a robot answers nothing for this long [s]")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   twr::cli::add_dds_flags(app, f.dds);
   twr::cli::add_controller_flags(app, f.controller);
