@@ -230,8 +230,7 @@ void RobotNode::timer_loop() {
     due += period;
     lock.lock();
     // The newest states, whatever their steps; only when the world has moved on.
-    if (own_ && (!config_.target || target_) &&
-        (!answered_ || own_->seq() > *answered_)) {
+    if (own_ && (!config_.target || target_) && (!answered_ || own_->seq() > *answered_)) {
       compute_locked();
     }
   }
