@@ -61,6 +61,10 @@ const Column kColumns[] = {
     {"health", 8, [](const RobotView& v, std::int64_t) { return std::string(health_name(v.health)); }},
     // ||e_i||_2 / ||e_(i-1)||_2 of the spacing error: above 1 it grows down the chain.
     {"L2 rat", 7, [](const RobotView& v, std::int64_t) { return fmt("%.2f", v.string_ratio); }},
+    // Samples dropped by the checks: states at the robot / its commands at the world.
+    {"drop s/c", 9, [](const RobotView& v, std::int64_t) {
+       return (v.status ? std::to_string(v.status->state_drops().total()) : std::string("-")) + "/" +
+              (v.link ? std::to_string(v.link->cmd_drops()) : std::string("-")); }},
     {"x_e", 7, [](const RobotView& v, std::int64_t) { return fmt("%.3f", err_field(v, &twr::VelocityCommand::x_e)); }},
     {"y_e", 7, [](const RobotView& v, std::int64_t) { return fmt("%.3f", err_field(v, &twr::VelocityCommand::y_e)); }},
     {"psi_e", 7, [](const RobotView& v, std::int64_t) { return fmt("%.3f", err_field(v, &twr::VelocityCommand::psi_e)); }},
@@ -181,13 +185,18 @@ void Dashboard::draw_header(const Snapshot& s, int width) {
     h += std::string("  ") + (s.roster->lockstep() ? "lockstep" : "real time") + "  " +
          (st >= 0 && st < 4 ? state[st] : "?") + "  " + std::to_string(s.robots.size()) + " robots";
   }
-  if (s.world) {
+  if (s.world && s.world->rate_hz() > 0.0) {  // real time
     h += "  t " + fmt("%.1f", s.world->sim_time()) + " s  late " +
          std::to_string(s.world->late_steps()) + "  overruns " + std::to_string(s.world->overruns()) +
          "  loop p50/p99 " + fmt("%.0f", s.world->loop_p50_us()) + "/" +
          fmt("%.0f", s.world->loop_p99_us()) + " us";
+  } else if (s.world) {  // lockstep: the world status carries the step and the drops only
+    h += "  t " + fmt("%.2f", s.world->sim_time()) + " s";
   } else if (!s.robots.empty() && s.robots.front().state) {
     h += "  t " + fmt("%.2f", s.robots.front().state->sim_time()) + " s";
+  }
+  if (s.world && s.world->cmd_drops().total() > 0) {
+    h += "  commands dropped " + std::to_string(s.world->cmd_drops().total());
   }
   if (paused_) h += "  [PAUSED]";
   attron(A_BOLD);
@@ -331,6 +340,17 @@ void Dashboard::draw_detail(const Snapshot& s, int top, int height, int width) {
                     " ms, dropped " + std::to_string(v.status->inputs_dropped()) + ", held steps " +
                     std::to_string(v.status->held_steps()));
   }
+  if (v.status) {
+    const twr::SampleDrops& d = v.status->state_drops();
+    std::string l = "states dropped at the robot " + std::to_string(d.total());
+    for (std::size_t i = 0; i < 6; ++i) {
+      if (d.by_reason()[i] > 0) l += std::string("  ") + kDropKeys[i] + " " + std::to_string(d.by_reason()[i]);
+    }
+    if (d.total() > 0) l += "  last: " + d.last_detail().to_string();
+    lines.push_back(l);
+    if (v.status->health() == twr::WAITING) lines.push_back("robot: " + v.status->detail().to_string());
+  }
+  if (v.link) lines.push_back("world: commands dropped " + std::to_string(v.link->cmd_drops()));
   if (v.link) {
     lines.push_back("world: late steps " + std::to_string(v.link->late_steps()) + (v.link->braking() ? "  BRAKING" : "") +
                     "   command age " + fmt("%.1f", v.link->cmd_age_ms()) + " ms");
@@ -374,6 +394,8 @@ void Dashboard::draw_help(int height, int width) {
       "hop = the robot's own state hop, world write -> its tracker, p50/p99 [us];",
       "jit = std dev of its state inter-arrival [us] (both from its status);",
       "loop = state stamp -> the monitor has the answering command, p50/p99 [us];",
+      "drop s/c = samples dropped by the checks: states at the robot / its commands",
+      "at the world (NaN, beyond limits, wrong id, seq repeated or back, future stamp);",
       "health: OK, STALE (no state for 3 periods or command older than 0.5 s),",
       "LOST (no state for 2 s), STOPPED (braking, or the run has ended).",
   };
