@@ -1,6 +1,31 @@
 #include "cli/dds_flags.hpp"
 
+#include <filesystem>
+#include <stdexcept>
+
 namespace twr::cli {
+
+namespace {
+
+// A directory of identities made by scripts/make-pki.
+std::string check_security_dir(const std::string& dir) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(std::filesystem::path(dir) / "governance.p7s", ec)) {
+    return "'" + dir + "' has no governance.p7s (make one with scripts/make-pki)";
+  }
+  return {};
+}
+
+std::string check_ipv4_port(const std::string& text) {
+  try {
+    comm::parse_ipv4_port(text);
+  } catch (const std::invalid_argument&) {
+    return "'" + text + "' is not A.B.C.D:PORT";
+  }
+  return {};
+}
+
+}  // namespace
 
 void add_dds_flags(CLI::App& app, DdsFlags& f) {
   const std::string group = "DDS";
@@ -20,6 +45,58 @@ void add_dds_flags(CLI::App& app, DdsFlags& f) {
                  "robots; every process of a bigger convoy needs more, up to about 120)")
       ->check(CLI::Range(1u, 120u))
       ->group(group);
+  app.add_flag("--multicast", f.multicast,
+               "with --transport udp:<interface>: also discover by multicast (239.255.0.1) on "
+               "that interface, for hosts on one LAN")
+      ->group(group);
+  app.add_option("--discovery-server", f.discovery_server,
+                 "IPv4:PORT of a Fast DDS Discovery Server (fast-discovery-server -i 0 -l IP -p "
+                 "PORT) to discover through, where there is no multicast")
+      ->check(CLI::Validator(check_ipv4_port, "A.B.C.D:PORT"))
+      ->group(group);
+  app.add_option("--secure", f.secure,
+                 "DDS Security: a directory made by scripts/make-pki; this process uses its own "
+                 "identity in it (PKI-DH, Access-Permissions, AES-GCM-GMAC)")
+      ->check(CLI::Validator(check_security_dir, "DIR"))
+      ->group(group);
+  app.add_option("--identity", f.identity,
+                 "with --secure: use this identity of DIR instead of the process's own (world, "
+                 "leader, follower-<id>, monitor)")
+      ->group(group);
+}
+
+comm::Transport transport(const DdsFlags& f, const std::string& own_identity) {
+  comm::Transport t;
+  try {
+    t = comm::parse_transport(f.transport);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("--transport " + f.transport + ": " + e.what());
+  }
+  t.max_initial_peers = f.max_peers;
+  if (f.multicast && t.kind != comm::TransportKind::kUdpInterface) {
+    throw std::invalid_argument("--multicast needs --transport udp:<interface> (got --transport " +
+                                f.transport + ")");
+  }
+  t.multicast = f.multicast;
+  if (!f.discovery_server.empty() && t.kind == comm::TransportKind::kShm) {
+    throw std::invalid_argument("--discovery-server " + f.discovery_server +
+                                " needs a UDP transport (got --transport shm)");
+  }
+  t.discovery_server = f.discovery_server;
+  if (!f.identity.empty() && f.secure.empty()) {
+    throw std::invalid_argument("--identity " + f.identity + " needs --secure DIR");
+  }
+  if (!f.secure.empty()) {
+    t.security.dir = f.secure;
+    t.security.identity = f.identity.empty() ? own_identity : f.identity;
+    try {
+      comm::security_files(t.security);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("--secure " + f.secure + " (identity " + t.security.identity +
+                                  "): " + e.what());
+    }
+  }
+  return t;
 }
 
 void add_loop_flags(CLI::App& app, LoopFlags& f) {

@@ -1,8 +1,10 @@
 #pragma once
-// --domain and --transport, shared by every DDS program.
+// --domain, --transport, discovery and security flags, shared by every DDS program.
 
 #include <CLI/CLI.hpp>
 #include <string>
+
+#include "comm/transport.hpp"
 
 namespace twr::cli {
 
@@ -10,10 +12,20 @@ struct DdsFlags {
   int domain = 0;
   std::string transport = "loopback";  ///< loopback | shm | udp-loopback | udp:<interface>
   unsigned max_peers = 0;  ///< UDP discovery: participant ids probed per host; 0 = the XML's 32
+  bool multicast = false;  ///< udp:<interface>: multicast discovery too
+  std::string discovery_server;  ///< "IPv4:PORT" of a Fast DDS Discovery Server; empty: none
+  std::string secure;            ///< DDS Security directory (scripts/make-pki); empty: off
+  std::string identity;          ///< identity in `secure`; empty: the process's own
 };
 
-/// Adds --domain (0..232) and --transport. The domain defaults to $TWR_DOMAIN when set.
+/// Adds --domain (0..232), --transport, --max-peers, --multicast, --discovery-server,
+/// --secure and --identity. The domain defaults to $TWR_DOMAIN when set.
 void add_dds_flags(CLI::App& app, DdsFlags& flags);
+
+/// The participant's transport from the flags; `own_identity` is the identity --secure
+/// uses unless --identity names another ("world", "leader", "follower-3", "monitor").
+/// Throws std::invalid_argument naming the flag and its value.
+comm::Transport transport(const DdsFlags& flags, const std::string& own_identity);
 
 /// When a robot's controller runs.
 struct LoopFlags {

@@ -1,15 +1,16 @@
 #include "comm/participant.hpp"
 
 #include <arpa/inet.h>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/reader/ReaderDiscoveryInfo.h>
 #include <fastdds/rtps/transport/TransportInterface.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
 #include <ifaddrs.h>
 #include <netinet/in.h>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/rtps/reader/ReaderDiscoveryInfo.h>
-#include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
 #include <sstream>
 #include <stdexcept>
 
@@ -116,6 +117,56 @@ void apply_transport(const Transport& transport, fdds::DomainParticipantQos& qos
   }
 }
 
+// Multicast discovery on the interface (Transport::multicast): SPDP listens on and
+// announces to Fast DDS's default group at the domain's discovery multicast port.
+void apply_multicast(int domain_id, fdds::DomainParticipantQos& qos) {
+  auto& wire = qos.wire_protocol();
+  frtps::Locator_t group = udpv4_locator("239.255.0.1");
+  group.port = wire.port.getMulticastPort(static_cast<std::uint32_t>(domain_id));
+  wire.builtin.metatrafficMulticastLocatorList.clear();
+  wire.builtin.metatrafficMulticastLocatorList.push_back(group);
+  wire.builtin.initialPeersList.push_back(group);
+}
+
+// Client of the Discovery Server at transport.discovery_server (server id 0, the
+// guid prefix `fast-discovery-server -i 0` takes).
+void apply_discovery_server(const Transport& transport, fdds::DomainParticipantQos& qos) {
+  if (transport.kind == TransportKind::kShm) {
+    throw std::invalid_argument("twr::comm: a discovery server needs a UDP transport (not shm)");
+  }
+  const Ipv4Port server_at = parse_ipv4_port(transport.discovery_server);
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  frtps::RemoteServerAttributes server;
+  eprosima::fastdds::rtps::get_server_client_default_guidPrefix(0, server.guidPrefix);
+  frtps::Locator_t locator = udpv4_locator(server_at.address);
+  locator.port = server_at.port;
+  server.metatrafficUnicastLocatorList.push_back(locator);
+  discovery.discoveryProtocol = frtps::DiscoveryProtocol_t::CLIENT;
+  discovery.m_DiscoveryServers.clear();
+  discovery.m_DiscoveryServers.push_back(server);
+  qos.wire_protocol().builtin.initialPeersList.clear();
+  qos.wire_protocol().builtin.metatrafficMulticastLocatorList.clear();
+}
+
+// DDS Security: the builtin plugins, this participant's identity and permissions.
+void apply_security(const Security& security, fdds::DomainParticipantQos& qos) {
+  const SecurityFiles f = security_files(security);
+  const std::pair<const char*, std::string> properties[] = {
+      {"dds.sec.auth.plugin", "builtin.PKI-DH"},
+      {"dds.sec.auth.builtin.PKI-DH.identity_ca", "file://" + f.identity_ca},
+      {"dds.sec.auth.builtin.PKI-DH.identity_certificate", "file://" + f.identity_certificate},
+      {"dds.sec.auth.builtin.PKI-DH.private_key", "file://" + f.private_key},
+      {"dds.sec.access.plugin", "builtin.Access-Permissions"},
+      {"dds.sec.access.builtin.Access-Permissions.permissions_ca", "file://" + f.permissions_ca},
+      {"dds.sec.access.builtin.Access-Permissions.governance", "file://" + f.governance},
+      {"dds.sec.access.builtin.Access-Permissions.permissions", "file://" + f.permissions},
+      {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"},
+  };
+  for (const auto& [name, value] : properties) {
+    qos.properties().properties().emplace_back(name, value);
+  }
+}
+
 std::string to_text(const frtps::Locator_t& locator) {
   std::ostringstream out;
   out << locator;
@@ -144,10 +195,27 @@ ParticipantCore::ParticipantCore(int domain_id, std::string name, Transport tran
   }
   qos.name(name_);
   apply_transport(transport_, qos);
+  if (transport_.multicast) {
+    if (transport_.kind != TransportKind::kUdpInterface) {
+      throw std::invalid_argument(
+          "twr::comm: multicast discovery needs transport udp:<interface> "
+          "(got " +
+          to_string(transport_) + ")");
+    }
+    apply_multicast(domain_id_, qos);
+  }
+  if (!transport_.discovery_server.empty()) apply_discovery_server(transport_, qos);
+  if (transport_.security.enabled()) apply_security(transport_.security, qos);
   participant_ = factory->create_participant(domain_id_, qos, this, fdds::StatusMask::none());
   if (participant_ == nullptr) {
     throw std::runtime_error("twr::comm: create_participant failed (name '" + name_ + "', domain " +
-                             std::to_string(domain_id_) + ", profile '" + profile + "')");
+                             std::to_string(domain_id_) + ", profile '" + profile + "'" +
+                             (transport_.security.enabled()
+                                  ? ", security identity '" + transport_.security.identity +
+                                        "' in '" + transport_.security.dir +
+                                        "': check the certificates and signed documents"
+                                  : std::string()) +
+                             ")");
   }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

@@ -55,7 +55,7 @@ ReaderBase::ReaderBase(const Participant& participant, TypeId type, const std::s
   if (options.deadline) qos.deadline().period = to_duration(*options.deadline);
   // Data-sharing bypasses the transport: only the loopback transport may use it, so
   // that --transport names what carries the data (transport.hpp).
-  if (!allows_data_sharing(impl_->core->transport().kind)) qos.data_sharing().off();
+  if (!allows_data_sharing(impl_->core->transport())) qos.data_sharing().off();
 
   fdds::StatusMask mask = fdds::StatusMask::none();
   if (impl_->on_data) {

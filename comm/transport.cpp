@@ -1,5 +1,9 @@
 #include "comm/transport.hpp"
 
+#include <arpa/inet.h>
+
+#include <charconv>
+#include <filesystem>
 #include <stdexcept>
 
 namespace twr::comm {
@@ -44,6 +48,50 @@ const char* participant_profile(TransportKind kind) {
   return "twr-loopback";
 }
 
-bool allows_data_sharing(TransportKind kind) { return kind == TransportKind::kLoopback; }
+bool allows_data_sharing(const Transport& transport) {
+  return transport.kind == TransportKind::kLoopback && !transport.security.enabled();
+}
+
+SecurityFiles security_files(const Security& security) {
+  namespace fs = std::filesystem;
+  const fs::path dir = security.dir;
+  const fs::path own = dir / security.identity;
+  const auto existing = [](const fs::path& path) {
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) {
+      throw std::invalid_argument("twr::comm: security file '" + path.string() +
+                                  "' not found (make the files with scripts/make-pki)");
+    }
+    return fs::absolute(path).lexically_normal().string();
+  };
+  if (security.identity.empty())
+    throw std::invalid_argument("twr::comm: security needs an identity");
+  SecurityFiles f;
+  f.identity_ca = existing(dir / "ca" / "cert.pem");
+  f.identity_certificate = existing(own / "cert.pem");
+  f.private_key = existing(own / "key.pem");
+  f.permissions_ca = f.identity_ca;
+  f.governance = existing(dir / "governance.p7s");
+  f.permissions = existing(own / "permissions.p7s");
+  return f;
+}
+
+Ipv4Port parse_ipv4_port(std::string_view text) {
+  const auto bad = [&] {
+    return std::invalid_argument("twr::comm: '" + std::string(text) +
+                                 "' is not an IPv4 address and port (expected A.B.C.D:PORT)");
+  };
+  const std::size_t colon = text.rfind(':');
+  if (colon == std::string_view::npos) throw bad();
+  Ipv4Port out{std::string(text.substr(0, colon)), 0};
+  in_addr parsed{};
+  if (inet_pton(AF_INET, out.address.c_str(), &parsed) != 1) throw bad();
+  const std::string_view port = text.substr(colon + 1);
+  const auto [end, ec] = std::from_chars(port.data(), port.data() + port.size(), out.port);
+  if (ec != std::errc{} || end != port.data() + port.size() || out.port < 1 || out.port > 65535) {
+    throw bad();
+  }
+  return out;
+}
 
 }  // namespace twr::comm

@@ -23,6 +23,27 @@ enum class TransportKind {
   kUdpInterface,  // UDPv4 on one named interface (discovery and data), no data-sharing
 };
 
+// DDS Security with Fast DDS's builtin plugins (PKI-DH authentication, Access-Permissions,
+// AES-GCM-GMAC). `dir` is a directory made by scripts/make-pki:
+//   dir/ca/cert.pem                  identity CA and permissions CA
+//   dir/governance.p7s               governance, signed by the CA
+//   dir/<identity>/cert.pem key.pem  this participant's identity
+//   dir/<identity>/permissions.p7s   its permissions, signed by the CA
+// Empty `dir`: security off.
+struct Security {
+  std::string dir;
+  std::string identity;  // "world", "leader", "follower-<id>", "monitor"
+  bool enabled() const { return !dir.empty(); }
+};
+
+// The files of a Security, in the order Fast DDS's properties name them.
+struct SecurityFiles {
+  std::string identity_ca, identity_certificate, private_key;
+  std::string permissions_ca, governance, permissions;
+};
+// Throws std::invalid_argument naming the file if one is missing.
+SecurityFiles security_files(const Security& security);
+
 struct Transport {
   TransportKind kind = TransportKind::kLoopback;
   // kUdpInterface only: an interface name ("eth0", resolved to its IPv4 address at
@@ -35,12 +56,28 @@ struct Transport {
   // maxInitialPeersRange). 0 keeps the XML value (32). Must be at least the number
   // of participants on one host (DESIGN.md: the default of 4 breaks at 5+).
   unsigned max_initial_peers = 0;
+  // kUdpInterface only: also discover by multicast (SPDP on Fast DDS's default group
+  // 239.255.0.1) on the interface. Off by default: multicast leaves this host.
+  bool multicast = false;
+  // "IPv4:PORT" of a Fast DDS Discovery Server (fast-discovery-server -i 0 -l IP -p
+  // PORT): the participant is its client and discovers only through it. Empty: off.
+  // UDP kinds and kLoopback (its discovery is UDP); not kShm.
+  std::string discovery_server;
+  Security security;
 
   static Transport loopback() { return {}; }
-  static Transport shm() { return {TransportKind::kShm, {}, {}, 0}; }
-  static Transport udp_loopback() { return {TransportKind::kUdpLoopback, {}, {}, 0}; }
+  static Transport shm() { return of(TransportKind::kShm); }
+  static Transport udp_loopback() { return of(TransportKind::kUdpLoopback); }
   static Transport udp_interface(std::string name, std::vector<std::string> peers = {}) {
-    return {TransportKind::kUdpInterface, std::move(name), std::move(peers), 0};
+    Transport t = of(TransportKind::kUdpInterface);
+    t.interface = std::move(name);
+    t.peers = std::move(peers);
+    return t;
+  }
+  static Transport of(TransportKind kind) {
+    Transport t;
+    t.kind = kind;
+    return t;
   }
 };
 
@@ -56,8 +93,17 @@ const char* participant_profile(TransportKind kind);
 
 // Whether endpoints on this transport may use Fast DDS data-sharing (its
 // DataSharingQosPolicy stays AUTO) or have it switched off (OFF). Only kLoopback
-// allows it: data-sharing bypasses every transport, so with it on, "shm" or "udp"
-// would not be what carries the data.
-bool allows_data_sharing(TransportKind kind);
+// without security allows it: data-sharing bypasses every transport, so with it on,
+// "shm" or "udp" would not be what carries the data, and it bypasses the crypto
+// plugin too.
+bool allows_data_sharing(const Transport& transport);
+
+// An IPv4 UDP endpoint, "A.B.C.D:PORT".
+struct Ipv4Port {
+  std::string address;
+  unsigned port = 0;
+};
+// Parses "A.B.C.D:PORT" (port 1-65535). Throws std::invalid_argument naming the text.
+Ipv4Port parse_ipv4_port(std::string_view text);
 
 }  // namespace twr::comm

@@ -31,7 +31,7 @@ WriterBase::WriterBase(const Participant& participant, TypeId type, const std::s
   if (options.deadline) qos.deadline().period = to_duration(*options.deadline);
   // Data-sharing bypasses the transport: only the loopback transport may use it, so
   // that --transport names what carries the data (transport.hpp).
-  if (!allows_data_sharing(impl_->core->transport().kind)) qos.data_sharing().off();
+  if (!allows_data_sharing(impl_->core->transport())) qos.data_sharing().off();
   impl_->writer = publisher->create_datawriter(dds_topic, qos, nullptr, fdds::StatusMask::none());
   if (impl_->writer == nullptr) {
     throw std::runtime_error("twr::comm: create_datawriter failed for topic '" + topic +

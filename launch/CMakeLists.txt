@@ -2,7 +2,8 @@
 # twr-convoy: the launcher.
 add_library(twr_launch launch_config.cpp shm_cleanup.cpp summary.cpp supervisor.cpp)
 target_include_directories(twr_launch PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(twr_launch PUBLIC twr_core twr_plot yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(twr_launch PUBLIC twr_core twr_plot yaml-cpp nlohmann_json::nlohmann_json
+  PRIVATE twr_comm)
 twr_warnings(twr_launch)
 
 add_executable(twr-convoy convoy_main.cpp)

@@ -32,10 +32,14 @@ std::string num(double v) {
 }
 
 // Refuses a domain on which participants are already talking (another convoy).
+// Under security the probe holds the monitor's identity (it writes nothing and reads
+// nothing), so it sees the participants of the same PKI only.
 void check_domain_free(const LaunchConfig& c) {
   twr::comm::Transport transport = twr::comm::parse_transport(c.transport);
   transport.max_initial_peers = static_cast<unsigned>(
       std::min<std::size_t>(120, std::max<std::size_t>(32, twr::launch::followers_of(c).size() + 6)));
+  transport.discovery_server = c.discovery_server;
+  if (!c.security.empty()) transport.security = {c.security, "monitor"};
   twr::comm::Participant probe(c.domain, "twr-convoy-probe", transport);
   probe.wait_for_peers(1, std::chrono::milliseconds(1500));
   const auto peers = probe.peers();
@@ -67,8 +71,11 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
   const auto followers = twr::launch::followers_of(c);
   // UDP discovery probes this many participant ids per host: every process, + a margin.
   const std::size_t peers = std::min<std::size_t>(120, std::max<std::size_t>(32, followers.size() + 6));
-  const std::vector<std::string> dds{"--domain", std::to_string(c.domain), "--transport", c.transport,
-                                     "--max-peers", std::to_string(peers)};
+  std::vector<std::string> dds{"--domain",    std::to_string(c.domain), "--transport", c.transport,
+                               "--max-peers", std::to_string(peers)};
+  if (!c.security.empty()) dds.insert(dds.end(), {"--secure", c.security});
+  if (!c.discovery_server.empty())
+    dds.insert(dds.end(), {"--discovery-server", c.discovery_server});
   std::vector<ChildSpec> out;
 
   ChildSpec world{"world", {TWR_SIM_BIN}, c.world_restart, false};
@@ -216,6 +223,13 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--no-dashboard", no_dashboard, "no dashboard even if the file asks for one");
   run_cmd->add_option("--domain", flags.domain, "DDS domain id")->check(CLI::Range(0, 232));
   run_cmd->add_option("--transport", flags.transport, "loopback shm udp-loopback udp:<interface>");
+  run_cmd
+      ->add_option(
+          "--secure", flags.security,
+          "DDS Security: a directory made by scripts/make-pki; each process uses its own identity")
+      ->check(CLI::ExistingDirectory);
+  run_cmd->add_option("--discovery-server", flags.discovery_server,
+                      "IPv4:PORT of a Fast DDS Discovery Server every process discovers through");
   run_cmd->add_flag("--force", flags.force, "start even if the domain is in use");
   run_cmd->add_option("--out-dir", flags.out_dir, "recordings, logs and summary");
   run_cmd->add_option("--summary", flags.summary_path, "summary JSON (default: OUT_DIR/summary.json)");
@@ -243,6 +257,8 @@ int main(int argc, char** argv) {
     if (no_dashboard) c.dashboard = false;
     if (given("--domain")) c.domain = flags.domain;
     if (given("--transport")) c.transport = flags.transport;
+    if (given("--secure")) c.security = fs::absolute(flags.security).string();
+    if (given("--discovery-server")) c.discovery_server = flags.discovery_server;
     if (given("--force")) c.force = true;
     if (given("--out-dir")) c.out_dir = flags.out_dir;
     if (given("--summary")) c.summary_path = flags.summary_path;

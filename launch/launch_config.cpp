@@ -16,6 +16,8 @@
 #include <string_view>
 #include <utility>
 
+#include "comm/transport.hpp"
+
 namespace twr::launch {
 namespace {
 
@@ -32,8 +34,9 @@ constexpr std::array<std::string_view, 4> kTransports{"loopback", "shm", "udp-lo
                                                       "udp:<interface>"};
 constexpr int kMaxDomain = 232;  // Fast DDS's largest domain id on the default port mapping
 
-constexpr std::array<std::string_view, 9> kTopKeys{"domain",  "transport", "world",   "leader", "followers",
-                                                   "monitor", "output",    "grace_s", "force"};
+constexpr std::array<std::string_view, 11> kTopKeys{
+    "domain",    "transport", "security", "discovery_server", "world", "leader",
+    "followers", "monitor",   "output",   "grace_s",          "force"};
 constexpr std::array<std::string_view, 8> kWorldKeys{"mode",     "rate_hz",        "dt",   "duration_s",
                                                      "scenario", "line_spacing_m", "args", "restart"};
 constexpr std::array<std::string_view, 6> kLeaderKeys{"profile", "speed", "radius", "waypoints", "args", "restart"};
@@ -63,6 +66,15 @@ bool valid_transport(std::string_view t) {
   constexpr std::string_view kUdp = "udp:";
   return t == "loopback" || t == "shm" || t == "udp-loopback" ||
          (t.substr(0, kUdp.size()) == kUdp && t.size() > kUdp.size());
+}
+
+bool valid_ipv4_port(const std::string& text) {
+  try {
+    comm::parse_ipv4_port(text);
+    return true;
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
 }
 
 std::string format(double v) {
@@ -309,6 +321,22 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
     }
     c.transport = v->node.Scalar();
   }
+  if (const Value* v = top.get("security")) {
+    // Relative to the launch file, as leader.waypoints.
+    std::filesystem::path p = r.text(*v);
+    if (p.is_relative()) p = (std::filesystem::path(path).parent_path() / p).lexically_normal();
+    if (!std::filesystem::is_regular_file(p / "governance.p7s")) {
+      r.fail(v->mark,
+             "security: " + p.string() + " has no governance.p7s (make one with scripts/make-pki)");
+    }
+    c.security = p.string();
+  }
+  if (const Value* v = top.get("discovery_server")) {
+    c.discovery_server = r.text(*v);
+    if (!valid_ipv4_port(c.discovery_server)) {
+      r.fail(v->mark, "discovery_server must be A.B.C.D:PORT (got " + describe(v->node) + ")");
+    }
+  }
 
   if (const Value* w = top.get("world")) {
     const Section s = r.section(*w, kWorldKeys);
@@ -428,6 +456,9 @@ void validate(const LaunchConfig& c) {
   if (c.domain < 0 || c.domain > kMaxDomain) fail("domain must be in 0..232 (got " + std::to_string(c.domain) + ")");
   if (!valid_transport(c.transport)) {
     fail("transport must be one of " + join(kTransports) + " (got " + in_quotes(c.transport) + ")");
+  }
+  if (!c.discovery_server.empty() && !valid_ipv4_port(c.discovery_server)) {
+    fail("discovery_server must be A.B.C.D:PORT (got " + in_quotes(c.discovery_server) + ")");
   }
   positive(c.rate_hz, "world.rate_hz");
   positive(c.dt, "world.dt");

@@ -25,6 +25,8 @@ struct LaunchConfig {
   std::string source = "flags";  ///< the YAML file, for messages
   int domain = 0;
   std::string transport = "loopback";
+  std::string security;          ///< DDS Security directory (scripts/make-pki); empty: off
+  std::string discovery_server;  ///< "IPv4:PORT" of a Fast DDS Discovery Server; empty: none
   // World
   bool lockstep = false;
   double rate_hz = 200.0;        ///< real time [Hz]

@@ -73,9 +73,7 @@ int main(int argc, char** argv) {
     twr::monitor::Model model(th);
     std::optional<twr::monitor::SampleLog> log;
     if (!csv_path.empty()) log.emplace(csv_path);
-    twr::comm::Transport transport = twr::comm::parse_transport(dds.transport);
-    transport.max_initial_peers = dds.max_peers;
-    twr::monitor::Link link(dds.domain, transport, model,
+    twr::monitor::Link link(dds.domain, twr::cli::transport(dds, "monitor"), model,
                             log ? &*log : nullptr);
     const std::int64_t start = twr::comm::monotonic_ns();
     auto elapsed = [&] { return static_cast<double>(twr::comm::monotonic_ns() - start) * 1e-9; };

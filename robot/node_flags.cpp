@@ -1,7 +1,5 @@
 #include "robot/node_flags.hpp"
 
-#include "comm/transport.hpp"
-
 namespace twr::robot {
 
 void add_node_flags(CLI::App& app, NodeFlags& f) {
@@ -17,8 +15,7 @@ NodeConfig node_config(const NodeFlags& f, std::string process_name, std::uint32
   NodeConfig node;
   node.process_name = std::move(process_name);
   node.domain = f.dds.domain;
-  node.transport = comm::parse_transport(f.dds.transport);
-  node.transport.max_initial_peers = f.dds.max_peers;
+  node.transport = cli::transport(f.dds, id == 0 ? "leader" : "follower-" + std::to_string(id));
   node.id = id;
   node.start_timeout_s = f.start_timeout_s;
   node.silence_timeout_s = f.silence_timeout_s;

@@ -132,8 +132,7 @@ int run_live_command(const Flags& f, const twr::sim::Scenario& scenario) {
   const double dt = realtime ? 1.0 / f.rate : f.dt;
   twr::sim::LiveConfig c;
   c.domain = f.dds.domain;
-  c.transport = twr::comm::parse_transport(f.dds.transport);
-  c.transport.max_initial_peers = f.dds.max_peers;
+  c.transport = twr::cli::transport(f.dds, "world");
   c.robots = scenario.robots;
   c.limits = scenario.limits;
   c.robot_radius = scenario.robot_radius;

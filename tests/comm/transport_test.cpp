@@ -141,7 +141,7 @@ TEST(Transport, DataSharingOnlyOnLoopback) {
                              "UDPv4:[127.0.0.1]:"}}) {
     SCOPED_TRACE(to_string(c.transport));
     const bool loopback = c.transport.kind == TransportKind::kLoopback;
-    EXPECT_EQ(allows_data_sharing(c.transport.kind), loopback);
+    EXPECT_EQ(allows_data_sharing(c.transport), loopback);
     Participant a(c.domain, "twr-test-ds-a", c.transport);
     Participant b(c.domain, "twr-test-ds-b", c.transport);
     const auto state = announced_pair<twr::RobotState>(a, b, state_topic(1), kStateProfile);

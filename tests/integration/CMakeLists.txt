@@ -1,14 +1,25 @@
 # Multi-process integration tests. Each test gets its own DDS domain id (100-199 are the
-# tests'; this directory uses 120-139), a TIMEOUT, and the "dds" resource lock so that its
+# tests'; this directory uses 120-139 and 150-169), a TIMEOUT, and the "dds" resource lock so that its
 # /dev/shm check sees only its own processes.
 add_executable(twr_integration_test cli_test.cpp launcher_test.cpp lockstep_test.cpp
-  monitor_test.cpp process_group.cpp realtime_test.cpp)
+  monitor_test.cpp process_group.cpp realtime_test.cpp secure_test.cpp)
 target_link_libraries(twr_integration_test PRIVATE twr_launch nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(twr_integration_test PRIVATE
   TWR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
 )
 twr_program_paths(twr_integration_test twr-sim twr-leader twr-follower twr-monitor twr-convoy)
 twr_warnings(twr_integration_test)
+
+# The security tests' intruder: writes one robot's commands with any DDS flags.
+add_executable(twr_test_cmd_writer cmd_writer_main.cpp)
+target_link_libraries(twr_test_cmd_writer PRIVATE twr_comm twr_cli)
+twr_warnings(twr_test_cmd_writer)
+target_compile_definitions(twr_integration_test PRIVATE
+  TWR_TEST_CMD_WRITER_BIN="$<TARGET_FILE:twr_test_cmd_writer>"
+  TWR_TEST_PKI="${CMAKE_CURRENT_BINARY_DIR}/pki"
+  TWR_TEST_PKI_OTHER="${CMAKE_CURRENT_BINARY_DIR}/pki-other"
+)
+add_dependencies(twr_integration_test twr_test_cmd_writer)
 
 # twr_integration_test_case(NAME FILTER DOMAIN TIMEOUT [LOCKS...])
 function(twr_integration_test_case name filter domain timeout)
@@ -47,6 +58,22 @@ twr_integration_test_case(launcher.restart_killed_child
   Launcher.AKilledChildIsRestartedAndItsSegmentsRemoved 133 180 realtime)
 twr_integration_test_case(launcher.bad_yaml Launcher.BadYamlNamesFileLineAndColumn 131 60)
 twr_integration_test_case(launcher.busy_domain Launcher.RefusesABusyDomainUnlessForced 132 90)
+
+# DDS Security: two PKIs made at test time (never committed), the second with another
+# CA. Domains 150-153.
+add_test(NAME secure.pki COMMAND sh -c
+  "'${PROJECT_SOURCE_DIR}/scripts/make-pki' '${CMAKE_CURRENT_BINARY_DIR}/pki' 3 'twr-test CA' && '${PROJECT_SOURCE_DIR}/scripts/make-pki' '${CMAKE_CURRENT_BINARY_DIR}/pki-other' 1 'twr-other CA'")
+set_tests_properties(secure.pki PROPERTIES FIXTURES_SETUP twr_pki TIMEOUT 60 LABELS "integration")
+twr_integration_test_case(secure.launched_convoy_converges
+  Secure.LaunchedConvoyRunsAndConverges 150 120)
+twr_integration_test_case(secure.no_credentials
+  Secure.AProcessWithoutCredentialsReceivesNothingAndMovesNoRobot 151 90 realtime)
+twr_integration_test_case(secure.impostor_identity
+  Secure.Robot2sIdentityCannotWriteRobot3sCommands 152 90 realtime)
+twr_integration_test_case(secure.other_ca
+  Secure.ACertificateFromAnotherCaIsRejected 153 90 realtime)
+set_tests_properties(secure.launched_convoy_converges secure.no_credentials secure.impostor_identity
+  secure.other_ca PROPERTIES FIXTURES_REQUIRED twr_pki)
 
 add_test(NAME cli.command_lines COMMAND twr_integration_test --gtest_filter=CommandLine.*)
 set_tests_properties(cli.command_lines PROPERTIES TIMEOUT 120 LABELS "integration")

@@ -1,0 +1,63 @@
+// twr_test_cmd_writer: an intruder for the security tests. Writes a velocity command
+// for robot --id every 10 ms for --duration seconds, whatever it receives, each
+// answering --state-seq (a marker the world's recording would show if the world
+// applied one), with the DDS flags of every process (--secure, --identity, ...).
+// Exit codes: 0 wrote for the whole duration; 1 error (e.g. the writer was denied).
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <thread>
+
+#include "cli/dds_flags.hpp"
+#include "comm/clock.hpp"
+#include "comm/participant.hpp"
+#include "comm/topics.hpp"
+#include "comm/writer.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"twr_test_cmd_writer: writes commands for one robot, answering nothing"};
+  twr::cli::DdsFlags dds;
+  std::uint32_t id = 1;
+  double duration = 5.0;
+  std::uint64_t state_seq = 0;
+  double u = 1.0, r = 2.0;
+  app.add_option("--id", id, "robot whose commands to write")->required();
+  app.add_option("--duration", duration, "write for this long [s]")->capture_default_str();
+  app.add_option("--state-seq", state_seq, "state seq every command claims to answer");
+  app.add_option("--u", u, "forward speed [m/s]")->capture_default_str();
+  app.add_option("--r", r, "yaw rate [rad/s]")->capture_default_str();
+  twr::cli::add_dds_flags(app, dds);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    const std::string name = "follower-" + std::to_string(id);
+    twr::comm::Participant participant(dds.domain, "twr-test-" + name,
+                                       twr::cli::transport(dds, name));
+    twr::comm::Writer<twr::VelocityCommand> writer(participant, twr::comm::cmd_topic(id),
+                                                   twr::comm::kCmdProfile);
+    std::printf("twr_test_cmd_writer: writing %s\n", twr::comm::cmd_topic(id).c_str());
+    std::fflush(stdout);
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(duration);
+    twr::VelocityCommand c;
+    c.id(id);
+    c.state_seq(state_seq);
+    c.u(u);
+    c.r(r);
+    for (std::uint64_t seq = 0; std::chrono::steady_clock::now() < end; ++seq) {
+      c.seq(seq);
+      c.stamp_ns(twr::comm::monotonic_ns());
+      c.state_stamp_ns(c.stamp_ns());
+      writer.write(c);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    std::printf("twr_test_cmd_writer: done, %d readers matched\n", writer.matched());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "twr_test_cmd_writer: error: %s\n", e.what());
+    return 1;
+  }
+}

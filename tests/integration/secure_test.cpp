@@ -1,0 +1,156 @@
+// DDS Security end to end (scripts/make-pki, --secure): a secure convoy converges, and
+// processes without credentials, with another robot's identity or with a certificate
+// of another CA receive nothing and move no robot. The PKIs are made by the ctest
+// fixture "secure.pki" (tests/integration/CMakeLists.txt) in the build tree.
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "convoy_fixture.hpp"
+
+namespace twr::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+// What the intruders' commands claim to answer: a state seq no run reaches, so a
+// recording that shows it as answered_seq means the world applied an intruder's command.
+constexpr const char* kMarkerSeq = "777777777";
+constexpr long long kMarker = 777777777;
+
+class Secure : public ConvoyTest {
+ protected:
+  static std::vector<std::string> secure(std::vector<std::string> argv,
+                                         const std::string& pki = TWR_TEST_PKI) {
+    argv.insert(argv.end(), {"--secure", pki});
+    return argv;
+  }
+
+  // World (real time, 100 Hz, line start, `followers` robots behind the leader), leader on
+  // a circle and followers 1..followers, every one with its own identity.
+  static void start_secure_convoy(ProcessGroup& g, const std::filesystem::path& record,
+                                  int followers, double duration_s) {
+    start_convoy(
+        g,
+        secure({"--scenario", "line", "--followers", std::to_string(followers), "--rate", "100",
+                "--duration", std::to_string(duration_s), "--record", record.string()}),
+        secure({"--profile", "circle", "--radius", "3"}), secure({}), followers);
+  }
+
+  // An intruder writing robot `id`'s commands for `seconds`, with extra DDS flags.
+  static std::vector<std::string> intruder(int id, double seconds, std::vector<std::string> dds) {
+    std::vector<std::string> argv{
+        TWR_TEST_CMD_WRITER_BIN, "--id",        std::to_string(id), "--duration",
+        std::to_string(seconds), "--state-seq", kMarkerSeq};
+    argv.insert(argv.end(), dds.begin(), dds.end());
+    return with_domain(argv);
+  }
+
+  // A headless monitor for `seconds`, writing its JSON report to `json`.
+  static std::vector<std::string> monitor(const std::filesystem::path& json, double seconds,
+                                          std::vector<std::string> dds) {
+    std::vector<std::string> argv{TWR_MONITOR_BIN,         "--headless", "--duration",
+                                  std::to_string(seconds), "--json",     json.string()};
+    argv.insert(argv.end(), dds.begin(), dds.end());
+    return with_domain(argv);
+  }
+
+  // Robot `id` followed its target to the end and never applied an intruder's command.
+  static void expect_tracked_unharmed(const Record& rec, int id) {
+    SCOPED_TRACE("robot " + std::to_string(id));
+    const auto& r = rec.robots.at(id);
+    ASSERT_GT(r.size(), 100u);
+    for (const Sample& s : r) ASSERT_NE(s.answered_seq, kMarker) << "at t = " << s.t;
+    // A circle of radius 3 at 1 m/s: the robot has moved and tracks within 10 cm.
+    EXPECT_GT(std::hypot(r.back().x - r.front().x, r.back().y - r.front().y), 1.0);
+    EXPECT_LT(std::hypot(r.back().x_e, r.back().y_e), 0.1);
+  }
+
+  // Every state count in a monitor's JSON report (it lists only robots it heard of).
+  static long long states_seen(const std::filesystem::path& json) {
+    const nlohmann::json j = nlohmann::json::parse(read_file(json));
+    long long n = 0;
+    for (const auto& r : j.value("robots", nlohmann::json::array())) n += r.value("states", 0LL);
+    return n;
+  }
+};
+
+TEST_F(Secure, LaunchedConvoyRunsAndConverges) {
+  const auto dir = test_dir("secure_launch");
+  const auto yaml = dir / "convoy.yaml";
+  std::ofstream(yaml) << "security: " << TWR_TEST_PKI << "\n"
+                      << "world: {mode: lockstep, dt: 0.005, duration_s: 10, scenario: line}\n"
+                         "leader: {profile: circle, radius: 3, speed: 1}\n"
+                         "followers: {count: 2, controller: 2c, gap_s: 1, d0: 0.5}\n";
+  ProcessGroup g(dir / "proc");
+  g.start("convoy", {TWR_CONVOY_BIN, "run", yaml.string(), "--domain", test_domain(), "--out-dir",
+                     (dir / "out").string()});
+  ASSERT_TRUE(g.wait_all(100s)) << g.report();
+  ASSERT_EQ(g.exit_code("convoy"), 0) << g.report();
+  // Every child was given the directory and picked its own identity from it.
+  const std::string world_log = read_file(dir / "out" / "logs" / "world.log");
+  EXPECT_NE(world_log.find("every endpoint matched"), std::string::npos) << world_log;
+  const nlohmann::json j = nlohmann::json::parse(read_file(dir / "out" / "summary.json"));
+  EXPECT_EQ(j["steps"], 2001);
+  ASSERT_EQ(j["robots"].size(), 3u);
+  for (const auto& r : j["robots"]) {
+    if (r["target"] == -1) continue;
+    SCOPED_TRACE(r.dump());
+    EXPECT_FALSE(r["converged_at_s"].is_null());
+    EXPECT_LT(r["max_error_after_m"].get<double>(), 0.05);
+    EXPECT_GT(r["states_received"].get<int>(), 1000);  // the secure monitor reads them
+  }
+}
+
+TEST_F(Secure, AProcessWithoutCredentialsReceivesNothingAndMovesNoRobot) {
+  const auto dir = test_dir("secure_nocreds");
+  const auto record = dir / "live.csv";
+  ProcessGroup g(dir);
+  start_secure_convoy(g, record, 1, 6.0);
+  g.start("monitor", monitor(dir / "monitor.json", 8.0, {}));
+  g.start("intruder", intruder(1, 8.0, {}));
+  ASSERT_TRUE(g.wait_all(60s)) << g.report();
+  ASSERT_EQ(g.exit_code("world"), 0) << g.report();
+  EXPECT_EQ(g.exit_code("intruder"), 0) << g.report();
+  EXPECT_NE(g.log("intruder").find("done, 0 readers matched"), std::string::npos)
+      << g.log("intruder");
+  EXPECT_EQ(states_seen(dir / "monitor.json"), 0) << read_file(dir / "monitor.json");
+  expect_tracked_unharmed(parse_record(read_file(record)), 1);
+}
+
+TEST_F(Secure, Robot2sIdentityCannotWriteRobot3sCommands) {
+  const auto dir = test_dir("secure_impostor");
+  const auto record = dir / "live.csv";
+  ProcessGroup g(dir);
+  start_secure_convoy(g, record, 3, 6.0);
+  g.start("impostor", intruder(3, 8.0, secure({"--identity", "follower-2"})));
+  ASSERT_TRUE(g.wait_all(60s)) << g.report();
+  ASSERT_EQ(g.exit_code("world"), 0) << g.report();
+  // Access control refuses the writer when it is created.
+  EXPECT_EQ(g.exit_code("impostor"), 1) << g.report();
+  EXPECT_NE(g.log("impostor").find("create_datawriter failed for topic 'twr/3/cmd'"),
+            std::string::npos)
+      << g.log("impostor");
+  expect_tracked_unharmed(parse_record(read_file(record)), 3);
+}
+
+TEST_F(Secure, ACertificateFromAnotherCaIsRejected) {
+  const auto dir = test_dir("secure_other_ca");
+  const auto record = dir / "live.csv";
+  ProcessGroup g(dir);
+  start_secure_convoy(g, record, 1, 6.0);
+  g.start("monitor", monitor(dir / "monitor.json", 8.0, secure({}, TWR_TEST_PKI_OTHER)));
+  g.start("intruder", intruder(1, 8.0, secure({}, TWR_TEST_PKI_OTHER)));
+  ASSERT_TRUE(g.wait_all(60s)) << g.report();
+  ASSERT_EQ(g.exit_code("world"), 0) << g.report();
+  EXPECT_EQ(g.exit_code("intruder"), 0) << g.report();
+  EXPECT_NE(g.log("intruder").find("done, 0 readers matched"), std::string::npos)
+      << g.log("intruder");
+  EXPECT_EQ(states_seen(dir / "monitor.json"), 0) << read_file(dir / "monitor.json");
+  expect_tracked_unharmed(parse_record(read_file(record)), 1);
+}
+
+}  // namespace
+}  // namespace twr::test
