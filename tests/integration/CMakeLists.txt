@@ -2,7 +2,7 @@
 # tests'; this directory uses 120-139 and 150-169), a TIMEOUT, and the "dds" resource lock so that its
 # /dev/shm check sees only its own processes.
 add_executable(twr_integration_test cli_test.cpp launcher_test.cpp lockstep_test.cpp
-  monitor_test.cpp process_group.cpp realtime_test.cpp secure_test.cpp)
+  hosts_test.cpp monitor_test.cpp process_group.cpp realtime_test.cpp secure_test.cpp)
 target_link_libraries(twr_integration_test PRIVATE twr_launch nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(twr_integration_test PRIVATE
   TWR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
@@ -18,6 +18,7 @@ target_compile_definitions(twr_integration_test PRIVATE
   TWR_TEST_CMD_WRITER_BIN="$<TARGET_FILE:twr_test_cmd_writer>"
   TWR_TEST_PKI="${CMAKE_CURRENT_BINARY_DIR}/pki"
   TWR_TEST_PKI_OTHER="${CMAKE_CURRENT_BINARY_DIR}/pki-other"
+  TWR_DISCOVERY_SERVER_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/discovery-server"
 )
 add_dependencies(twr_integration_test twr_test_cmd_writer)
 
@@ -74,6 +75,12 @@ twr_integration_test_case(secure.other_ca
   Secure.ACertificateFromAnotherCaIsRejected 153 90 realtime)
 set_tests_properties(secure.launched_convoy_converges secure.no_credentials secure.impostor_identity
   secure.other_ca PROPERTIES FIXTURES_REQUIRED twr_pki)
+
+# Across hosts: network namespaces (root only; exit code 77 = skipped, the reason
+# printed). Domains 154-155.
+twr_integration_test_case(hosts.multicast AcrossHosts.ConvoyConvergesWithMulticastDiscovery 154 90 realtime)
+twr_integration_test_case(hosts.discovery_server AcrossHosts.ConvoyConvergesThroughADiscoveryServer 155 90 realtime)
+set_tests_properties(hosts.multicast hosts.discovery_server PROPERTIES SKIP_RETURN_CODE 77)
 
 add_test(NAME cli.command_lines COMMAND twr_integration_test --gtest_filter=CommandLine.*)
 set_tests_properties(cli.command_lines PROPERTIES TIMEOUT 120 LABELS "integration")
