@@ -62,28 +62,19 @@ nlohmann::json run_floor_command(Context& ctx, const FloorOptions& o) {
 
 // ---------------------------------------------------------------- hop
 
-namespace {
+namespace {}  // namespace
 
-struct HopRun {
-  double rate = 0;
-  int domain = 0;
-  std::string error;
-  WorldSummary world;
-  double hop_p50 = kNaN, hop_p99 = kNaN, hop_max = kNaN;        // the follower's own status
-  double jitter_sd = kNaN, jitter_p99_p50 = kNaN;                // the follower's own status
-  double mon_n = kNaN, mon_p50 = kNaN, mon_p90 = kNaN, mon_p99 = kNaN, mon_p999 = kNaN, mon_max = kNaN;
-  double load = 0;
-};
-
-HopRun run_hop_once(Context& ctx, double rate, double duration, int rep) {
+HopRun run_hop_once(Context& ctx, double rate, double duration, int rep,
+                    const std::vector<std::string>& extra, const std::string& mode) {
   HopRun r;
   r.rate = rate;
   r.domain = ctx.domain();
   r.load = load_average();
-  const std::string tag = "hop-" + std::to_string(static_cast<int>(rate)) + "hz-rep" +
-                          std::to_string(rep) + "-d" + std::to_string(r.domain);
+  const std::string tag = "hop-" + (mode.empty() ? "" : mode + "-") +
+                          std::to_string(static_cast<int>(rate)) + "hz-rep" + std::to_string(rep) +
+                          "-d" + std::to_string(r.domain);
   const std::string json_path = ctx.logs + "/" + tag + ".monitor.json";
-  const auto dds = dds_args(r.domain);
+  const auto dds = concat(dds_args(r.domain), extra);
   ConvoySpec s;
   s.tag = tag;
   s.world = concat({"--rate", num(rate), "--scenario", "line", "--followers", "1", "--duration",
@@ -126,6 +117,8 @@ HopRun run_hop_once(Context& ctx, double rate, double duration, int rep) {
   if (!std::isfinite(r.hop_p50) && r.error.empty()) r.error = "no follower status in the monitor's report";
   return r;
 }
+
+namespace {
 
 nlohmann::json to_json(const HopRun& r) {
   return {{"rate_hz", r.rate},

@@ -3,11 +3,11 @@
 // the number of followers, and lockstep speed.
 #pragma once
 
+#include <limits>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "bench/twr_bench/common.hpp"
 #include "bench/twr_bench/floor.hpp"
@@ -25,6 +25,23 @@ struct WorldSummary {
 WorldSummary parse_world_log(const std::string& text);
 
 // ---- hop ----
+inline constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();  // not measured
+// One convoy run of the hop benchmark (world at `rate`, leader, 1 follower, monitor).
+struct HopRun {
+  double rate = 0;
+  int domain = 0;
+  std::string error;
+  WorldSummary world;
+  double hop_p50 = kUnset, hop_p99 = kUnset, hop_max = kUnset;  // the follower's own status
+  double jitter_sd = kUnset, jitter_p99_p50 = kUnset;           // the follower's own status
+  double mon_n = kUnset, mon_p50 = kUnset, mon_p90 = kUnset, mon_p99 = kUnset, mon_p999 = kUnset,
+         mon_max = kUnset;
+  double load = 0;
+};
+// `extra` DDS flags go to every process; `mode` names the run in its log files.
+HopRun run_hop_once(Context& ctx, double rate, double duration, int rep,
+                    const std::vector<std::string>& extra = {}, const std::string& mode = "");
+
 struct HopOptions {
   std::vector<int> rates{100, 1000};
   int reps = 5;
@@ -54,5 +71,17 @@ struct FloorOptions {
   int samples = 0;  // 0: 10 s worth at each rate (3 s with --quick)
 };
 nlohmann::json run_floor_command(Context& ctx, const FloorOptions& o);
+
+// ---- secure ----
+// The cost of DDS Security: the hop benchmark's convoy with the default transport
+// (data-sharing), with --transport shm (what a secure convoy's data takes: data-sharing
+// is off under security) and with --secure, interleaved.
+struct SecureOptions {
+  std::vector<int> rates{100, 1000};
+  int reps = 3;
+  double duration_s = 8.0;
+  std::string pki;  // made by scripts/make-pki in the logs directory when empty
+};
+nlohmann::json run_secure(Context& ctx, const SecureOptions& o);
 
 }  // namespace twr::bench

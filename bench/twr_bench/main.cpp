@@ -4,7 +4,8 @@
 //   twr-bench hop      the follower's own state hop against the floor, interleaved
 //   twr-bench scale    real-time convoys of 1 .. 100 followers: loop latency, misses, CPU, PSS
 //   twr-bench lockstep steps/s of a lockstep convoy
-//   twr-bench all      all four
+//   twr-bench secure   the hop convoy with and without DDS Security: the latency cost
+//   twr-bench all      floor, hop, scale and lockstep
 //
 // Global: --json FILE, --quick, --logs DIR, --domains A-B (default 80-99).
 #include <unistd.h>
@@ -91,6 +92,27 @@ int main(int argc, char** argv) {
   lock_cmd->add_option("--reps", lock_reps, "runs per size (default 3; --quick 1)")->check(CLI::PositiveNumber);
   lock_cmd->add_option("--followers", lock_sizes, "follower counts")->capture_default_str();
 
+  SecureOptions secure_o;
+  std::string secure_rates = "100,1000";
+  std::optional<int> secure_reps;
+  std::optional<double> secure_duration;
+  auto* secure_cmd =
+      app.add_subcommand("secure",
+                         "the hop convoy with the default transport, with shm and with "
+                         "--secure, interleaved: the latency cost of DDS Security");
+  secure_cmd->add_option("--rates", secure_rates, "world rates [Hz]")->capture_default_str();
+  secure_cmd->add_option("--reps", secure_reps, "repetitions of each (default 3; --quick 1)")
+      ->check(CLI::PositiveNumber);
+  secure_cmd
+      ->add_option("--duration", secure_duration,
+                   "sim time per convoy run [s] (default 8; --quick 3)")
+      ->check(CLI::PositiveNumber);
+  secure_cmd
+      ->add_option("--pki", secure_o.pki,
+                   "a directory made by scripts/make-pki for 1+ followers "
+                   "(default: one made in the logs directory)")
+      ->check(CLI::ExistingDirectory);
+
   auto* all_cmd = app.add_subcommand("all", "floor, hop, scale and lockstep with their defaults");
 
   int peer_domain = 0, peer_samples = 0, peer_warmup = 0;
@@ -102,7 +124,7 @@ int main(int argc, char** argv) {
   peer_cmd->add_option("--samples", peer_samples)->required();
   peer_cmd->add_option("--warmup", peer_warmup)->required();
 
-  for (auto* sc : {floor_cmd, hop_cmd, scale_cmd, lock_cmd, all_cmd}) sc->fallthrough();
+  for (auto* sc : {floor_cmd, hop_cmd, scale_cmd, lock_cmd, secure_cmd, all_cmd}) sc->fallthrough();
 
   try {
     app.parse(argc, argv);
@@ -162,6 +184,13 @@ int main(int argc, char** argv) {
         if (n > 114) throw std::invalid_argument("--sizes: at most 114 followers (max-peers N + 6 <= 120)");
       }
       out["scale"] = run_scale(ctx, scale_o);
+    }
+    if (secure_cmd->parsed()) {
+      secure_o.rates = parse_int_list(secure_rates);
+      secure_o.reps = secure_reps.value_or(quick ? 1 : 3);
+      secure_o.duration_s = secure_duration.value_or(quick ? 3.0 : 8.0);
+      if (!secure_o.pki.empty()) secure_o.pki = fs::absolute(secure_o.pki).string();
+      out["secure"] = run_secure(ctx, secure_o);
     }
     if (lock_cmd->parsed() || all) {
       lock_o.followers = parse_int_list(lock_sizes);

@@ -49,6 +49,12 @@ TEST(CommandLine, BadInputIsNamedAndExitsNonZero) {
       {{TWR_FOLLOWER_BIN, "--id", "2", "--target", "2"}, "--target must differ from --id (2)"},
       {{TWR_FOLLOWER_BIN, "--id", "1", "--gap-m", "1", "--d0", "2"}, "excludes"},
       {{TWR_FOLLOWER_BIN, "--id", "1", "--transport", "carrier-pigeon"}, "carrier-pigeon"},
+      {{TWR_FOLLOWER_BIN, "--id", "1", "--secure", "/nonexistent/pki"},
+       "--secure: '/nonexistent/pki' has no governance.p7s"},
+      {{TWR_SIM_BIN, "--discovery-server", "10.0.0.1"}, "'10.0.0.1' is not A.B.C.D:PORT"},
+      {{TWR_FOLLOWER_BIN, "--id", "1", "--multicast"},
+       "--multicast needs --transport udp:<interface>"},
+      {{TWR_LEADER_BIN, "--identity", "world"}, "--identity world needs --secure DIR"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.needle);

@@ -1,0 +1,111 @@
+// twr-bench secure: what DDS Security costs in latency, measured on the hop benchmark's
+// convoy (bench/README.md "secure").
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+
+#include "bench/twr_bench/convoy.hpp"
+#include "convoy_run.hpp"
+
+namespace twr::bench {
+using namespace detail;
+
+namespace {
+
+struct Mode {
+  const char* name;
+  std::vector<std::string> flags;
+};
+
+// Makes a PKI for one follower in the logs directory; its path.
+std::string make_pki(const Context& ctx) {
+  const std::string dir = ctx.logs + "/pki";
+  const std::string command =
+      std::string("'") + TWR_MAKE_PKI + "' '" + dir + "' 1 'twr-bench CA' >/dev/null";
+  if (std::system(command.c_str()) != 0)
+    throw std::runtime_error("scripts/make-pki failed: " + command);
+  return dir;
+}
+
+}  // namespace
+
+nlohmann::json run_secure(Context& ctx, const SecureOptions& o) {
+  const std::string pki = o.pki.empty() ? make_pki(ctx) : o.pki;
+  const std::vector<Mode> modes{
+      {"loopback", {}}, {"shm", {"--transport", "shm"}}, {"secure", {"--secure", pki}}};
+  // medians[rate][mode] of the follower's own state hop and the world's loop.
+  std::map<int, std::map<std::string, std::vector<double>>> hop50, hop99, loop50, loop99;
+  nlohmann::json runs = nlohmann::json::array();
+  const int total = o.reps * static_cast<int>(o.rates.size() * modes.size());
+  int done = 0;
+  for (int rep = 1; rep <= o.reps; ++rep) {
+    for (int rate : o.rates) {
+      for (const Mode& m : modes) {
+        ++done;
+        progress("secure: " + rate_name(rate) + ", " + m.name + ", rep " + std::to_string(rep) +
+                 " (" + std::to_string(done) + " of " + std::to_string(total) + ") ...");
+        const HopRun r = run_hop_once(ctx, rate, o.duration_s, rep, m.flags, m.name);
+        if (!r.error.empty()) {
+          progress("secure: " + r.error);
+        } else {
+          hop50[rate][m.name].push_back(r.hop_p50);
+          hop99[rate][m.name].push_back(r.hop_p99);
+          loop50[rate][m.name].push_back(r.world.loop_p50_us);
+          loop99[rate][m.name].push_back(r.world.loop_p99_us);
+        }
+        runs.push_back({{"rate_hz", rate},
+                        {"mode", m.name},
+                        {"rep", rep},
+                        {"domain", r.domain},
+                        {"error", r.error},
+                        {"own_hop_p50_us", jnum(r.hop_p50)},
+                        {"own_hop_p99_us", jnum(r.hop_p99)},
+                        {"loop_p50_us", r.world.loop_p50_us},
+                        {"loop_p99_us", r.world.loop_p99_us},
+                        {"matched_s", jnum(r.world.matched_s.value_or(kNaN))},
+                        {"load", r.load}});
+      }
+    }
+  }
+  Table t({"rate", "mode", "runs ok", "own hop p50 [us]", "p99", "loop p50 [us]", "p99",
+           "secure / mode: hop p50", "hop p99", "loop p50", "loop p99"});
+  nlohmann::json per_rate = nlohmann::json::array();
+  for (int rate : o.rates) {
+    nlohmann::json jm = nlohmann::json::object();
+    const auto med = [&](auto& table, const char* mode) { return median(table[rate][mode]); };
+    for (const Mode& m : modes) {
+      const double h50 = med(hop50, m.name), h99 = med(hop99, m.name);
+      const double l50 = med(loop50, m.name), l99 = med(loop99, m.name);
+      const double r[4] = {med(hop50, "secure") / h50, med(hop99, "secure") / h99,
+                           med(loop50, "secure") / l50, med(loop99, "secure") / l99};
+      t.row({rate_name(rate), m.name,
+             std::to_string(hop50[rate][m.name].size()) + " of " + std::to_string(o.reps), fmt(h50),
+             fmt(h99), fmt(l50), fmt(l99), fmt(r[0], 2), fmt(r[1], 2), fmt(r[2], 2), fmt(r[3], 2)});
+      jm[m.name] = {{"own_hop_p50_us", jnum(h50)},
+                    {"own_hop_p99_us", jnum(h99)},
+                    {"loop_p50_us", jnum(l50)},
+                    {"loop_p99_us", jnum(l99)},
+                    {"secure_over_this_hop_p50", jnum(r[0])},
+                    {"secure_over_this_hop_p99", jnum(r[1])},
+                    {"secure_over_this_loop_p50", jnum(r[2])},
+                    {"secure_over_this_loop_p99", jnum(r[3])}};
+    }
+    per_rate.push_back({{"rate_hz", rate}, {"median", jm}});
+  }
+  std::printf(
+      "secure: the hop convoy (world, leader, 1 follower, monitor) with the default transport "
+      "(loopback: data-sharing), with --transport shm (data-sharing off, as under security) and "
+      "with --secure (PKI-DH, Access-Permissions, AES-GCM; discovery, metadata and data "
+      "encrypted), "
+      "interleaved, %d rep(s), %g s each; medians; loop = the world's state stamp -> the command "
+      "answering it\n\n",
+      o.reps, o.duration_s);
+  t.print();
+  return {{"reps", o.reps},
+          {"duration_s", o.duration_s},
+          {"pki", pki},
+          {"rates", per_rate},
+          {"runs", runs}};
+}
+
+}  // namespace twr::bench
