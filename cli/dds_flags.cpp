@@ -17,12 +17,7 @@ std::string check_security_dir(const std::string& dir) {
 }
 
 std::string check_ipv4_port(const std::string& text) {
-  try {
-    comm::parse_ipv4_port(text);
-  } catch (const std::invalid_argument&) {
-    return "'" + text + "' is not A.B.C.D:PORT";
-  }
-  return {};
+  return comm::try_parse_ipv4_port(text) ? std::string() : "'" + text + "' is not A.B.C.D:PORT";
 }
 
 }  // namespace

@@ -76,22 +76,24 @@ SecurityFiles security_files(const Security& security) {
   return f;
 }
 
-Ipv4Port parse_ipv4_port(std::string_view text) {
-  const auto bad = [&] {
-    return std::invalid_argument("twr::comm: '" + std::string(text) +
-                                 "' is not an IPv4 address and port (expected A.B.C.D:PORT)");
-  };
+std::optional<Ipv4Port> try_parse_ipv4_port(std::string_view text) {
   const std::size_t colon = text.rfind(':');
-  if (colon == std::string_view::npos) throw bad();
+  if (colon == std::string_view::npos) return std::nullopt;
   Ipv4Port out{std::string(text.substr(0, colon)), 0};
   in_addr parsed{};
-  if (inet_pton(AF_INET, out.address.c_str(), &parsed) != 1) throw bad();
+  if (inet_pton(AF_INET, out.address.c_str(), &parsed) != 1) return std::nullopt;
   const std::string_view port = text.substr(colon + 1);
   const auto [end, ec] = std::from_chars(port.data(), port.data() + port.size(), out.port);
   if (ec != std::errc{} || end != port.data() + port.size() || out.port < 1 || out.port > 65535) {
-    throw bad();
+    return std::nullopt;
   }
   return out;
+}
+
+Ipv4Port parse_ipv4_port(std::string_view text) {
+  if (auto parsed = try_parse_ipv4_port(text)) return *parsed;
+  throw std::invalid_argument("twr::comm: '" + std::string(text) +
+                              "' is not an IPv4 address and port (expected A.B.C.D:PORT)");
 }
 
 }  // namespace twr::comm

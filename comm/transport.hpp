@@ -3,6 +3,7 @@
 // for data. Reaching other hosts is an explicit choice (kUdpInterface).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -103,7 +104,9 @@ struct Ipv4Port {
   std::string address;
   unsigned port = 0;
 };
-// Parses "A.B.C.D:PORT" (port 1-65535). Throws std::invalid_argument naming the text.
+// Parses "A.B.C.D:PORT" (port 1-65535); nullopt if the text is not that.
+std::optional<Ipv4Port> try_parse_ipv4_port(std::string_view text);
+// As try_parse_ipv4_port; throws std::invalid_argument naming the text.
 Ipv4Port parse_ipv4_port(std::string_view text);
 
 }  // namespace twr::comm

@@ -68,15 +68,6 @@ bool valid_transport(std::string_view t) {
          (t.substr(0, kUdp.size()) == kUdp && t.size() > kUdp.size());
 }
 
-bool valid_ipv4_port(const std::string& text) {
-  try {
-    comm::parse_ipv4_port(text);
-    return true;
-  } catch (const std::invalid_argument&) {
-    return false;
-  }
-}
-
 std::string format(double v) {
   std::ostringstream s;
   s << v;
@@ -333,7 +324,7 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
   }
   if (const Value* v = top.get("discovery_server")) {
     c.discovery_server = r.text(*v);
-    if (!valid_ipv4_port(c.discovery_server)) {
+    if (!comm::try_parse_ipv4_port(c.discovery_server)) {
       r.fail(v->mark, "discovery_server must be A.B.C.D:PORT (got " + describe(v->node) + ")");
     }
   }
@@ -457,7 +448,7 @@ void validate(const LaunchConfig& c) {
   if (!valid_transport(c.transport)) {
     fail("transport must be one of " + join(kTransports) + " (got " + in_quotes(c.transport) + ")");
   }
-  if (!c.discovery_server.empty() && !valid_ipv4_port(c.discovery_server)) {
+  if (!c.discovery_server.empty() && !comm::try_parse_ipv4_port(c.discovery_server)) {
     fail("discovery_server must be A.B.C.D:PORT (got " + in_quotes(c.discovery_server) + ")");
   }
   positive(c.rate_hz, "world.rate_hz");

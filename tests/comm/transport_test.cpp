@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -38,6 +40,44 @@ TEST(Transport, ParsesFlagValues) {
     EXPECT_NE(std::string(e.what()).find("multicast"), std::string::npos) << e.what();
   }
   EXPECT_THROW(parse_transport("udp:"), std::invalid_argument);
+}
+
+TEST(Transport, ParsesIpv4AndPort) {
+  const Ipv4Port p = parse_ipv4_port("10.77.0.1:11811");
+  EXPECT_EQ(p.address, "10.77.0.1");
+  EXPECT_EQ(p.port, 11811u);
+  for (const char* bad : {"10.77.0.1", "10.77.0.1:", "10.77.0.1:0", "10.77.0.1:65536", "host:11811",
+                          "10.77.0.1:118x", ":11811"}) {
+    SCOPED_TRACE(bad);
+    EXPECT_FALSE(try_parse_ipv4_port(bad));
+    EXPECT_THROW(parse_ipv4_port(bad), std::invalid_argument);
+  }
+}
+
+TEST(Transport, SecurityFilesAreNamedByIdentityAndAMissingOneIsNamed) {
+  const std::filesystem::path dir =
+      std::filesystem::path(::testing::TempDir()) / "twr_security_files";
+  std::filesystem::create_directories(dir / "ca");
+  std::filesystem::create_directories(dir / "follower-3");
+  for (const auto& f :
+       {dir / "ca" / "cert.pem", dir / "governance.p7s", dir / "follower-3" / "cert.pem",
+        dir / "follower-3" / "key.pem", dir / "follower-3" / "permissions.p7s"}) {
+    std::ofstream(f) << "x";
+  }
+  const SecurityFiles f = security_files({dir.string(), "follower-3"});
+  EXPECT_EQ(f.identity_ca, (dir / "ca" / "cert.pem").string());
+  EXPECT_EQ(f.permissions_ca, f.identity_ca);
+  EXPECT_EQ(f.private_key, (dir / "follower-3" / "key.pem").string());
+  EXPECT_EQ(f.permissions, (dir / "follower-3" / "permissions.p7s").string());
+  try {
+    security_files({dir.string(), "follower-4"});
+    FAIL() << "a missing identity was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("follower-4/cert.pem"), std::string::npos) << e.what();
+  }
+  Transport secure = Transport::loopback();
+  secure.security = {dir.string(), "follower-3"};
+  EXPECT_FALSE(allows_data_sharing(secure));  // the crypto plugin must see every sample
 }
 
 TEST(Transport, UnknownInterfaceIsRejectedByName) {
@@ -135,10 +175,10 @@ TEST(Transport, DataSharingOnlyOnLoopback) {
     Transport transport;
     const char* locator_prefix;
   };
-  for (const Case& c : {Case{TWR_TEST_DOMAIN_LOCATORS, Transport::loopback(), "SHM:"},
-                        Case{TWR_TEST_DOMAIN_SHM, Transport::shm(), "SHM:"},
-                        Case{TWR_TEST_DOMAIN_UDP_LOOPBACK, Transport::udp_loopback(),
-                             "UDPv4:[127.0.0.1]:"}}) {
+  for (const Case& c :
+       {Case{TWR_TEST_DOMAIN_LOCATORS, Transport::loopback(), "SHM:"},
+        Case{TWR_TEST_DOMAIN_SHM, Transport::shm(), "SHM:"},
+        Case{TWR_TEST_DOMAIN_UDP_LOOPBACK, Transport::udp_loopback(), "UDPv4:[127.0.0.1]:"}}) {
     SCOPED_TRACE(to_string(c.transport));
     const bool loopback = c.transport.kind == TransportKind::kLoopback;
     EXPECT_EQ(allows_data_sharing(c.transport), loopback);

@@ -90,6 +90,24 @@ TEST(LaunchExamples, EachShowsWhatItsHeaderSays) {
 
 // --- Reading -------------------------------------------------------------------------
 
+TEST(LaunchFile, SecurityIsRelativeToTheFileAndNeedsAGovernance) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "launch_security";
+  fs::create_directories(dir / "pki");
+  std::ofstream(dir / "pki" / "governance.p7s") << "signed";
+  std::ofstream(dir / "convoy.yaml") << "security: pki\ndiscovery_server: 10.0.0.1:11811\n";
+  const LaunchConfig c = read_launch_file((dir / "convoy.yaml").string());
+  EXPECT_EQ(c.security, (dir / "pki").lexically_normal().string());
+  EXPECT_EQ(c.discovery_server, "10.0.0.1:11811");
+  std::ofstream(dir / "bad.yaml") << "security: nowhere\n";
+  try {
+    read_launch_file((dir / "bad.yaml").string());
+    FAIL() << "a security directory without governance.p7s was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.yaml:1:11: security: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("has no governance.p7s"), std::string::npos) << e.what();
+  }
+}
+
 TEST(LaunchFile, FullFileFillsEveryField) {
   write_temp("points.yaml", "points: [[1, 0], [1, 2]]\n");
   const std::string path = write_temp("full.yaml", R"(
@@ -249,8 +267,10 @@ TEST(LaunchFile, NamesFileLineColumnAndAllowedValues) {
        "4:3: unknown key 'rat_hz' in world (allowed: mode, rate_hz, dt, duration_s, scenario, line_spacing_m, "
        "args, restart)"},
       {"domian: 3\n",
-       "1:1: unknown key 'domian' at the top level (allowed: domain, transport, world, leader, followers, "
-       "monitor, output, grace_s, force)"},
+       "1:1: unknown key 'domian' at the top level (allowed: domain, transport, security, discovery_server, "
+       "world, leader, followers, monitor, output, grace_s, force)"},
+      // "discovery_server: " is 18 characters
+      {"discovery_server: 10.0.0.1\n", "1:19: discovery_server must be A.B.C.D:PORT (got '10.0.0.1')"},
       // "  mode: " is 8 characters: the value starts at column 9
       {"world:\n  mode: fast\n", "2:9: world.mode must be one of realtime, lockstep (got 'fast')"},
       // "world: {rate_hz: " is 17 characters
