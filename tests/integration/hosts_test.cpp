@@ -79,6 +79,21 @@ class Hosts {
                           .c_str());
   }
 
+  // /dev/shm files mapped by the processes of host i (none: UDP carries everything).
+  std::vector<std::string> shm_mapped(int i) const {
+    std::vector<std::string> out;
+    std::istringstream pids(capture(std::string(kIp) + " netns pids " + ns(kNames[i])));
+    std::string pid;
+    while (pids >> pid) {
+      std::istringstream maps(read_file("/proc/" + pid + "/maps"));
+      std::string line;
+      while (std::getline(maps, line)) {
+        if (line.find("/dev/shm/") != std::string::npos) out.push_back(pid + ": " + line);
+      }
+    }
+    return out;
+  }
+
   // Local addresses of the UDP sockets open in host i's namespace ("10.77.0.1:7412").
   std::vector<std::string> udp_sockets(int i) const {
     std::vector<std::string> out;
@@ -113,10 +128,11 @@ class Hosts {
   std::string error_;
 };
 
-class AcrossHosts : public ConvoyTest {
+// Not a ConvoyTest: its /dev/shm check before and after would see other users' files;
+// no process here may map one at all (checked while the convoy runs).
+class AcrossHosts : public ::testing::Test {
  protected:
   void SetUp() override {
-    ConvoyTest::SetUp();
     if (geteuid() != 0) {
       std::printf("SKIPPED: network namespaces need root (euid %d)\n", static_cast<int>(geteuid()));
       std::fflush(stdout);
@@ -167,6 +183,9 @@ class AcrossHosts : public ConvoyTest {
         const bool group = s.rfind("239.255.0.1:", 0) == 0;
         EXPECT_TRUE(own || any || group) << "host " << Hosts::kNames[i] << " has a socket on " << s;
       }
+      const auto shm = hosts.shm_mapped(i);
+      EXPECT_TRUE(shm.empty()) << "host " << Hosts::kNames[i]
+                               << " maps shared memory: " << shm.front();
     }
     ASSERT_TRUE(g.wait_for("world", 60s)) << g.report();
     ASSERT_TRUE(g.wait_for("leader", 15s)) << g.report();
