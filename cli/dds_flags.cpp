@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "cli/exit_status.hpp"
+
 namespace twr::cli {
 
 namespace {
@@ -65,21 +67,21 @@ comm::Transport transport(const DdsFlags& f, const std::string& own_identity) {
   try {
     t = comm::parse_transport(f.transport);
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("--transport " + f.transport + ": " + e.what());
+    throw BadFlag("--transport " + f.transport + ": " + e.what());
   }
   t.max_initial_peers = f.max_peers;
   if (f.multicast && t.kind != comm::TransportKind::kUdpInterface) {
-    throw std::invalid_argument("--multicast needs --transport udp:<interface> (got --transport " +
-                                f.transport + ")");
+    throw BadFlag("--multicast needs --transport udp:<interface> (got --transport " + f.transport +
+                  ")");
   }
   t.multicast = f.multicast;
   if (!f.discovery_server.empty() && t.kind == comm::TransportKind::kShm) {
-    throw std::invalid_argument("--discovery-server " + f.discovery_server +
-                                " needs a UDP transport (got --transport shm)");
+    throw BadFlag("--discovery-server " + f.discovery_server +
+                  " needs a UDP transport (got --transport shm)");
   }
   t.discovery_server = f.discovery_server;
   if (!f.identity.empty() && f.secure.empty()) {
-    throw std::invalid_argument("--identity " + f.identity + " needs --secure DIR");
+    throw BadFlag("--identity " + f.identity + " needs --secure DIR");
   }
   if (!f.secure.empty()) {
     t.security.dir = f.secure;
@@ -87,8 +89,8 @@ comm::Transport transport(const DdsFlags& f, const std::string& own_identity) {
     try {
       comm::security_files(t.security);
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument("--secure " + f.secure + " (identity " + t.security.identity +
-                                  "): " + e.what());
+      throw BadFlag("--secure " + f.secure + " (identity " + t.security.identity +
+                    "): " + e.what());
     }
   }
   return t;

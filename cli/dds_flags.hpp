@@ -24,7 +24,7 @@ void add_dds_flags(CLI::App& app, DdsFlags& flags);
 
 /// The participant's transport from the flags; `own_identity` is the identity --secure
 /// uses unless --identity names another ("world", "leader", "follower-3", "monitor").
-/// Throws std::invalid_argument naming the flag and its value.
+/// Throws cli::BadFlag (cli/exit_status.hpp) naming the flag and its value.
 comm::Transport transport(const DdsFlags& flags, const std::string& own_identity);
 
 /// When a robot's controller runs.

@@ -7,6 +7,7 @@
 
 #include "cli/controller_flags.hpp"
 #include "cli/convoy_flags.hpp"
+#include "cli/exit_status.hpp"
 #include "cli/shutdown.hpp"
 #include "core/follower.hpp"
 #include "robot/node_flags.hpp"
@@ -55,7 +56,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return twr::cli::exit_status(app, e);
   }
   try {
     twr::cli::install_shutdown_handlers();
@@ -77,6 +78,9 @@ int main(int argc, char** argv) {
           follower.observe_target({t.sim_time(), {t.x(), t.y(), t.psi()}, {t.u(), t.r()}});
         });
     return robot.run();
+  } catch (const twr::cli::BadFlag& e) {
+    std::fprintf(stderr, "twr-follower: error: %s\n", e.what());
+    return twr::cli::kBadInput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "twr-follower: error: %s\n", e.what());
     return 1;

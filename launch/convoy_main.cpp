@@ -3,14 +3,15 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <csignal>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <thread>
 
+#include "cli/exit_status.hpp"
 #include "cli/shutdown.hpp"
 #include "comm/participant.hpp"
 #include "comm/transport.hpp"
@@ -237,7 +238,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return twr::cli::exit_status(app, e);
   }
   try {
     LaunchConfig c = file.empty() ? LaunchConfig{} : twr::launch::read_launch_file(file);

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "cli/convoy_flags.hpp"
+#include "cli/exit_status.hpp"
 #include "cli/shutdown.hpp"
 #include "core/profile.hpp"
 #include "robot/node_flags.hpp"
@@ -24,7 +25,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return twr::cli::exit_status(app, e);
   }
   try {
     twr::cli::install_shutdown_handlers();
@@ -52,6 +53,9 @@ int main(int argc, char** argv) {
       return d;
     });
     return robot.run();
+  } catch (const twr::cli::BadFlag& e) {
+    std::fprintf(stderr, "twr-leader: error: %s\n", e.what());
+    return twr::cli::kBadInput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "twr-leader: error: %s\n", e.what());
     return 1;

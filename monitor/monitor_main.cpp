@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "cli/dds_flags.hpp"
+#include "cli/exit_status.hpp"
 #include "cli/shutdown.hpp"
 #include "comm/clock.hpp"
 #include "comm/transport.hpp"
@@ -57,7 +58,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return twr::cli::exit_status(app, e);
   }
   if (!headless && !isatty(STDOUT_FILENO)) {
     std::fprintf(stderr, "twr-monitor: error: stdout is not a terminal; use --headless\n");
@@ -115,6 +116,9 @@ int main(int argc, char** argv) {
       if (!out) throw std::runtime_error("--json: writing '" + json_path + "' failed");
     }
     return 0;
+  } catch (const twr::cli::BadFlag& e) {
+    std::fprintf(stderr, "twr-monitor: error: %s\n", e.what());
+    return twr::cli::kBadInput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "twr-monitor: error: %s\n", e.what());
     return 1;

@@ -11,6 +11,7 @@
 #include "cli/controller_flags.hpp"
 #include "cli/convoy_flags.hpp"
 #include "cli/dds_flags.hpp"
+#include "cli/exit_status.hpp"
 #include "cli/shutdown.hpp"
 #include "comm/transport.hpp"
 #include "sim_world/live_world.hpp"
@@ -254,7 +255,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return twr::cli::exit_status(app, e);
   }
   f.spacing_given = app.count("--gap-s") + app.count("--d0") + app.count("--gap-m") > 0;
   f.wheel_speed_given = app.count("--max-wheel-speed") > 0;
@@ -262,6 +263,9 @@ int main(int argc, char** argv) {
   try {
     const twr::sim::Scenario scenario = make_scenario(f);
     return f.offline ? run_offline_command(f, scenario) : run_live_command(f, scenario);
+  } catch (const twr::cli::BadFlag& e) {
+    std::fprintf(stderr, "twr-sim: error: %s\n", e.what());
+    return twr::cli::kBadInput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "twr-sim: error: %s\n", e.what());
     return 1;

@@ -49,6 +49,21 @@ TEST(CommandLine, BadInputIsNamedAndExitsNonZero) {
       {{TWR_FOLLOWER_BIN, "--id", "2", "--target", "2"}, "--target must differ from --id (2)"},
       {{TWR_FOLLOWER_BIN, "--id", "1", "--gap-m", "1", "--d0", "2"}, "excludes"},
       {{TWR_FOLLOWER_BIN, "--id", "1", "--transport", "carrier-pigeon"}, "carrier-pigeon"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.needle);
+    const Outcome r = run_program("bad", c.argv);
+    EXPECT_NE(r.code, 0);
+    EXPECT_NE(r.output.find(c.needle), std::string::npos) << r.output;
+  }
+}
+
+TEST(CommandLine, BadDiscoveryAndSecurityFlagsAreNamedAndExitWithTwo) {
+  struct Case {
+    std::vector<std::string> argv;
+    std::string needle;
+  };
+  const std::vector<Case> cases{
       {{TWR_FOLLOWER_BIN, "--id", "1", "--secure", "/nonexistent/pki"},
        "--secure: '/nonexistent/pki' has no governance.p7s"},
       {{TWR_SIM_BIN, "--discovery-server", "10.0.0.1"}, "'10.0.0.1' is not A.B.C.D:PORT"},
@@ -58,8 +73,8 @@ TEST(CommandLine, BadInputIsNamedAndExitsNonZero) {
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.needle);
-    const Outcome r = run_program("bad", c.argv);
-    EXPECT_NE(r.code, 0);
+    const Outcome r = run_program("bad_dds", c.argv);
+    EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.output.find(c.needle), std::string::npos) << r.output;
   }
 }
