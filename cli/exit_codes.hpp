@@ -12,6 +12,12 @@ namespace twr::cli {
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitConfig = 2;
 
+/// A flag's value that was accepted by the parser but cannot be used (the message names
+/// the flag and the value): exits kExitConfig.
+struct BadFlag : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
 /// Prints a CLI11 parse error (or the help) and returns 0 for --help, kExitConfig else.
 inline int parse_exit(CLI::App& app, const CLI::ParseError& e) {
   return app.exit(e) == 0 ? 0 : kExitConfig;

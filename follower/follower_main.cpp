@@ -121,6 +121,9 @@ int main(int argc, char** argv) {
           follower.input(own, s, received);
         });
     return robot.run();
+  } catch (const twr::cli::BadFlag& e) {
+    std::fprintf(stderr, "twr-follower: error: %s\n", e.what());
+    return twr::cli::kExitConfig;
   } catch (const std::exception& e) {
     return twr::cli::error_exit("twr-follower", e);
   }

@@ -53,6 +53,9 @@ int main(int argc, char** argv) {
       return d;
     });
     return robot.run();
+  } catch (const twr::cli::BadFlag& e) {
+    std::fprintf(stderr, "twr-leader: error: %s\n", e.what());
+    return twr::cli::kExitConfig;
   } catch (const std::exception& e) {
     return twr::cli::error_exit("twr-leader", e);
   }

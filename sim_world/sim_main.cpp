@@ -136,8 +136,7 @@ int run_live_command(const Flags& f, const twr::sim::Scenario& scenario) {
   const double dt = realtime ? 1.0 / f.rate : f.dt;
   twr::sim::LiveConfig c;
   c.domain = f.dds.domain;
-  c.transport = twr::comm::parse_transport(f.dds.transport);
-  c.transport.max_initial_peers = f.dds.max_peers;
+  c.transport = twr::cli::transport(f.dds, "world");
   c.robots = scenario.robots;
   c.limits = scenario.limits;
   c.robot_radius = scenario.robot_radius;
@@ -274,6 +273,9 @@ int main(int argc, char** argv) {
   try {
     const twr::sim::Scenario scenario = make_scenario(f);
     return f.offline ? run_offline_command(f, scenario) : run_live_command(f, scenario);
+  } catch (const twr::cli::BadFlag& e) {
+    std::fprintf(stderr, "twr-sim: error: %s\n", e.what());
+    return twr::cli::kExitConfig;
   } catch (const std::exception& e) {
     return twr::cli::error_exit("twr-sim", e);
   }

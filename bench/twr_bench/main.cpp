@@ -4,8 +4,10 @@
 //   twr-bench hop      the follower's own state hop against the floor, interleaved
 //   twr-bench scale    real-time convoys of 1 .. 100 followers: loop latency, misses, CPU, PSS
 //   twr-bench lockstep steps/s of a lockstep convoy
-//   twr-bench all      all four
+//   twr-bench secure   the hop convoy with and without DDS Security: the latency cost
+//   twr-bench soak     a long real-time run: RSS growth per process, bursts of late steps
 //   twr-bench sweep    tracking error against injected input delay and loss; string stability
+//   twr-bench all      floor, hop, scale and lockstep
 //
 // Global: --json FILE, --quick, --logs DIR, --domains A-B (default 80-99).
 #include <unistd.h>
@@ -22,6 +24,7 @@
 #include "bench/twr_bench/common.hpp"
 #include "bench/twr_bench/convoy.hpp"
 #include "bench/twr_bench/floor.hpp"
+#include "bench/twr_bench/soak.hpp"
 #include "bench/twr_bench/sweep.hpp"
 #include "cli/shutdown.hpp"
 
@@ -93,7 +96,37 @@ int main(int argc, char** argv) {
   lock_cmd->add_option("--reps", lock_reps, "runs per size (default 3; --quick 1)")->check(CLI::PositiveNumber);
   lock_cmd->add_option("--followers", lock_sizes, "follower counts")->capture_default_str();
 
+  SecureOptions secure_o;
+  std::string secure_rates = "100,1000";
+  std::optional<int> secure_reps;
+  std::optional<double> secure_duration;
+  auto* secure_cmd =
+      app.add_subcommand("secure",
+                         "the hop convoy with the default transport, with shm and with "
+                         "--secure, interleaved: the latency cost of DDS Security");
+  secure_cmd->add_option("--rates", secure_rates, "world rates [Hz]")->capture_default_str();
+  secure_cmd->add_option("--reps", secure_reps, "repetitions of each (default 3; --quick 1)")
+      ->check(CLI::PositiveNumber);
+  secure_cmd
+      ->add_option("--duration", secure_duration,
+                   "sim time per convoy run [s] (default 8; --quick 3)")
+      ->check(CLI::PositiveNumber);
+  secure_cmd
+      ->add_option("--pki", secure_o.pki,
+                   "a directory made by scripts/make-pki for 1+ followers "
+                   "(default: one made in the logs directory)")
+      ->check(CLI::ExistingDirectory);
+
   auto* all_cmd = app.add_subcommand("all", "floor, hop, scale and lockstep with their defaults");
+
+  SoakOptions soak_o;
+  auto* soak_cmd = app.add_subcommand("soak", "a long real-time convoy: RSS growth of every process after "
+                                              "warm-up, late steps per 2 s window (not in the tests)");
+  soak_cmd->add_option("--followers", soak_o.followers, "followers")->check(CLI::Range(1, 100))->capture_default_str();
+  soak_cmd->add_option("--minutes", soak_o.minutes, "run length [min]")->check(CLI::PositiveNumber)->capture_default_str();
+  soak_cmd->add_option("--rate", soak_o.rate_hz, "world rate [Hz]")->check(CLI::Range(1.0, 2000.0))->capture_default_str();
+  soak_cmd->add_option("--warmup", soak_o.warmup_s, "RSS growth counts from this time on [s]")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
 
   SweepOptions sweep_o;
   std::optional<std::string> sweep_delays, sweep_losses;
@@ -135,7 +168,7 @@ int main(int argc, char** argv) {
   peer_cmd->add_option("--samples", peer_samples)->required();
   peer_cmd->add_option("--warmup", peer_warmup)->required();
 
-  for (auto* sc : {floor_cmd, hop_cmd, scale_cmd, lock_cmd, all_cmd, sweep_cmd}) sc->fallthrough();
+  for (auto* sc : {floor_cmd, hop_cmd, scale_cmd, lock_cmd, secure_cmd, all_cmd, sweep_cmd, soak_cmd}) sc->fallthrough();
 
   try {
     app.parse(argc, argv);
@@ -196,11 +229,22 @@ int main(int argc, char** argv) {
       }
       out["scale"] = run_scale(ctx, scale_o);
     }
+    if (secure_cmd->parsed()) {
+      secure_o.rates = parse_int_list(secure_rates);
+      secure_o.reps = secure_reps.value_or(quick ? 1 : 3);
+      secure_o.duration_s = secure_duration.value_or(quick ? 3.0 : 8.0);
+      if (!secure_o.pki.empty()) secure_o.pki = fs::absolute(secure_o.pki).string();
+      out["secure"] = run_secure(ctx, secure_o);
+    }
     if (lock_cmd->parsed() || all) {
       lock_o.followers = parse_int_list(lock_sizes);
       lock_o.steps = lock_steps.value_or(quick ? 2000 : 5000);
       lock_o.reps = lock_reps.value_or(quick ? 1 : 3);
       out["lockstep"] = run_lockstep(ctx, lock_o);
+    }
+    if (soak_cmd->parsed()) {
+      if (soak_o.warmup_s >= soak_o.minutes * 60.0) throw std::invalid_argument("--warmup must be shorter than the run");
+      out["soak"] = run_soak(ctx, soak_o);
     }
     if (sweep_cmd->parsed()) {
       if (sweep_delays) sweep_o.delays_ms = parse_number_list("--delays", *sweep_delays, 0, 10'000);

@@ -1,19 +1,31 @@
 # Multi-process integration tests. Each test gets its own DDS domain id (100-199 are the
-# tests'; this directory uses 120-139), a TIMEOUT, and the "dds" resource lock so that its
+# tests'; this directory uses 120-139 and 150-169), a TIMEOUT, and the "dds" resource lock so that its
 # /dev/shm check sees only its own processes.
 # Test-only: writes crafted bad samples on one robot's topics (bad_input_test.cpp).
 add_executable(twr-injector injector_main.cpp)
 target_link_libraries(twr-injector PRIVATE twr_comm twr_guard CLI11::CLI11)
 twr_warnings(twr-injector)
 
-add_executable(twr_integration_test bad_input_test.cpp cli_test.cpp fault_test.cpp impairment_test.cpp launcher_test.cpp lockstep_test.cpp
-  monitor_test.cpp process_group.cpp realtime_test.cpp)
+add_executable(twr_integration_test bad_input_test.cpp cli_test.cpp fault_test.cpp hosts_test.cpp impairment_test.cpp
+  launcher_test.cpp lockstep_test.cpp monitor_test.cpp process_group.cpp realtime_test.cpp secure_test.cpp)
 target_link_libraries(twr_integration_test PRIVATE twr_launch twr_plot nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(twr_integration_test PRIVATE
   TWR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
 )
 twr_program_paths(twr_integration_test twr-sim twr-leader twr-follower twr-monitor twr-convoy twr-injector)
 twr_warnings(twr_integration_test)
+
+# The security tests' intruder: writes one robot's commands with any DDS flags.
+add_executable(twr_test_cmd_writer cmd_writer_main.cpp)
+target_link_libraries(twr_test_cmd_writer PRIVATE twr_comm twr_cli)
+twr_warnings(twr_test_cmd_writer)
+target_compile_definitions(twr_integration_test PRIVATE
+  TWR_TEST_CMD_WRITER_BIN="$<TARGET_FILE:twr_test_cmd_writer>"
+  TWR_TEST_PKI="${CMAKE_CURRENT_BINARY_DIR}/pki"
+  TWR_TEST_PKI_OTHER="${CMAKE_CURRENT_BINARY_DIR}/pki-other"
+  TWR_DISCOVERY_SERVER_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/discovery-server"
+)
+add_dependencies(twr_integration_test twr_test_cmd_writer)
 
 # twr_integration_test_case(NAME FILTER DOMAIN TIMEOUT [LOCKS...])
 function(twr_integration_test_case name filter domain timeout)
@@ -72,6 +84,27 @@ twr_integration_test_case(bad_input.duplicate_id_at_once
   BadInput.TwoFollowersStartedAtOnceWithOneIdLeaveExactlyOne 172 60)
 twr_integration_test_case(bad_input.missing_target
   BadInput.AFollowerWhoseTargetIsMissingWaitsAndDoesNotMove 173 60)
+# DDS Security: two PKIs made at test time (never committed), the second with another
+# CA. Domains 150-153.
+add_test(NAME secure.pki COMMAND sh -c
+  "'${PROJECT_SOURCE_DIR}/scripts/make-pki' '${CMAKE_CURRENT_BINARY_DIR}/pki' 3 'twr-test CA' && '${PROJECT_SOURCE_DIR}/scripts/make-pki' '${CMAKE_CURRENT_BINARY_DIR}/pki-other' 1 'twr-other CA'")
+set_tests_properties(secure.pki PROPERTIES FIXTURES_SETUP twr_pki TIMEOUT 60 LABELS "integration")
+twr_integration_test_case(secure.launched_convoy_converges
+  Secure.LaunchedConvoyRunsAndConverges 150 120)
+twr_integration_test_case(secure.no_credentials
+  Secure.AProcessWithoutCredentialsReceivesNothingAndMovesNoRobot 151 90 realtime)
+twr_integration_test_case(secure.impostor_identity
+  Secure.Robot2sIdentityCannotWriteRobot3sCommands 152 90 realtime)
+twr_integration_test_case(secure.other_ca
+  Secure.ACertificateFromAnotherCaIsRejected 153 90 realtime)
+set_tests_properties(secure.launched_convoy_converges secure.no_credentials secure.impostor_identity
+  secure.other_ca PROPERTIES FIXTURES_REQUIRED twr_pki)
+
+# Across hosts: network namespaces (root only; exit code 77 = skipped, the reason
+# printed). Domains 154-155.
+twr_integration_test_case(hosts.multicast AcrossHosts.ConvoyConvergesWithMulticastDiscovery 154 90 realtime)
+twr_integration_test_case(hosts.discovery_server AcrossHosts.ConvoyConvergesThroughADiscoveryServer 155 90 realtime)
+set_tests_properties(hosts.multicast hosts.discovery_server PROPERTIES SKIP_RETURN_CODE 77)
 
 add_test(NAME cli.command_lines COMMAND twr_integration_test --gtest_filter=CommandLine.*)
 set_tests_properties(cli.command_lines PROPERTIES TIMEOUT 120 LABELS "integration")

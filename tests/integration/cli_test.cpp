@@ -111,5 +111,26 @@ TEST(CommandLine, BadConfigurationIsNamedAndExitsWith2) {
       << "the launcher started children";
 }
 
+TEST(CommandLine, BadDiscoveryAndSecurityFlagsAreNamedAndExitWithTwo) {
+  struct Case {
+    std::vector<std::string> argv;
+    std::string needle;
+  };
+  const std::vector<Case> cases{
+      {{TWR_FOLLOWER_BIN, "--id", "1", "--secure", "/nonexistent/pki"},
+       "--secure: '/nonexistent/pki' has no governance.p7s"},
+      {{TWR_SIM_BIN, "--discovery-server", "10.0.0.1"}, "'10.0.0.1' is not A.B.C.D:PORT"},
+      {{TWR_FOLLOWER_BIN, "--id", "1", "--multicast"},
+       "--multicast needs --transport udp:<interface>"},
+      {{TWR_LEADER_BIN, "--identity", "world"}, "--identity world needs --secure DIR"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.needle);
+    const Outcome r = run_program("bad_dds", c.argv);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.output.find(c.needle), std::string::npos) << r.output;
+  }
+}
+
 }  // namespace
 }  // namespace twr::test
