@@ -9,7 +9,10 @@ namespace {
 std::atomic<int> g_signal{0};
 static_assert(std::atomic<int>::is_always_lock_free, "signal handler needs a lock-free flag");
 
+std::atomic<unsigned> g_resume{0};
+
 extern "C" void on_signal(int sig) { g_signal.store(sig); }
+extern "C" void on_resume(int) { g_resume.fetch_add(1); }
 
 }  // namespace
 
@@ -22,9 +25,12 @@ void install_shutdown_handlers() {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  sa.sa_handler = on_resume;
+  sigaction(SIGUSR1, &sa, nullptr);
 }
 
 bool shutdown_requested() noexcept { return g_signal.load() != 0; }
 int shutdown_signal() noexcept { return g_signal.load(); }
+unsigned resume_requests() noexcept { return g_resume.load(); }
 
 }  // namespace twr::cli

@@ -10,5 +10,7 @@ void install_shutdown_handlers();
 bool shutdown_requested() noexcept;
 /// The signal that asked for shutdown, or 0.
 int shutdown_signal() noexcept;
+/// Counts SIGUSR1 (installed with the shutdown handlers): a robot told to resume.
+unsigned resume_requests() noexcept;
 
 }  // namespace twr::cli

@@ -64,6 +64,11 @@ class FollowerProcess {
   }
 
   const twr::core::DelayedFollower& link() const { return link_; }
+  void reset(twr::core::DelayedFollower link) {
+    link_ = std::move(link);
+    last_t_.reset();
+    l2_sum_ = 0.0;
+  }
 
  private:
   twr::core::DelayedFollower link_;
@@ -102,11 +107,14 @@ int main(int argc, char** argv) {
     if (tracked == id) throw std::invalid_argument("--target must differ from --id (" + std::to_string(id) + ")");
     twr::core::Impairment link = twr::cli::impairment(impair);
     link.seed += id;  // as the offline runner does: one stream per robot
-    FollowerProcess follower(twr::core::DelayedFollower(
-        twr::core::Follower(twr::core::Tracker(twr::cli::controller_spec(controller),
-                                               twr::cli::tracker_options(controller)),
-                            twr::cli::spacing(spacing)),
-        link, impair.compensate));
+    const auto make_link = [&] {
+      return twr::core::DelayedFollower(
+          twr::core::Follower(twr::core::Tracker(twr::cli::controller_spec(controller),
+                                                 twr::cli::tracker_options(controller)),
+                              twr::cli::spacing(spacing)),
+          link, impair.compensate);
+    };
+    FollowerProcess follower(make_link());
     twr::robot::NodeConfig node =
         twr::robot::node_config(node_flags, "twr-follower-" + std::to_string(id), id);
     node.target = tracked;
@@ -119,7 +127,8 @@ int main(int argc, char** argv) {
                     const twr::robot::StepClock& clock) { return follower.decide(own, *tgt, clock); },
         [&follower](bool own, const twr::RobotState& s, const twr::robot::StepClock& received) {
           follower.input(own, s, received);
-        });
+        },
+        [&follower, &make_link] { follower.reset(make_link()); });  // a new world: a new history
     return robot.run();
   } catch (const twr::cli::BadFlag& e) {
     std::fprintf(stderr, "twr-follower: error: %s\n", e.what());

@@ -6,8 +6,18 @@ void add_node_flags(CLI::App& app, NodeFlags& f) {
   app.add_option("--start-timeout", f.start_timeout_s, "wait this long for the world's first state [s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  app.add_option("--silence-timeout", f.silence_timeout_s, "exit if states stop for this long [s]")
+  app.add_option("--silence-timeout", f.silence_timeout_s,
+                 "with --on-world-lost exit: exit if states stop for this long [s]")
       ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--on-world-lost", f.on_world_lost,
+                 "states stop: hold (zero command after 0.5 s, the status says why, wait for a "
+                 "world) or exit (an error after --silence-timeout)")
+      ->check(CLI::IsMember({"hold", "exit"}))
+      ->capture_default_str();
+  app.add_option("--on-world-restart", f.on_world_restart,
+                 "a new world run after one was lost: resume, or stay stopped until SIGUSR1")
+      ->check(CLI::IsMember({"resume", "stay"}))
       ->capture_default_str();
   cli::add_dds_flags(app, f.dds);
   cli::add_loop_flags(app, f.loop);
@@ -21,6 +31,8 @@ NodeConfig node_config(const NodeFlags& f, std::string process_name, std::uint32
   node.id = id;
   node.start_timeout_s = f.start_timeout_s;
   node.silence_timeout_s = f.silence_timeout_s;
+  node.world_lost = f.on_world_lost == "exit" ? NodeConfig::WorldLost::kExit : NodeConfig::WorldLost::kHold;
+  node.resume_on_new_world = f.on_world_restart == "resume";
   node.rate_hz = f.loop.rate;
   node.executor = f.loop.executor == "thread" ? Executor::kThread : Executor::kListener;
   return node;

@@ -15,9 +15,12 @@ struct NodeFlags {
   cli::LoopFlags loop;
   double start_timeout_s = 60.0;
   double silence_timeout_s = 5.0;
+  std::string on_world_lost = "hold";     ///< hold | exit
+  std::string on_world_restart = "resume";  ///< resume | stay
 };
 
-/// Adds --start-timeout, --silence-timeout, the DDS flags and the control-loop flags.
+/// Adds --start-timeout, --silence-timeout, --on-world-lost, --on-world-restart, the DDS
+/// flags and the control-loop flags.
 void add_node_flags(CLI::App& app, NodeFlags& flags);
 
 /// The node's configuration; throws std::invalid_argument for a bad --transport.

@@ -40,10 +40,11 @@ std::string process_text(std::uint32_t pid) {
 
 }  // namespace
 
-RobotNode::RobotNode(const NodeConfig& config, ControlFn control, InputFn on_input)
+RobotNode::RobotNode(const NodeConfig& config, ControlFn control, InputFn on_input, NewRunFn on_new_run)
     : config_(config),
       control_(std::move(control)),
       on_input_(std::move(on_input)),
+      on_new_run_(std::move(on_new_run)),
       participant_(config.domain, config.process_name, config.transport),
       cmd_writer_(participant_, comm::cmd_topic(config.id), comm::kCmdProfile),
       status_writer_(participant_, comm::status_topic(config.id), comm::kStatusProfile),
@@ -104,9 +105,25 @@ void RobotNode::on_roster(const twr::Roster& roster) {
   own_guard_.set_limits(limits);
   target_guard_.set_limits(limits);
   if (roster.epoch() != roster_epoch_) {
+    const bool another_run = roster_epoch_ != 0 && (got_state_ || holding_);
     roster_epoch_ = roster.epoch();
     own_guard_.reset();
     target_guard_.reset();
+    if (another_run) {
+      // A new world: its steps start again at 0 and its robots at their start poses.
+      own_.reset();
+      target_.reset();
+      answered_.reset();
+      last_status_tick_ = -1;
+      if (on_new_run_) on_new_run_();
+      stopped_ = !config_.resume_on_new_world;
+      resume_seen_ = cli::resume_requests();
+      holding_ = false;
+      last_state_ = Clock::now();  // the new world's states are on their way
+      std::fprintf(stderr, "%s: a new world run (epoch %llu): %s\n", config_.process_name.c_str(),
+                   static_cast<unsigned long long>(roster_epoch_),
+                   stopped_ ? "staying stopped until SIGUSR1" : "resuming");
+    }
   }
   bool listed = false;
   for (const twr::RosterEntry& e : roster.robots()) {
@@ -156,6 +173,7 @@ void RobotNode::on_state(bool own, const twr::RobotState& state) {
   if (verdict.kind == guard::Verdict::kDrop) return;  // counted; nothing acts on it
   last_state_ = Clock::now();
   got_state_ = true;
+  holding_ = false;
   // Not even held until the world's mode is known: the lockstep world re-sends it.
   if (config_.wait_for_roster && !lockstep_) return;
   auto& slot = own ? own_ : target_;
@@ -192,10 +210,19 @@ void RobotNode::answer_locked(bool resend) {
 }
 
 void RobotNode::compute_locked() {
+  if (stopped_ && cli::resume_requests() != resume_seen_) {
+    stopped_ = false;
+    std::fprintf(stderr, "%s: told to resume\n", config_.process_name.c_str());
+  }
   const std::int64_t t0 = comm::monotonic_ns();
   Decision d = control_(*own_, config_.target ? &*target_ : nullptr,
                         StepClock{lockstep_.value_or(false), t0});
   const double loop_us = static_cast<double>(comm::monotonic_ns() - t0) * 1e-3;
+  if (stopped_) {  // a new world, told to stay: the tracker follows along, the robot does not
+    d.command.u(0.0);
+    d.command.r(0.0);
+    d.command.mode(twr::HOLD);
+  }
   twr::VelocityCommand& cmd = d.command;
   cmd.id(config_.id);
   cmd.seq(commands_sent_);
@@ -260,6 +287,10 @@ void RobotNode::publish_status(const twr::RobotState& own, const Decision& d) {
   s.input_age_ms(d.input_age_s * 1e3);
   s.health(d.command.mode() == twr::TRACK ? twr::OK : twr::NO_COMMAND);
   s.detail("");
+  if (stopped_) {
+    s.health(twr::WAITING);
+    s.detail("stopped: the world restarted; SIGUSR1 resumes");
+  }
   status_writer_.write(s);
   last_status_write_ = Clock::now();
 }
@@ -344,12 +375,39 @@ int RobotNode::run() {
                                cli::number_text(config_.start_timeout_s) +
                                " s (is twr-sim running with this robot in its roster?)");
     }
-    if (got_state_ &&
-        now - last_state_ > std::chrono::duration<double>(config_.silence_timeout_s)) {
+    const double silent_s = std::chrono::duration<double>(now - last_state_).count();
+    if (got_state_ && config_.world_lost == NodeConfig::WorldLost::kExit &&
+        silent_s > config_.silence_timeout_s) {
       throw std::runtime_error("the world went silent: no state for " +
                                cli::number_text(config_.silence_timeout_s) + " s");
     }
+    if (got_state_ && config_.world_lost == NodeConfig::WorldLost::kHold && silent_s > config_.stale_after_s) {
+      hold_locked("no state from the world for " + cli::number_text(std::floor(silent_s * 10.0) / 10.0) +
+                  " s: holding (zero command) until a world runs");
+    }
   }
+}
+
+void RobotNode::hold_locked(const std::string& why) {
+  if (!holding_) {
+    std::fprintf(stderr, "%s: %s\n", config_.process_name.c_str(), why.c_str());
+    holding_ = true;
+  }
+  const auto now = Clock::now();
+  if (now - last_hold_write_ < std::chrono::milliseconds(500)) return;
+  last_hold_write_ = now;
+  twr::VelocityCommand cmd;  // zero, HOLD: what a world that comes back first applies
+  cmd.id(config_.id);
+  cmd.seq(commands_sent_++);
+  cmd.mode(twr::HOLD);
+  cmd.stamp_ns(comm::monotonic_ns());
+  cmd_writer_.write(cmd);
+  twr::TrackerStatus& s = last_status_;
+  fill_status_locked(s);
+  s.health(twr::STALE_INPUT);
+  s.detail(why.substr(0, 127));
+  status_writer_.write(s);
+  last_status_write_ = now;
 }
 
 }  // namespace twr::robot

@@ -81,7 +81,19 @@ struct NodeConfig {
   /// Run the controller only once the roster has said which mode the world is in (the
   /// follower's input impairment acts in sim time in lockstep, on the wall clock otherwise).
   bool wait_for_roster = false;
+  /// States stop for silence_timeout_s: exit with an error (kExit), or hold: after
+  /// stale_after_s write a zero HOLD command now and then, say why in the status, and wait
+  /// for a world (kHold).
+  enum class WorldLost { kExit, kHold } world_lost = WorldLost::kHold;
+  double stale_after_s = 0.5;
+  /// A new world (a new roster epoch) after one was lost: go on with it, or stay stopped
+  /// (zero HOLD commands) until SIGUSR1.
+  bool resume_on_new_world = true;
 };
+
+/// A new run of the world began (a new roster epoch after the first): what the robot
+/// keeps from the last run (a follower's target history) must go.
+using NewRunFn = std::function<void()>;
 
 /// When a control call happens: the world's mode (from its roster; real time until the
 /// roster is in) and CLOCK_MONOTONIC now.
@@ -101,7 +113,7 @@ using InputFn = std::function<void(bool own, const twr::RobotState& state, const
 class RobotNode {
  public:
   /// Creates the participant and endpoints; throws std::runtime_error naming what failed.
-  RobotNode(const NodeConfig& config, ControlFn control, InputFn on_input = {});
+  RobotNode(const NodeConfig& config, ControlFn control, InputFn on_input = {}, NewRunFn on_new_run = {});
   ~RobotNode();
 
   /// Blocks until the world reports the run finished (returns 0) or aborted (returns 2),
@@ -130,6 +142,12 @@ class RobotNode {
   NodeConfig config_;
   ControlFn control_;
   InputFn on_input_;
+  NewRunFn on_new_run_;
+  // World lost and found again: holding (no world), stopped (a new world, told to stay).
+  bool holding_ = false, stopped_ = false;
+  unsigned resume_seen_ = 0;
+  std::chrono::steady_clock::time_point last_hold_write_;
+  void hold_locked(const std::string& why);
   comm::Participant participant_;
   comm::Writer<twr::VelocityCommand> cmd_writer_;
   comm::Writer<twr::TrackerStatus> status_writer_;

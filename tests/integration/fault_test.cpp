@@ -154,5 +154,68 @@ TEST_F(Fault, FollowerKilledIsBrakedAndARestartResumesTheConvoy) {
   EXPECT_GT(std::abs(r3[k_moving].u), 0.1);
 }
 
+// Waits until `name`'s log contains `text`.
+bool wait_for_log(const ProcessGroup& g, const std::string& name, const std::string& text,
+                  std::chrono::seconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (g.log(name).find(text) != std::string::npos) return true;
+    std::this_thread::sleep_for(50ms);
+  }
+  return false;
+}
+
+TEST_F(Fault, WorldKilledRobotsHoldThenResumeOrStayAsConfigured) {
+  // Leader + 2 followers at 100 Hz; the world is SIGKILLed at about t = 3 s. The robots
+  // see their states stop and hold (zero command; they say why). A new world starts: the
+  // leader and follower 1 resume; follower 2 (--on-world-restart stay) stays stopped until
+  // SIGUSR1, then moves too. Judged from the second world's recording.
+  const auto dir = test_dir("fault_world_killed");
+  const auto record = dir / "second.csv";
+  ProcessGroup g(dir);
+  const std::vector<std::string> world{TWR_SIM_BIN, "--start-timeout", "60", "--scenario", "line", "--followers",
+                                       "2", "--rate", "100", "--line-spacing", "1"};
+  std::vector<std::string> first = world;
+  first.insert(first.end(), {"--duration", "60"});
+  g.start("world", with_domain(first));
+  g.start("leader", with_domain({TWR_LEADER_BIN, "--profile", "circle", "--radius", "3"}));
+  g.start("follower-1", with_domain({TWR_FOLLOWER_BIN, "--id", "1", "--d0", "1"}));
+  g.start("follower-2", with_domain({TWR_FOLLOWER_BIN, "--id", "2", "--d0", "1", "--on-world-restart", "stay"}));
+  ASSERT_TRUE(wait_for_sim_time(g, 3.0, 60s)) << g.report();
+  g.signal("world", SIGKILL);
+  for (const char* robot : {"leader", "follower-1", "follower-2"}) {
+    EXPECT_TRUE(wait_for_log(g, robot, "holding (zero command) until a world runs", 10s)) << g.report();
+  }
+  std::vector<std::string> second = world;
+  second.insert(second.end(), {"--duration", "8", "--record", record.string()});
+  g.start("world-2", with_domain(second));
+  ASSERT_TRUE(wait_for_log(g, "follower-2", "staying stopped until SIGUSR1", 30s)) << g.report();
+  ASSERT_TRUE(wait_for_log(g, "world-2", "t = 4", 30s)) << g.report();
+  g.signal("follower-2", SIGUSR1);
+  ASSERT_TRUE(g.wait_all(60s)) << g.report();
+  EXPECT_EQ(g.exit_code("world-2"), 0) << g.report();
+  for (const char* robot : {"leader", "follower-1", "follower-2"}) EXPECT_EQ(g.exit_code(robot), 0) << g.report();
+  EXPECT_NE(g.log("follower-1").find("resuming"), std::string::npos);
+  EXPECT_NE(g.log("follower-2").find("told to resume"), std::string::npos);
+
+  const Record rec = parse_record(read_file(record));
+  const auto& r1 = rec.robots.at(1);
+  const auto& r2 = rec.robots.at(2);
+  // The leader and follower 1 drive the second run; robot 2 is still until told, then moves.
+  EXPECT_GT(std::abs(rec.robots.at(0).back().u), 0.5);
+  EXPECT_GT(std::abs(r1.back().u), 0.5);
+  std::size_t first_move = r2.size();
+  for (std::size_t k = 0; k < r2.size(); ++k) {
+    if (std::abs(r2[k].u) > 1e-6) {
+      first_move = k;
+      break;
+    }
+  }
+  ASSERT_LT(first_move, r2.size()) << "robot 2 never moved";
+  std::printf("second world: robot 2 still until t = %.2f s, then moving\n", r2[first_move].t);
+  EXPECT_GT(r2[first_move].t, 3.0);  // not before it was told (about t = 4 s)
+  EXPECT_GT(std::abs(r2.back().u), 0.3);
+}
+
 }  // namespace
 }  // namespace twr::test
