@@ -154,6 +154,45 @@ TEST_F(Fault, FollowerKilledIsBrakedAndARestartResumesTheConvoy) {
   EXPECT_GT(std::abs(r3[k_moving].u), 0.1);
 }
 
+TEST_F(Fault, AFollowerFrozenForOneSecondIsBrakedAndRecovers) {
+  // Follower 1 is stopped (SIGSTOP) at about t = 4 s and continued (SIGCONT) 1 s later
+  // (the world runs in real time). Its commands go stale: the world brakes robot 1 after the timeout; once
+  // the process runs again it answers again and robot 1 tracks on to the end.
+  const auto dir = test_dir("fault_frozen");
+  const auto record = dir / "live.csv";
+  ProcessGroup g(dir);
+  start_convoy(g, {"--scenario", "line", "--followers", "1", "--rate", "100", "--duration", "10", "--line-spacing",
+                   "1", "--record", record.string()},
+               {"--profile", "circle", "--radius", "3"}, {"--controller", "2c", "--d0", "1"}, 1);
+  ASSERT_TRUE(wait_for_sim_time(g, 3.0, 60s)) << g.report();
+  g.signal("follower-1", SIGSTOP);
+  std::this_thread::sleep_for(1s);  // the trigger only: the outcome is judged from the recording
+  g.signal("follower-1", SIGCONT);
+  ASSERT_TRUE(g.wait_all(60s)) << g.report();
+  ASSERT_EQ(g.exit_code("world"), 0) << g.report();
+  EXPECT_EQ(g.exit_code("follower-1"), 0) << g.report();
+
+  const Record rec = parse_record(read_file(record));
+  const auto& r1 = rec.robots.at(1);
+  std::size_t k_brake = 0, k_back = 0;
+  for (std::size_t k = 1; k < r1.size(); ++k) {
+    if (r1[k].braking && !r1[k - 1].braking && k_brake == 0) k_brake = k;
+    if (k_brake && !r1[k].braking && r1[k - 1].braking) {
+      k_back = k;
+      break;
+    }
+  }
+  ASSERT_GT(k_brake, 0u) << "a frozen follower must be braked";
+  ASSERT_GT(k_back, k_brake) << "the follower never answered again";
+  std::printf("robot 1 braked from t = %.2f s to t = %.2f s\n", r1[k_brake].t, r1[k_back].t);
+  // Stale after the timeout: the last applied command before the freeze is 0.5 s older.
+  std::size_t k_last = k_brake;
+  while (k_last > 0 && r1[k_last - 1].answered_seq == r1[k_brake].answered_seq) --k_last;
+  EXPECT_NEAR(r1[k_brake].t - r1[k_last].t, kCmdTimeout, 0.02);
+  EXPECT_GT(std::abs(r1.back().u), 0.5);  // tracking again
+  EXPECT_LT(std::abs(r1.back().x_e) + std::abs(r1.back().y_e), 0.05);
+}
+
 // Waits until `name`'s log contains `text`.
 bool wait_for_log(const ProcessGroup& g, const std::string& name, const std::string& text,
                   std::chrono::seconds timeout) {
