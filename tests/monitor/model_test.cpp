@@ -166,5 +166,26 @@ TEST(MonitorModel, DropsFromStatusWorldAndItsOwnChecksAreCountedAlertedAndReport
   EXPECT_EQ(j["robots"][2]["cmd_drops"], 2);
 }
 
+TEST(MonitorModel, StringRatioIsEachFollowersSpacingL2OverItsTargets) {
+  // Followers 1 and 2 report the L2 norms of their spacing errors; robot 2's ratio is
+  // 0.3 / 0.2, robot 1's target is the leader (no ratio).
+  Model m;
+  m.on_roster(roster(true));
+  for (const auto& [id, l2] : {std::pair{1u, 0.2}, std::pair{2u, 0.3}}) {
+    twr::TrackerStatus st;
+    st.id(id);
+    st.target(static_cast<std::int32_t>(id) - 1);
+    st.spacing_l2(l2);
+    m.on_status(st);
+  }
+  const Snapshot s = m.snapshot(0);
+  EXPECT_TRUE(std::isnan(s.robots[1].string_ratio));
+  EXPECT_NEAR(s.robots[2].string_ratio, 1.5, 1e-12);
+  const nlohmann::json j = nlohmann::json::parse(json_report(s, 1, 1.0));
+  EXPECT_NEAR(j["robots"][2]["string_ratio"].get<double>(), 1.5, 1e-12);
+  EXPECT_FALSE(j["robots"][1].contains("string_ratio"));
+  EXPECT_NEAR(j["robots"][2]["spacing_l2"].get<double>(), 0.3, 1e-12);
+}
+
 }  // namespace
 }  // namespace twr::monitor
