@@ -79,6 +79,11 @@ class SampleGuard {
   explicit SampleGuard(std::uint32_t topic_id, Limits limits = {}) noexcept
       : id_(topic_id), limits_(limits) {}
   void set_limits(const Limits& limits) noexcept { limits_ = limits; }
+  /// Another topic (a robot that re-targets): forgets the last sample, keeps the counts.
+  void set_topic(std::uint32_t topic_id) noexcept {
+    id_ = topic_id;
+    last_.reset();
+  }
   /// Forgets the last accepted sample (a new run of the world starts at seq 0).
   void reset() noexcept { last_.reset(); }
   /// Classifies `s` received at `now_ns`; remembers it when new, counts it when dropped.

@@ -19,6 +19,11 @@ void add_node_flags(CLI::App& app, NodeFlags& f) {
                  "a new world run after one was lost: resume, or stay stopped until SIGUSR1")
       ->check(CLI::IsMember({"resume", "stay"}))
       ->capture_default_str();
+  app.add_option("--on-target-lost", f.on_target_lost,
+                 "the target leaves the world (twr-sim --remove-after): hold, or retarget to the "
+                 "robot it tracked (the world's roster names it)")
+      ->check(CLI::IsMember({"hold", "retarget"}))
+      ->capture_default_str();
   cli::add_dds_flags(app, f.dds);
   cli::add_loop_flags(app, f.loop);
 }
@@ -33,6 +38,7 @@ NodeConfig node_config(const NodeFlags& f, std::string process_name, std::uint32
   node.silence_timeout_s = f.silence_timeout_s;
   node.world_lost = f.on_world_lost == "exit" ? NodeConfig::WorldLost::kExit : NodeConfig::WorldLost::kHold;
   node.resume_on_new_world = f.on_world_restart == "resume";
+  node.retarget_on_lost = f.on_target_lost == "retarget";
   node.rate_hz = f.loop.rate;
   node.executor = f.loop.executor == "thread" ? Executor::kThread : Executor::kListener;
   return node;

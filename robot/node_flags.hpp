@@ -17,6 +17,7 @@ struct NodeFlags {
   double silence_timeout_s = 5.0;
   std::string on_world_lost = "hold";     ///< hold | exit
   std::string on_world_restart = "resume";  ///< resume | stay
+  std::string on_target_lost = "hold";      ///< hold | retarget
 };
 
 /// Adds --start-timeout, --silence-timeout, --on-world-lost, --on-world-restart, the DDS

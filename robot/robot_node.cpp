@@ -130,7 +130,16 @@ void RobotNode::on_roster(const twr::Roster& roster) {
     if (e.id() != config_.id) continue;
     listed = true;
     const std::int32_t want = config_.target ? static_cast<std::int32_t>(*config_.target) : -1;
-    if (e.target() != want) {
+    bool target_listed = false;
+    for (const twr::RosterEntry& t : roster.robots()) target_listed = target_listed || t.id() == static_cast<std::uint32_t>(want);
+    if (e.target() != want && want >= 0 && !target_listed && target_lost_.empty() && !retarget_to_) {
+      // The target left the world; the roster names the robot it tracked.
+      if (config_.retarget_on_lost && e.target() >= 0) {
+        retarget_to_ = static_cast<std::uint32_t>(e.target());
+      } else {
+        target_lost_ = "target " + std::to_string(want) + " left the world: holding (zero command)";
+      }
+    } else if (e.target() != want && !(want >= 0 && !target_listed)) {
       roster_error_ = "the world's roster has robot " + std::to_string(config_.id) +
                       " tracking " + std::to_string(e.target()) + ", this process tracks " +
                       std::to_string(want);
@@ -357,6 +366,8 @@ int RobotNode::run() {
     cv_.wait_for(lock, std::chrono::milliseconds(50));
     if (const std::string lost = claim_lost(); !lost.empty()) throw IdInUse(lost);
     if (!roster_error_.empty()) throw std::runtime_error(roster_error_);
+    if (retarget_to_) retarget_locked(lock, *retarget_to_);
+    if (!target_lost_.empty()) hold_locked(target_lost_);
     refresh_status_locked();
     if (run_end_ >= 0) {
       if (run_end_ == 2) {
@@ -388,11 +399,32 @@ int RobotNode::run() {
   }
 }
 
+void RobotNode::retarget_locked(std::unique_lock<std::mutex>& lock, std::uint32_t target) {
+  retarget_to_.reset();
+  const std::uint32_t old = config_.target.value_or(0);
+  lock.unlock();
+  auto reader = std::make_unique<comm::Reader<twr::RobotState>>(
+      participant_, comm::state_topic(target), comm::kStateProfile, comm::ReaderOptions{},
+      [this](const twr::RobotState& s) { on_state(false, s); });
+  lock.lock();
+  std::swap(reader, target_reader_);
+  config_.target = target;
+  target_.reset();
+  target_guard_.set_topic(target);
+  if (on_new_run_) on_new_run_();
+  std::fprintf(stderr, "%s: target %u left the world: now tracking %u\n", config_.process_name.c_str(), old,
+               target);
+  lock.unlock();
+  reader.reset();  // the old target's reader, outside the lock its callback takes
+  lock.lock();
+}
+
 void RobotNode::hold_locked(const std::string& why) {
-  if (!holding_) {
+  if (!holding_ && hold_announced_ != why) {
     std::fprintf(stderr, "%s: %s\n", config_.process_name.c_str(), why.c_str());
-    holding_ = true;
+    hold_announced_ = why;
   }
+  holding_ = true;
   const auto now = Clock::now();
   if (now - last_hold_write_ < std::chrono::milliseconds(500)) return;
   last_hold_write_ = now;

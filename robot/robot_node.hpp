@@ -89,10 +89,13 @@ struct NodeConfig {
   /// A new world (a new roster epoch) after one was lost: go on with it, or stay stopped
   /// (zero HOLD commands) until SIGUSR1.
   bool resume_on_new_world = true;
+  /// The target leaves the world (the roster lists it no more and gives this robot the
+  /// target's target): track that one (true), or hold (false).
+  bool retarget_on_lost = false;
 };
 
-/// A new run of the world began (a new roster epoch after the first): what the robot
-/// keeps from the last run (a follower's target history) must go.
+/// A new run of the world began (a new roster epoch after the first), or the robot
+/// re-targeted: what it keeps of its target (a follower's history) must go.
 using NewRunFn = std::function<void()>;
 
 /// When a control call happens: the world's mode (from its roster; real time until the
@@ -148,6 +151,11 @@ class RobotNode {
   unsigned resume_seen_ = 0;
   std::chrono::steady_clock::time_point last_hold_write_;
   void hold_locked(const std::string& why);
+  // With mutex_ held (released while the reader is made): track `target` from now on.
+  void retarget_locked(std::unique_lock<std::mutex>& lock, std::uint32_t target);
+  std::optional<std::uint32_t> retarget_to_;  // set by on_roster, done by run()
+  std::string target_lost_;                   // holding: the target left, no retarget
+  std::string hold_announced_;
   comm::Participant participant_;
   comm::Writer<twr::VelocityCommand> cmd_writer_;
   comm::Writer<twr::TrackerStatus> status_writer_;

@@ -42,6 +42,9 @@ struct LiveConfig {
   double resend_period_s = 0.02;    ///< lockstep: re-send state k if answers are missing [s]
   double rate_hz = 200.0;           ///< real-time step rate [Hz]
   double cmd_timeout_s = 0.5;       ///< real-time: older commands brake the robot [s]
+  /// Real time: a robot whose commands have stopped for this long leaves the world
+  /// (WorldLink::remove_robot) [s]; 0: never.
+  double remove_after_s = 0.0;
   double noise_pos_m = 0.0;         ///< std dev of the published x, y [m]
   double noise_psi_rad = 0.0;       ///< std dev of the published psi [rad]
   std::uint64_t seed = 1;           ///< for the noise

@@ -90,8 +90,14 @@ LiveSummary run_realtime_world(const LiveConfig& c) {
   status.robots().resize(n);
 
   link.publish_states(world, 0);
+  const auto remove_after_ns = static_cast<std::int64_t>(std::llround(c.remove_after_s * 1e9));
+  std::vector<BodyState> present;  // the robots still in the world, for the collision check
   for (std::uint64_t k = 0;; ++k) {
-    track_proximity(world.states(), world.time(), summary.proximity);
+    present.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!link.removed(i)) present.push_back(world.states()[i]);
+    }
+    track_proximity(present, world.time(), summary.proximity);
     // Step k + 1 is due at t0 + (k + 1) period.
     const std::int64_t due = t0 + static_cast<std::int64_t>(k + 1) * period_ns;
     sleep_until(due);
@@ -110,6 +116,11 @@ LiveSummary run_realtime_world(const LiveConfig& c) {
         late[i] = !cmd || cmd->state_seq() != k || received[i] > due;
         if (late[i]) ++summary.late_per_robot[i];
         braking[i] = !cmd || now - received[i] > timeout_ns;
+        if (remove_after_ns > 0 && cmd && now - received[i] > remove_after_ns && !link.removed(i)) {
+          link.remove_robot(i, twr::RUN_ACTIVE);
+          std::fprintf(stderr, "twr-sim: %s left the world: no command for %.1f s\n", link.robot_label(i).c_str(),
+                       c.remove_after_s);
+        }
         answered[i] = cmd ? std::optional(cmd->state_seq()) : std::nullopt;
         errors[i].reset();
         if (braking[i]) {

@@ -12,6 +12,7 @@
 #include "cli/convoy_flags.hpp"
 #include "cli/dds_flags.hpp"
 #include "cli/exit_codes.hpp"
+#include "cli/text.hpp"
 #include "cli/shutdown.hpp"
 #include "comm/transport.hpp"
 #include "sim_world/live_world.hpp"
@@ -39,6 +40,7 @@ struct Flags {
   double rate = 200.0;
   int monitors = 0;
   double cmd_timeout = 0.5;
+  double remove_after = 0.0;
   double noise_pos = 0.0;
   double noise_psi = 0.0;
   std::uint64_t seed = 1;
@@ -133,6 +135,10 @@ int run_live_command(const Flags& f, const twr::sim::Scenario& scenario) {
   if (realtime && f.dt_given) {
     throw std::invalid_argument("--dt is for --lockstep and --offline; real time steps at --rate");
   }
+  if (!realtime && f.remove_after > 0.0) {
+    throw std::invalid_argument("--remove-after is for real time (got " + twr::cli::number_text(f.remove_after) +
+                                " with --lockstep, where a silent robot aborts the run)");
+  }
   const double dt = realtime ? 1.0 / f.rate : f.dt;
   twr::sim::LiveConfig c;
   c.domain = f.dds.domain;
@@ -148,6 +154,7 @@ int run_live_command(const Flags& f, const twr::sim::Scenario& scenario) {
   c.rate_hz = f.rate;
   c.monitors = f.monitors;
   c.cmd_timeout_s = f.cmd_timeout;
+  c.remove_after_s = f.remove_after;
   c.noise_pos_m = f.noise_pos;
   c.noise_psi_rad = f.noise_psi;
   c.seed = f.seed;
@@ -204,6 +211,11 @@ int main(int argc, char** argv) {
       ->excludes(offline);
   app.add_option("--rate", f.rate, "real time: world steps per second [Hz]")
       ->check(CLI::Range(1.0, 10000.0))
+      ->capture_default_str();
+  app.add_option("--remove-after", f.remove_after,
+                 "real time: a robot whose commands stop for this long leaves the world (the robots "
+                 "tracking it are given its target in the roster) [s]; 0: never")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app.add_option("--cmd-timeout", f.cmd_timeout,
                  "real time: a robot whose newest command is older than this brakes [s]")

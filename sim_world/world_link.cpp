@@ -43,6 +43,7 @@ WorldLink::WorldLink(const LiveConfig& c, bool lockstep, CommandSink sink)
   }
   states_.reserve(c.robots.size());
   last_states_.resize(c.robots.size());
+  removed_.assign(c.robots.size(), 0);
   commands_.reserve(c.robots.size());
   guard::CommandLimits limits;
   // CLOCK_MONOTONIC stamps compare only between processes of one host.
@@ -87,7 +88,9 @@ std::string WorldLink::robot_label(std::size_t i) const {
 
 void WorldLink::publish_roster(twr::RunState state, const std::string& detail) {
   twr::Roster roster;
-  for (const ScenarioRobot& r : config_.robots) {
+  for (std::size_t i = 0; i < config_.robots.size(); ++i) {
+    const ScenarioRobot& r = config_.robots[i];
+    if (removed_[i]) continue;
     twr::RosterEntry e;
     e.id(static_cast<std::uint32_t>(r.id));
     e.role(r.target < 0 ? twr::LEADER : twr::FOLLOWER);
@@ -140,6 +143,7 @@ void WorldLink::publish_states(const World& world, std::uint64_t k) {
   const bool noisy = config_.noise_pos_m > 0.0 || config_.noise_psi_rad > 0.0;
   const auto s = world.states();
   for (std::size_t i = 0; i < s.size(); ++i) {
+    if (removed_[i]) continue;
     twr::RobotState msg;
     msg.id(static_cast<std::uint32_t>(s[i].id));
     msg.seq(k);
@@ -201,10 +205,21 @@ void WorldLink::record(const World& world,
   if (!record_) return;
   const auto s = world.states();
   for (std::size_t i = 0; i < s.size(); ++i) {
+    if (removed_[i]) continue;
     const Row row{world.time(), s[i].id, config_.robots[i].target, s[i].pose, s[i].velocity,
                   errors[i]};
     write_csv_row(record_.get(), row, extra ? extra(i) : std::string());
   }
+}
+
+void WorldLink::remove_robot(std::size_t i, twr::RunState state) {
+  if (removed_[i]) return;
+  removed_[i] = 1;
+  const int id = config_.robots[i].id, target = config_.robots[i].target;
+  for (ScenarioRobot& r : config_.robots) {
+    if (r.target == id) r.target = target;  // the chain closes over the gap
+  }
+  publish_roster(state, "robot " + std::to_string(id) + " left the world");
 }
 
 void WorldLink::finish() {

@@ -53,6 +53,13 @@ class WorldLink {
   /// Waits (bounded) until the final roster has reached every robot; flushes the record.
   void finish();
 
+  /// Robot index i leaves the world (real time, its commands stopped for
+  /// LiveConfig::remove_after_s): its state is no longer published or recorded, and the
+  /// roster (same epoch: the same run) lists it no more, with the robots that tracked it
+  /// tracking its target instead. Publishes the roster in `state`.
+  void remove_robot(std::size_t i, twr::RunState state);
+  bool removed(std::size_t i) const noexcept { return removed_[i] != 0; }
+
   std::size_t size() const noexcept { return config_.robots.size(); }
   std::string robot_label(std::size_t i) const;
 
@@ -68,6 +75,7 @@ class WorldLink {
   comm::Writer<twr::WorldStatus> status_;
   std::vector<comm::Writer<twr::RobotState>> states_;
   std::vector<twr::RobotState> last_states_;  // as published, for republish_states()
+  std::vector<char> removed_;                 // robots that left (remove_robot)
   mutable std::mutex guards_mutex_;
   std::vector<guard::CommandGuard> guards_;  // per robot index; guards_mutex_
   std::vector<std::int64_t> accepted_ns_;    // last accepted command received; guards_mutex_

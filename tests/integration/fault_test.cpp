@@ -256,5 +256,46 @@ TEST_F(Fault, WorldKilledRobotsHoldThenResumeOrStayAsConfigured) {
   EXPECT_GT(std::abs(r2.back().u), 0.3);
 }
 
+TEST_F(Fault, ARobotRemovedFromTheWorldIsReplacedByItsTargetForTheRobotBehind) {
+  // Leader + 3 followers; the world removes a robot whose commands stopped for 1 s
+  // (--remove-after 1). Follower 2 is SIGKILLed at about t = 3 s: robot 2 leaves the world
+  // and the roster gives robot 3 its target, robot 1. Follower 3 (--on-target-lost
+  // retarget) tracks robot 1 from then on (the default, hold, would stop it).
+  const auto dir = test_dir("fault_retarget");
+  const auto record = dir / "live.csv";
+  ProcessGroup g(dir);
+  g.start("world", with_domain({TWR_SIM_BIN, "--start-timeout", "60", "--scenario", "line", "--followers", "3",
+                                "--rate", "100", "--duration", "14", "--line-spacing", "1", "--remove-after", "1",
+                                "--record", record.string()}));
+  g.start("leader", with_domain({TWR_LEADER_BIN, "--profile", "circle", "--radius", "4"}));
+  for (int i = 1; i <= 3; ++i) {
+    std::vector<std::string> f{TWR_FOLLOWER_BIN, "--id", std::to_string(i), "--d0", "1"};
+    if (i == 3) f.insert(f.end(), {"--on-target-lost", "retarget"});
+    g.start("follower-" + std::to_string(i), with_domain(f));
+  }
+  ASSERT_TRUE(wait_for_sim_time(g, 3.0, 60s)) << g.report();
+  g.signal("follower-2", SIGKILL);
+  ASSERT_TRUE(g.wait_all(60s)) << g.report();
+  ASSERT_EQ(g.exit_code("world"), 0) << g.report();
+  EXPECT_EQ(g.exit_code("follower-3"), 0) << g.report();
+  EXPECT_NE(g.log("world").find("left the world"), std::string::npos) << g.log("world");
+  EXPECT_NE(g.log("follower-3").find("target 2 left the world: now tracking 1"), std::string::npos)
+      << g.log("follower-3");
+
+  const Record rec = parse_record(read_file(record));
+  const auto& r1 = rec.robots.at(1);
+  const auto& r2 = rec.robots.at(2);
+  const auto& r3 = rec.robots.at(3);
+  ASSERT_LT(r2.size(), r3.size()) << "robot 2 never left the recording";
+  const double t_left = r2.back().t;
+  std::printf("robot 2 left the world at t = %.2f s\n", t_left);
+  // Robot 3 moves on behind robot 1 and tracks its new reference.
+  EXPECT_GT(std::abs(r3.back().u), 0.5);
+  EXPECT_LT(std::abs(r3.back().x_e) + std::abs(r3.back().y_e), 0.05);
+  const double d = distance(r3.back(), r1.back());
+  EXPECT_GT(d, 0.9);
+  EXPECT_LT(d, 2.5);
+}
+
 }  // namespace
 }  // namespace twr::test
