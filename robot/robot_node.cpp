@@ -402,18 +402,19 @@ int RobotNode::run() {
 void RobotNode::retarget_locked(std::unique_lock<std::mutex>& lock, std::uint32_t target) {
   retarget_to_.reset();
   const std::uint32_t old = config_.target.value_or(0);
-  lock.unlock();
-  auto reader = std::make_unique<comm::Reader<twr::RobotState>>(
-      participant_, comm::state_topic(target), comm::kStateProfile, comm::ReaderOptions{},
-      [this](const twr::RobotState& s) { on_state(false, s); });
-  lock.lock();
-  std::swap(reader, target_reader_);
+  // First what the new target's states are checked and held against, then its reader.
   config_.target = target;
   target_.reset();
   target_guard_.set_topic(target);
   if (on_new_run_) on_new_run_();
   std::fprintf(stderr, "%s: target %u left the world: now tracking %u\n", config_.process_name.c_str(), old,
                target);
+  lock.unlock();
+  auto reader = std::make_unique<comm::Reader<twr::RobotState>>(
+      participant_, comm::state_topic(target), comm::kStateProfile, comm::ReaderOptions{},
+      [this](const twr::RobotState& s) { on_state(false, s); });
+  lock.lock();
+  std::swap(reader, target_reader_);
   lock.unlock();
   reader.reset();  // the old target's reader, outside the lock its callback takes
   lock.lock();
