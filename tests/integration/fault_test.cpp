@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "convoy_fixture.hpp"
 
@@ -39,6 +40,17 @@ std::size_t last_command_step(const std::vector<Sample>& r) {
   std::size_t k = 0;
   while (k < r.size() && r[k].answered_seq != final_seq) ++k;
   return k;
+}
+
+// The first run of braked steps of a robot: where it starts and the first step after it
+// (0 when there is none, or it lasts to the end).
+std::pair<std::size_t, std::size_t> first_braking(const std::vector<Sample>& r) {
+  std::size_t start = 0;
+  for (std::size_t k = 1; k < r.size(); ++k) {
+    if (r[k].braking && !r[k - 1].braking && start == 0) start = k;
+    if (start && !r[k].braking && r[k - 1].braking) return {start, k};
+  }
+  return {start, 0};
 }
 
 double distance(const Sample& a, const Sample& b) { return std::hypot(a.x - b.x, a.y - b.y); }
@@ -127,14 +139,7 @@ TEST_F(Fault, FollowerKilledIsBrakedAndARestartResumesTheConvoy) {
   const auto& r3 = rec.robots.at(3);
   // The gap in robot 2's answers: the last command of the killed process, then the first
   // of the new one.
-  std::size_t k_kill = 0, k_back = 0;
-  for (std::size_t k = 1; k < r2.size(); ++k) {
-    if (r2[k].braking && !r2[k - 1].braking && k_kill == 0) k_kill = k;
-    if (k_kill && !r2[k].braking && r2[k - 1].braking) {
-      k_back = k;
-      break;
-    }
-  }
+  const auto [k_kill, k_back] = first_braking(r2);
   ASSERT_GT(k_kill, 0u) << "robot 2 was never braked";
   ASSERT_GT(k_back, k_kill) << "robot 2 never got a command again";
   std::printf("robot 2 braked from t = %.3f s, commanded again from t = %.3f s\n", r2[k_kill].t, r2[k_back].t);
@@ -174,14 +179,7 @@ TEST_F(Fault, AFollowerFrozenForOneSecondIsBrakedAndRecovers) {
 
   const Record rec = parse_record(read_file(record));
   const auto& r1 = rec.robots.at(1);
-  std::size_t k_brake = 0, k_back = 0;
-  for (std::size_t k = 1; k < r1.size(); ++k) {
-    if (r1[k].braking && !r1[k - 1].braking && k_brake == 0) k_brake = k;
-    if (k_brake && !r1[k].braking && r1[k - 1].braking) {
-      k_back = k;
-      break;
-    }
-  }
+  const auto [k_brake, k_back] = first_braking(r1);
   ASSERT_GT(k_brake, 0u) << "a frozen follower must be braked";
   ASSERT_GT(k_back, k_brake) << "the follower never answered again";
   std::printf("robot 1 braked from t = %.2f s to t = %.2f s\n", r1[k_brake].t, r1[k_back].t);
