@@ -21,6 +21,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <thread>
 #include <vector>
 
@@ -129,6 +130,7 @@ int main(int argc, char** argv) {
   std::size_t kind = 0;
   const std::int64_t end = twr::comm::monotonic_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
   bool finished = false;
+  std::optional<std::pair<twr::VelocityCommand, std::size_t>> pending;  // a bad command to send
   while (!finished && twr::comm::monotonic_ns() < end) {
     for (twr::Roster r; roster.take(r);) {
       if (states.empty() && !r.robots().empty()) {
@@ -150,15 +152,20 @@ int main(int argc, char** argv) {
       if (cmd_filter.check(c, now).kind == twr::guard::Verdict::kNew) cmd = c;
     }
     // Once the robot has answered state k: k is what it holds.
-    if (state && cmd && cmd->state_seq() >= state->seq() && state->seq() >= next &&
+    if (state && cmd && !pending && cmd->state_seq() >= state->seq() && state->seq() >= next &&
         state->seq() < to) {
-      const auto reason = static_cast<twr::DropReason>(kind);
-      state_out.write(bad_state(*state, reason, robot + 7));
-      cmd_out.write(bad_command(*cmd, reason, robot + 7));
+      state_out.write(bad_state(*state, static_cast<twr::DropReason>(kind), robot + 7));
       ++states_sent[kind];
-      ++cmds_sent[kind];
+      pending = {*cmd, kind};
       kind = (kind + 1) % twr::guard::kReasons;
       next = state->seq() + every;
+    }
+    // The bad command only once the world has stepped past the genuine one it copies:
+    // then the world holds the genuine one, and a copy cannot overtake it on the way.
+    if (pending && state && state->seq() > pending->first.state_seq()) {
+      cmd_out.write(bad_command(pending->first, static_cast<twr::DropReason>(pending->second), robot + 7));
+      ++cmds_sent[pending->second];
+      pending.reset();
     }
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
