@@ -35,7 +35,7 @@ void add_dds_flags(CLI::App& app, DdsFlags& f) {
                  "loopback (default: UDP discovery on 127.0.0.1, state and commands by Fast DDS "
                  "data-sharing, the rest over shared memory), shm (shared-memory transport only), "
                  "udp-loopback (UDP on 127.0.0.1 only), lossy-udp:<pct> (UDP on 127.0.0.1 through Fast "
-                 "DDS's test transport, dropping pct % of the RTPS data messages it sends), or udp:<interface> to reach other hosts")
+                 "DDS's test transport, dropping each RTPS data message it sends with a chance of pct %), or udp:<interface> to reach other hosts")
       ->capture_default_str()
       ->group(group);
   app.add_option("--max-peers", f.max_peers,

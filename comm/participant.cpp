@@ -6,6 +6,11 @@
 #include <fastdds/rtps/transport/TransportInterface.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/common/CDRMessage_t.h>
+#include <unistd.h>
+
+#include <mutex>
+#include <random>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
 #include <ifaddrs.h>
@@ -118,19 +123,28 @@ void apply_transport(const Transport& transport, fdds::DomainParticipantQos& qos
   }
   if (transport.drop_pct != 0) {
     // Fast DDS's test UDP transport in place of the profile's UDP transport: the same
-    // whitelist and peer range, dropping a share of the DATA and DATA_FRAG messages it
-    // sends (every topic's samples; reliable ones are repaired). Heartbeats and acknacks
-    // pass, so that repair and discovery keep working. Its drops are not random: an
-    // accumulator per participant drops one message in every 100 / pct.
+    // whitelist and peer range, dropping each DATA message of a user writer (every topic's
+    // samples; reliable ones are repaired) with probability pct / 100. The draw is ours:
+    // the transport's own percentage drops one message in every 100 / pct, which, with
+    // discovery's periodic sends, was measured to starve one participant for good.
+    // Builtin writers (discovery, liveliness) and heartbeats and acknacks pass.
     using Udp = eprosima::fastdds::rtps::UDPv4TransportDescriptor;
+    const double p = transport.drop_pct / 100.0;
+    auto rng = std::make_shared<std::pair<std::mutex, std::mt19937_64>>();
+    rng->second.seed(static_cast<std::uint64_t>(::getpid()) * 0x9E3779B97F4A7C15ULL + transport.drop_pct);
     for (auto& descriptor : qos.transport().user_transports) {
       if (auto udp = std::dynamic_pointer_cast<Udp>(descriptor)) {
         auto lossy = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
         lossy->interfaceWhiteList = udp->interfaceWhiteList;
         lossy->maxInitialPeersRange = udp->maxInitialPeersRange;
-        const auto pct = static_cast<std::uint8_t>(transport.drop_pct);
-        lossy->dropDataMessagesPercentage = pct;
-        lossy->dropDataFragMessagesPercentage = pct;
+        lossy->drop_data_messages_filter_ = [rng, p](frtps::CDRMessage_t& msg) {
+          // DATA: extraFlags(2) octetsToInlineQos(2) readerId(4) writerId(4); the writer's
+          // entity kind is its last octet, builtin ones have both top bits set.
+          if (msg.pos + 12 > msg.length) return false;
+          if ((msg.buffer[msg.pos + 11] & 0xC0) == 0xC0) return false;
+          std::lock_guard lock(rng->first);
+          return std::uniform_real_distribution<double>(0.0, 1.0)(rng->second) < p;
+        };
         descriptor = lossy;
       }
     }

@@ -57,9 +57,9 @@ struct Transport {
   // maxInitialPeersRange). 0 keeps the XML value (32). Must be at least the number
   // of participants on one host (DESIGN.md: the default of 4 breaks at 5+).
   unsigned max_initial_peers = 0;
-  // kUdpLoopback only: percentage of RTPS DATA and DATA_FRAG messages (samples of every
-  // topic) Fast DDS's test UDP transport drops on send (0: the plain UDP transport).
-  // Loss on the real RTPS path: best-effort samples are lost, reliable ones repaired.
+  // kUdpLoopback only: the chance in percent that Fast DDS's test UDP transport drops a
+  // DATA message of a user writer on send (0: the plain UDP transport). Loss on the real
+  // RTPS path: best-effort samples are lost, reliable ones repaired.
   unsigned drop_pct = 0;
   // kUdpInterface only: also discover by multicast (SPDP on Fast DDS's default group
   // 239.255.0.1) on the interface. Off by default: multicast leaves this host.

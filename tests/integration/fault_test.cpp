@@ -210,14 +210,19 @@ TEST_F(Fault, WorldKilledRobotsHoldThenResumeOrStayAsConfigured) {
   const auto dir = test_dir("fault_world_killed");
   const auto record = dir / "second.csv";
   ProcessGroup g(dir);
+  // UDP: a world SIGKILLed in the middle of a shared-memory send can leave that segment's
+  // mutex locked, and Fast DDS 2.9 then aborts the processes that share it ("Interprocess
+  // mutex timeout ... owner died", seen once here).
+  const std::vector<std::string> udp{"--transport", "udp-loopback"};
   const std::vector<std::string> world{TWR_SIM_BIN, "--start-timeout", "60", "--scenario", "line", "--followers",
-                                       "2", "--rate", "100", "--line-spacing", "1"};
+                                       "2", "--rate", "100", "--line-spacing", "1", "--transport", "udp-loopback"};
   std::vector<std::string> first = world;
   first.insert(first.end(), {"--duration", "60"});
   g.start("world", with_domain(first));
-  g.start("leader", with_domain({TWR_LEADER_BIN, "--profile", "circle", "--radius", "3"}));
-  g.start("follower-1", with_domain({TWR_FOLLOWER_BIN, "--id", "1", "--d0", "1"}));
-  g.start("follower-2", with_domain({TWR_FOLLOWER_BIN, "--id", "2", "--d0", "1", "--on-world-restart", "stay"}));
+  g.start("leader", with_domain({TWR_LEADER_BIN, "--profile", "circle", "--radius", "3", udp[0], udp[1]}));
+  g.start("follower-1", with_domain({TWR_FOLLOWER_BIN, "--id", "1", "--d0", "1", udp[0], udp[1]}));
+  g.start("follower-2",
+          with_domain({TWR_FOLLOWER_BIN, "--id", "2", "--d0", "1", "--on-world-restart", "stay", udp[0], udp[1]}));
   ASSERT_TRUE(wait_for_sim_time(g, 3.0, 60s)) << g.report();
   g.signal("world", SIGKILL);
   for (const char* robot : {"leader", "follower-1", "follower-2"}) {
