@@ -177,14 +177,15 @@ std::string RobotNode::claim_lost() const {
 
 void RobotNode::on_state(bool own, const twr::RobotState& state) {
   std::lock_guard lock(mutex_);
+  // Not even checked until the world's mode is known: the lockstep world re-sends it (a
+  // state the guard had remembered would come back as a repeat and never be acted on).
+  if (config_.wait_for_roster && !lockstep_) return;
   guard::StateGuard& guard = own ? own_guard_ : target_guard_;
   const guard::Verdict verdict = guard.check(state, comm::monotonic_ns());
   if (verdict.kind == guard::Verdict::kDrop) return;  // counted; nothing acts on it
   last_state_ = Clock::now();
   got_state_ = true;
   holding_ = false;
-  // Not even held until the world's mode is known: the lockstep world re-sends it.
-  if (config_.wait_for_roster && !lockstep_) return;
   auto& slot = own ? own_ : target_;
   const bool newer = verdict.kind == guard::Verdict::kNew;
   const std::int64_t now = comm::monotonic_ns();
