@@ -4,6 +4,8 @@
 
 #include <stdexcept>
 
+#include "cli/exit_codes.hpp"
+
 namespace twr::cli {
 
 void add_profile_flags(CLI::App& app, ProfileFlags& f) {
@@ -124,12 +126,57 @@ void add_spacing_flags(CLI::App& app, SpacingFlags& f) {
       ->excludes(gap_s)
       ->excludes(d0)
       ->group(group);
+  app.add_option("--spacing-policy", f.policy,
+                 "headway: gap d0 + gap_s * speed, string stable (docs/spacing.md); path-delay: the "
+                 "target's path gap_s ago but no nearer than d0; auto: headway for gap_s > 0, "
+                 "path-delay for gap_s = 0 or --gap-m")
+      ->check(CLI::IsMember({"auto", "headway", "path-delay"}))
+      ->capture_default_str()
+      ->group(group);
 }
 
 core::Spacing spacing(const SpacingFlags& f) {
-  const core::Spacing s = f.gap_m ? core::Spacing::distance(*f.gap_m) : core::Spacing{f.gap_s, f.d0};
-  s.validate();
+  core::Spacing s = f.gap_m ? core::Spacing::distance(*f.gap_m) : core::Spacing{f.gap_s, f.d0};
+  s.policy = core::parse_spacing_policy(f.policy);
+  try {
+    s.validate();
+  } catch (const std::invalid_argument& e) {
+    throw BadFlag(std::string("--gap-s/--spacing-policy: ") + e.what());
+  }
   return s;
+}
+
+void add_safety_flags(CLI::App& app, SafetyFlags& f, bool robot_flags) {
+  const std::string group = "Safety filter (docs/spacing.md)";
+  app.add_flag("--no-safety", f.off,
+               "turn the safety filter off (it caps the forward speed so that the follower can always "
+               "stop behind the robot ahead; off by itself when --gap-s and --d0 are 0)")
+      ->group(group);
+  app.add_option("--safety-gap", f.min_gap, "free space the safety filter keeps to the robot ahead at rest [m]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str()
+      ->group(group);
+  if (!robot_flags) return;
+  app.add_option("--robot-radius", f.robot_radius, "radius of every robot, for the safety filter [m]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str()
+      ->group(group);
+  app.add_option("--max-wheel-accel", f.max_wheel_accel,
+                 "the world's wheel acceleration limit: the braking the safety filter counts on, and the "
+                 "headway reference's acceleration bound [m/s^2]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str()
+      ->group(group);
+}
+
+core::SafetyConfig safety(const SafetyFlags& f) {
+  core::SafetyConfig c;
+  c.enabled = !f.off;
+  c.min_gap = f.min_gap;
+  c.robot_radius = f.robot_radius;
+  c.own_brake = c.target_brake = f.max_wheel_accel;
+  c.validate();
+  return c;
 }
 
 void add_impairment_flags(CLI::App& app, ImpairmentFlags& f) {

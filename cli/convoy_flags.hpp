@@ -8,6 +8,7 @@
 
 #include "core/impairment.hpp"
 #include "core/profile.hpp"
+#include "core/safety.hpp"
 #include "core/spacing.hpp"
 
 namespace twr::cli {
@@ -41,14 +42,28 @@ double start_accel(const ProfileFlags& flags);
 core::WaypointProfile read_waypoints(const std::string& path);
 
 struct SpacingFlags {
-  double gap_s = 1.0;            ///< [s]
-  double d0 = 0.5;               ///< [m]
-  std::optional<double> gap_m;   ///< pure distance gap [m]
+  double gap_s = core::Spacing{}.gap_s;  ///< [s]
+  double d0 = core::Spacing{}.d0;        ///< [m]
+  std::optional<double> gap_m;           ///< pure distance gap [m]
+  std::string policy = "auto";           ///< auto, headway or path-delay
 };
 
-/// Adds --gap-s, --d0 and --gap-m (which excludes the other two).
+/// Adds --gap-s, --d0, --gap-m (which excludes the other two) and --spacing-policy.
 void add_spacing_flags(CLI::App& app, SpacingFlags& flags);
 core::Spacing spacing(const SpacingFlags& flags);
+
+/// The safety filter's flags (core/safety.hpp).
+struct SafetyFlags {
+  bool off = false;
+  double min_gap = core::SafetyConfig{}.min_gap;            ///< [m]
+  double robot_radius = core::SafetyConfig{}.robot_radius;  ///< [m]
+  double max_wheel_accel = core::SafetyConfig{}.own_brake;  ///< [m/s^2]
+};
+
+/// Adds --no-safety and --safety-gap; with `robot_flags`, also --robot-radius and
+/// --max-wheel-accel (a live follower's; twr-sim has its own).
+void add_safety_flags(CLI::App& app, SafetyFlags& flags, bool robot_flags);
+core::SafetyConfig safety(const SafetyFlags& flags);
 
 struct ImpairmentFlags {
   double delay_s = 0.0;

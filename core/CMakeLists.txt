@@ -2,6 +2,7 @@
 add_library(twr_core
   controllers.cpp
   delayed_follower.cpp
+  headway.cpp
   envelope.cpp
   follower.cpp
   impairment.cpp
@@ -10,6 +11,7 @@ add_library(twr_core
   pole_design.cpp
   posture.cpp
   profile.cpp
+  safety.cpp
   spacing.cpp
   trackers.cpp
   unicycle.cpp

@@ -12,11 +12,19 @@ Impairment validated(const Impairment& impairment) {
   impairment.validate();
   return impairment;
 }
+
+SafetyConfig validated(SafetyConfig safety, const Spacing& spacing) {
+  safety.validate();
+  if (spacing.onto_target()) safety.enabled = false;
+  return safety;
+}
 }  // namespace
 
-DelayedFollower::DelayedFollower(Follower follower, const Impairment& impairment, bool compensate)
+DelayedFollower::DelayedFollower(Follower follower, const Impairment& impairment, bool compensate,
+                                 SafetyConfig safety)
     : follower_(std::move(follower)),
       compensate_(compensate),
+      safety_(validated(safety, follower_.spacing())),
       own_line_(validated(impairment), kOwnStream),
       target_line_(impairment, kTargetStream) {}
 
@@ -41,20 +49,43 @@ std::optional<FollowerStep> DelayedFollower::step(double now) noexcept {
     if (follower_.observe_target(s.state)) target_ = s;
   });
   if (own_ && !fresh_own_) ++stats_.held_steps;
+  if (last_now_ && now > *last_now_) period_ = now - *last_now_;
+  last_now_ = now;
   if (!own_ || !target_) return std::nullopt;
   stats_.own_age = now - own_->stamp;
   stats_.target_age = now - target_->stamp;
-  if (!compensate_) return follower_.step(own_->state.pose);
   // Eq. (1) forward by the measured ages: the own posture, and the target's path up to
   // the time it has reached by now.
-  auto out = follower_.step(predict_own(now), target_->state.t + stats_.target_age);
-  sent_.push_back({now, out ? out->command : Velocity{}});  // no command: the world brakes
+  while (!sent_.empty() && sent_.front().at < own_->stamp) sent_.pop_front();  // acted before it
+  const bool predict = compensate_ || (safety_.enabled && stats_.own_age > 0.0);
+  const Posture own_now = predict ? predict_own(now) : own_->state.pose;
+  // Without compensation a step with no new own state holds the last command (its errors
+  // and reference too): acting again on the same stale posture against a reference that has
+  // moved on would only add a kick.
+  std::optional<FollowerStep> out;
+  if (compensate_) {
+    out = follower_.step(own_now, target_->state.t + stats_.target_age);
+  } else if (!fresh_own_ && last_) {
+    out = last_;
+  } else {
+    out = follower_.step_held(own_->state.pose, now);
+  }
+  last_ = out;
+  if (out && safety_.enabled) {
+    // Response: the step this command holds for, plus the own state's age (the prediction
+    // replays commands, which a braking robot may still be above).
+    const SafetyInput in{own_now, target_->state.pose, target_->state.velocity.u, period_ + stats_.own_age, period_};
+    const SafetyOutput filtered = safety_filter(out->command, in, safety_);
+    out->command = filtered.command;
+    out->safety_bound = filtered.bound;
+    if (filtered.bound) ++stats_.safety_binds;
+  }
+  if (compensate_ || safety_.enabled) sent_.push_back({now, out ? out->command : Velocity{}});  // no command: the world brakes
   return out;
 }
 
 Posture DelayedFollower::predict_own(double now) {
   const double since = own_->stamp;
-  while (!sent_.empty() && sent_.front().at < since) sent_.pop_front();  // acted before it
   Posture pose = own_->state.pose;
   Velocity v = own_->state.velocity;  // in force until the first command sent since
   double t = since;

@@ -9,7 +9,10 @@
 // follower has sent since that state (each from the time it was sent: a Smith predictor
 // with the unicycle as its model), and the reference is taken at the target sample's time
 // plus its age, with the target's path extended by eq. (1) with its velocity held. With no impairment and no compensation this is
-// exactly core::Follower.
+// exactly core::Follower, but for the safety filter (core/safety.hpp), which has the last
+// word on every command: it works on the own posture predicted over its age (whether or not
+// the tracker compensates) and the target's newest state. It is off when the reference is
+// the target itself (Spacing::onto_target(): the paper's point robots).
 
 #include <cstdint>
 #include <deque>
@@ -17,6 +20,7 @@
 
 #include "core/follower.hpp"
 #include "core/impairment.hpp"
+#include "core/safety.hpp"
 
 namespace twr::core {
 
@@ -26,12 +30,13 @@ struct LinkStats {
   std::uint64_t held_steps = 0;  ///< steps with no new own state delivered
   double own_age = 0.0;          ///< age of the own state the last step used [s]
   double target_age = 0.0;       ///< age of the newest target state at the last step [s]
+  std::uint64_t safety_binds = 0;  ///< steps whose command the safety filter changed
 };
 
 class DelayedFollower {
  public:
   /// Throws std::invalid_argument for a bad impairment (and as core::Follower does).
-  DelayedFollower(Follower follower, const Impairment& impairment, bool compensate);
+  DelayedFollower(Follower follower, const Impairment& impairment, bool compensate, SafetyConfig safety = {});
 
   /// A state of the follower itself (or of its target) reached the process at `arrived`,
   /// sent at `stamp`, both on the link's clock axis (sim time in lockstep).
@@ -44,6 +49,7 @@ class DelayedFollower {
 
   const Follower& follower() const noexcept { return follower_; }
   bool compensating() const noexcept { return compensate_; }
+  const SafetyConfig& safety() const noexcept { return safety_; }
   const LinkStats& stats() const noexcept { return stats_; }
 
  private:
@@ -53,6 +59,9 @@ class DelayedFollower {
   };
   Follower follower_;
   bool compensate_;
+  SafetyConfig safety_;
+  std::optional<double> last_now_;
+  double period_ = 0.0;  // between the last two steps [s]
   DelayLine<Stamped> own_line_, target_line_;
   struct Sent {
     double at;
@@ -62,6 +71,7 @@ class DelayedFollower {
   Posture predict_own(double now);
 
   std::optional<Stamped> own_, target_;
+  std::optional<FollowerStep> last_;  // before the safety filter
   std::deque<Sent> sent_;  // commands sent since the own state in use, oldest first
   bool fresh_own_ = false;
   LinkStats stats_;

@@ -21,12 +21,43 @@ bool resting(const TargetSample& a) { return a.velocity.u == 0.0 && a.velocity.r
 
 }  // namespace
 
+SpacingPolicy parse_spacing_policy(std::string_view name) {
+  if (name == "auto") return SpacingPolicy::kAuto;
+  if (name == "headway") return SpacingPolicy::kHeadway;
+  if (name == "path-delay") return SpacingPolicy::kPathDelay;
+  throw std::invalid_argument("spacing policy must be auto, headway or path-delay (got \"" + std::string(name) +
+                              "\")");
+}
+
+std::string_view to_string(SpacingPolicy policy) {
+  switch (policy) {
+    case SpacingPolicy::kAuto:
+      return "auto";
+    case SpacingPolicy::kHeadway:
+      return "headway";
+    case SpacingPolicy::kPathDelay:
+      return "path-delay";
+  }
+  return "?";
+}
+
+SpacingPolicy Spacing::resolved() const noexcept {
+  if (policy != SpacingPolicy::kAuto) return policy;
+  return gap_s > 0.0 && std::isfinite(gap_s) ? SpacingPolicy::kHeadway : SpacingPolicy::kPathDelay;
+}
+
+bool Spacing::onto_target() const noexcept {
+  return resolved() == SpacingPolicy::kPathDelay && gap_s == 0.0 && d0 == 0.0;
+}
+
 void Spacing::validate() const {
   std::ostringstream msg;
   if (std::isnan(gap_s) || gap_s < 0.0) {
     msg << "gap_s must be >= 0 (got " << gap_s << ")";
   } else if (!std::isfinite(d0) || d0 < 0.0) {
     msg << "d0 must be finite and >= 0 (got " << d0 << ")";
+  } else if (resolved() == SpacingPolicy::kHeadway && !(gap_s > 0.0 && std::isfinite(gap_s))) {
+    msg << "gap_s must be finite and > 0 for the headway policy (got " << gap_s << ")";
   } else {
     return;
   }
@@ -171,6 +202,43 @@ std::optional<Reference> PathHistory::reference_in(const View& v, const Spacing&
   ref.pose = lerp(a.sample.pose, b.sample.pose, (s_goal - a.s) / ds);
   ref.velocity = {u_b, u_b * kappa};
   return ref;
+}
+
+std::optional<PathHistory::End> PathHistory::newest() const noexcept {
+  if (size_ == 0) return std::nullopt;
+  const Entry& e = at(size_ - 1);
+  return End{e.sample, e.s};
+}
+
+std::optional<PathHistory::Point> PathHistory::point_at(double s) const noexcept {
+  if (size_ == 0 || !std::isfinite(s)) return std::nullopt;
+  const Entry& first = at(0);
+  const Entry& last = at(size_ - 1);
+  if (s < first.s) {
+    const Posture& p0 = has_start_ ? start_ : first.sample.pose;
+    const double back = s - first.s;
+    return Point{{p0.x + back * std::cos(p0.psi), p0.y + back * std::sin(p0.psi), p0.psi}, 0.0};
+  }
+  if (s >= last.s) {
+    const Velocity& v = last.sample.velocity;
+    const double u = std::abs(v.u);
+    if (!(u > 0.0) || s == last.s) return Point{last.sample.pose, u > 0.0 ? v.r / v.u : 0.0};
+    return Point{integrate_exact(last.sample.pose, v, (s - last.s) / u), v.r / v.u};
+  }
+  const View v{*this, nullptr};
+  const std::size_t j = last_not_above(v, s, [](const Entry& e) { return e.s; });
+  const Entry& a = v[j];
+  const Entry& b = v[j + 1];
+  const double ds = b.s - a.s;  // > 0: s(b) > s >= s(a)
+  return Point{lerp(a.sample.pose, b.sample.pose, (s - a.s) / ds), wrap_angle(b.sample.pose.psi - a.sample.pose.psi) / ds};
+}
+
+void PathHistory::prune_behind(double s) noexcept {
+  while (size_ > 2 && at(1).s <= s) {
+    head_ = (head_ + 1) % ring_.size();
+    --size_;
+    has_start_ = false;
+  }
 }
 
 void PathHistory::prune(const Spacing& spacing) noexcept {

@@ -1,6 +1,14 @@
 #pragma once
 // A follower's reference in a convoy: a point on its target's past path.
 //
+// Two spacing policies place that point (Spacing::policy; docs/spacing.md derives both):
+// - kHeadway (the default for a convoy): a constant time headway. The reference is a
+//   virtual robot on the target's path whose speed obeys the CTH law of HeadwayReference
+//   (core/headway.hpp): its gap to the target tends to d0 + gap_s * v_ref, and its speed is
+//   the target's speed through the low-pass 1 / (1 + gap_s s), string stable by design.
+// - kPathDelay (the earlier policy, kept for comparison): the min() of a time term and a
+//   distance term, below. Its kink when a target stops makes a chain string unstable.
+//
 // The target's path is parametrised by s, the distance it has travelled (integrated from
 // its published speed, so position noise does not move it). The reference is
 // the path point at
@@ -14,6 +22,8 @@
 #include <cstddef>
 #include <limits>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/posture.hpp"
@@ -21,9 +31,27 @@
 
 namespace twr::core {
 
+enum class SpacingPolicy {
+  kAuto,       ///< kHeadway when 0 < gap_s < infinity, else kPathDelay (see resolved())
+  kHeadway,    ///< constant time headway: gap d0 + gap_s * v_ref (core/headway.hpp)
+  kPathDelay,  ///< min(s_T(t - gap_s), s_T(t) - d0) along the target's path
+};
+
+/// "auto", "headway" or "path-delay"; throws std::invalid_argument naming the value.
+SpacingPolicy parse_spacing_policy(std::string_view name);
+std::string_view to_string(SpacingPolicy policy);
+
 struct Spacing {
-  double gap_s = 1.0;  ///< time gap [s], >= 0; infinity for a pure distance gap
+  double gap_s = 0.5;  ///< time gap (headway) [s], >= 0; infinity for a pure distance gap
   double d0 = 0.5;     ///< standstill (or pure) distance gap [m], >= 0
+  SpacingPolicy policy = SpacingPolicy::kAuto;
+
+  /// The policy in force: kAuto is kHeadway for a finite gap_s > 0, and kPathDelay for
+  /// gap_s = 0 (the target's own posture when d0 = 0, the paper) or gap_s = infinity.
+  SpacingPolicy resolved() const noexcept;
+  /// The reference is the target's current posture itself (path delay, gap_s = d0 = 0):
+  /// the follower is meant to converge onto its target, as in the paper.
+  bool onto_target() const noexcept;
 
   /// A pure distance gap: the point gap_m metres behind the target along its path.
   static Spacing distance(double gap_m) {
@@ -64,6 +92,23 @@ class PathHistory {
   /// newest sample's pose predicted forward at its velocity (eq. 1) to `now` (delay
   /// compensation). `now` not later than the newest sample: the same as reference().
   std::optional<Reference> reference(const Spacing& spacing, double now) const noexcept;
+
+  /// The newest sample and the distance travelled up to it; std::nullopt when empty.
+  struct End {
+    TargetSample sample;
+    double s = 0.0;
+  };
+  std::optional<End> newest() const noexcept;
+  /// The path point at travelled distance `s` and the path's curvature there [1/m]:
+  /// interpolated between samples, straight back from the start before the first sample,
+  /// and along the newest sample's arc (eq. 1 at its velocity) past the newest one.
+  struct Point {
+    Posture pose;
+    double curvature = 0.0;
+  };
+  std::optional<Point> point_at(double s) const noexcept;
+  /// Drops samples that lie wholly behind travelled distance `s` (keeps >= 2 samples).
+  void prune_behind(double s) noexcept;
 
   /// Drops samples no later reference under `spacing` can need (both terms of the min()
   /// only move forward).

@@ -42,6 +42,8 @@ class FollowerProcess {
     d.inputs_dropped = stats.own_dropped + stats.target_dropped;
     d.held_steps = stats.held_steps;
     d.input_age_s = stats.own_age;
+    d.safety_binds = stats.safety_binds;
+    d.safety_bound = step && step->safety_bound;
     if (step) {
       // The spacing error is the along-track error to the reference, x_e (eq. 8).
       if (last_t_) l2_sum_ += step->error.x_e * step->error.x_e * (own.sim_time() - *last_t_);
@@ -83,6 +85,7 @@ int main(int argc, char** argv) {
   twr::robot::NodeFlags node_flags;
   twr::cli::ControllerFlags controller;
   twr::cli::SpacingFlags spacing;
+  twr::cli::SafetyFlags safety;
   twr::cli::ImpairmentFlags impair;
   unsigned id = 1;
   std::optional<unsigned> target;
@@ -95,6 +98,7 @@ int main(int argc, char** argv) {
   twr::robot::add_node_flags(app, node_flags);
   twr::cli::add_controller_flags(app, controller);
   twr::cli::add_spacing_flags(app, spacing);
+  twr::cli::add_safety_flags(app, safety, true);
   twr::cli::add_impairment_flags(app, impair);
   try {
     app.parse(argc, argv);
@@ -107,12 +111,15 @@ int main(int argc, char** argv) {
     if (tracked == id) throw std::invalid_argument("--target must differ from --id (" + std::to_string(id) + ")");
     twr::core::Impairment link = twr::cli::impairment(impair);
     link.seed += id;  // as the offline runner does: one stream per robot
+    const twr::core::DriveLimits drive{controller.max_wheel_speed, safety.max_wheel_accel};
+    const twr::core::Spacing sp = twr::cli::spacing(spacing);
+    const twr::core::SafetyConfig filter = twr::cli::safety(safety);
     const auto make_link = [&] {
       return twr::core::DelayedFollower(
           twr::core::Follower(twr::core::Tracker(twr::cli::controller_spec(controller),
                                                  twr::cli::tracker_options(controller)),
-                              twr::cli::spacing(spacing)),
-          link, impair.compensate);
+                              sp, drive),
+          link, impair.compensate, filter);
     };
     FollowerProcess follower(make_link());
     twr::robot::NodeConfig node =

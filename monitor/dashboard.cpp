@@ -61,6 +61,10 @@ const Column kColumns[] = {
     {"health", 8, [](const RobotView& v, std::int64_t) { return std::string(health_name(v.health)); }},
     // ||e_i||_2 / ||e_(i-1)||_2 of the spacing error: above 1 it grows down the chain.
     {"L2 rat", 7, [](const RobotView& v, std::int64_t) { return fmt("%.2f", v.string_ratio); }},
+    // Steps the safety filter capped the follower's speed; "*" while it does.
+    {"safe", 7, [](const RobotView& v, std::int64_t) {
+       if (!v.status || v.leader) return std::string("-");
+       return std::to_string(v.status->safety_binds()) + (v.status->safety_bound() ? "*" : ""); }},
     // Samples dropped by the checks: states at the robot / its commands at the world.
     {"drop s/c", 9, [](const RobotView& v, std::int64_t) {
        return (v.status ? std::to_string(v.status->state_drops().total()) : std::string("-")) + "/" +

@@ -168,6 +168,11 @@ void Model::on_status(const twr::TrackerStatus& s) {
                           std::to_string(s.state_drops().total()) + " state samples dropped (" +
                           s.state_drops().last_detail().to_string() + ")");
   }
+  if (s.safety_bound() && !(v->status && v->status->safety_bound())) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "robot %u: safety filter caps its speed (gap %.2f m)", s.id(), s.gap());
+    alert(comm_now(), buf);
+  }
   v->status = s;
 }
 

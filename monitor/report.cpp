@@ -90,6 +90,7 @@ std::string json_report(const Snapshot& s, int domain, double duration_s) {
                             {"p99_minus_p50", v.status->jitter_p99_p50_us()}};
       if (!v.leader) {
         r["spacing_l2"] = v.status->spacing_l2();
+        r["safety_binds"] = v.status->safety_binds();
         r["inputs"] = {{"age_ms", v.status->input_age_ms()},
                        {"dropped", v.status->inputs_dropped()},
                        {"held_steps", v.status->held_steps()}};

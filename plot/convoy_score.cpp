@@ -23,7 +23,7 @@ int position_of(const std::map<int, const RobotTrack*>& by_id, const RobotTrack&
 }
 
 FollowerScore score_one(const RobotTrack& own, const RobotTrack& target, const core::Spacing& spacing,
-                        double t_from) {
+                        double t_from, const core::DriveLimits& drive) {
   if (own.samples.size() != target.samples.size()) {
     throw std::invalid_argument("robot " + std::to_string(own.id) + " has " + std::to_string(own.samples.size()) +
                                 " rows, its target " + std::to_string(target.id) + " " +
@@ -32,7 +32,7 @@ FollowerScore score_one(const RobotTrack& own, const RobotTrack& target, const c
   FollowerScore s;
   s.id = own.id;
   s.target = target.id;
-  core::PathHistory history(own.samples.size() + 2);
+  core::SpacingReference reference(spacing, drive, own.samples.size() + 2);
   double sum_sq = 0.0, l2_sum = 0.0;
   std::size_t n = 0;
   for (std::size_t k = 0; k < own.samples.size(); ++k) {
@@ -42,15 +42,16 @@ FollowerScore score_one(const RobotTrack& own, const RobotTrack& target, const c
       throw std::invalid_argument("robot " + std::to_string(own.id) + " row " + std::to_string(k) + " is at t = " +
                                   std::to_string(a.t) + ", its target's at t = " + std::to_string(b.t));
     }
-    history.push({b.t, {b.x, b.y, b.psi}, {b.u, b.r}});
-    const auto ref = history.reference(spacing);
+    reference.observe({b.t, {b.x, b.y, b.psi}, {b.u, b.r}});
     const core::Posture pose{a.x, a.y, a.psi};
+    const auto ref = reference.at(pose);
     if (!ref || !core::is_finite(pose)) {
       s.finite = false;
       continue;
     }
     const core::PostureError e = core::body_frame_error(pose, ref->pose);  // eq. (8)
     if (k > 0) l2_sum += e.x_e * e.x_e * (a.t - own.samples[k - 1].t);
+    s.peak_x_e = std::max(s.peak_x_e, std::abs(e.x_e));
     if (a.t + 1e-9 < t_from) continue;
     const double d = std::hypot(e.x_e, e.y_e);
     s.max_error = std::max(s.max_error, d);
@@ -65,11 +66,26 @@ FollowerScore score_one(const RobotTrack& own, const RobotTrack& target, const c
 
 }  // namespace
 
-ConvoyScore score_convoy(const Recording& rec, const core::Spacing& spacing, double t_from) {
+double closest_approach(const Recording& rec) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < rec.robots.size(); ++i) {
+    for (std::size_t j = i + 1; j < rec.robots.size(); ++j) {
+      const auto& a = rec.robots[i].samples;
+      const auto& b = rec.robots[j].samples;
+      for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k) {
+        best = std::min(best, std::hypot(a[k].x - b[k].x, a[k].y - b[k].y));
+      }
+    }
+  }
+  return best;
+}
+
+ConvoyScore score_convoy(const Recording& rec, const core::Spacing& spacing, double t_from,
+                         core::DriveLimits drive) {
   std::map<int, const RobotTrack*> by_id;
   for (const RobotTrack& r : rec.robots) by_id[r.id] = &r;
   ConvoyScore out;
-  std::map<int, double> l2;
+  std::map<int, double> l2, peak;
   for (const RobotTrack& r : rec.robots) {
     if (r.target < 0) continue;
     const auto it = by_id.find(r.target);
@@ -77,18 +93,21 @@ ConvoyScore score_convoy(const Recording& rec, const core::Spacing& spacing, dou
       throw std::invalid_argument(rec.path + ": robot " + std::to_string(r.id) + " tracks robot " +
                                   std::to_string(r.target) + ", which is not in the recording");
     }
-    FollowerScore s = score_one(r, *it->second, spacing, t_from);
+    FollowerScore s = score_one(r, *it->second, spacing, t_from, drive);
     s.position = position_of(by_id, r);
     l2[s.id] = s.spacing_l2;
+    peak[s.id] = s.peak_x_e;
     out.followers.push_back(s);
   }
-  out.max_string_ratio = kNaN;
+  out.max_string_ratio = out.max_peak_ratio = kNaN;
   for (FollowerScore& s : out.followers) {
     const auto t = l2.find(s.target);
     s.string_ratio = t == l2.end() ? kNaN : s.spacing_l2 / t->second;
+    s.peak_ratio = t == l2.end() ? kNaN : s.peak_x_e / peak[s.target];
     if (std::isfinite(s.string_ratio) && !(out.max_string_ratio >= s.string_ratio)) {
       out.max_string_ratio = s.string_ratio;
     }
+    if (std::isfinite(s.peak_ratio) && !(out.max_peak_ratio >= s.peak_ratio)) out.max_peak_ratio = s.peak_ratio;
     out.worst_max_error = std::max(out.worst_max_error, s.max_error);
     out.worst_rms_error = std::max(out.worst_rms_error, s.rms_error);
     if (!s.finite) out.worst_max_error = out.worst_rms_error = kNaN;

@@ -1,12 +1,15 @@
 #pragma once
 // How well a recorded convoy tracked, judged from the true states alone: each follower's
 // reference is rebuilt from its target's recorded states with the convoy's spacing
-// policy (core/spacing.hpp), so an error the follower could not see (its inputs were
-// delayed or lost) is counted too.
+// policy (core/headway.hpp: the headway policy's virtual robot is replayed on the target's
+// true states), so an error the follower could not see (its inputs were delayed or lost) is
+// counted too.
 
+#include <limits>
 #include <vector>
 
-#include "core/spacing.hpp"
+#include "core/defaults.hpp"
+#include "core/headway.hpp"
 #include "plot/recording.hpp"
 
 namespace twr::plot {
@@ -23,6 +26,8 @@ struct FollowerScore {
   /// spacing_l2 over the target's (NaN when the target is the leader): above 1 the error
   /// grows down the chain (string instability).
   double string_ratio = 0.0;
+  double peak_x_e = 0.0;    ///< max |x_e| to the true reference over the whole run [m]
+  double peak_ratio = 0.0;  ///< peak_x_e over the target's (NaN when the target is the leader)
   bool finite = true;  ///< every recorded state and error was a number
 };
 
@@ -31,11 +36,20 @@ struct ConvoyScore {
   double worst_max_error = 0.0;          ///< over the followers [m]
   double worst_rms_error = 0.0;          ///< [m]
   double max_string_ratio = 0.0;         ///< NaN with fewer than two followers in a chain
+  double max_peak_ratio = 0.0;           ///< the same for peak_x_e
 };
 
 /// Scores every follower of `rec` (a robot with a target) against `spacing`, the errors
 /// from sim time `t_from` on. Throws std::invalid_argument when a follower's target is
 /// not in the recording or its rows do not line up with the target's.
-ConvoyScore score_convoy(const Recording& rec, const core::Spacing& spacing, double t_from);
+/// Closest approach of any two robots' centres over the recording [m] (infinity with fewer
+/// than two robots). Rows are matched by index, as score_convoy matches them.
+double closest_approach(const Recording& rec);
+
+/// `drive` bounds the headway reference as the followers' did (their --max-wheel-speed and
+/// --max-wheel-accel).
+ConvoyScore score_convoy(const Recording& rec, const core::Spacing& spacing, double t_from,
+                         core::DriveLimits drive = {std::numeric_limits<double>::infinity(),
+                                                    core::kDefaultWheelAccel});
 
 }  // namespace twr::plot

@@ -294,6 +294,8 @@ void RobotNode::publish_status(const twr::RobotState& own, const Decision& d) {
   s.spacing_l2(d.spacing_l2);
   s.inputs_dropped(d.inputs_dropped);
   s.held_steps(d.held_steps);
+  s.safety_binds(d.safety_binds);
+  s.safety_bound(d.safety_bound);
   s.input_age_ms(d.input_age_s * 1e3);
   s.health(d.command.mode() == twr::TRACK ? twr::OK : twr::NO_COMMAND);
   s.detail("");

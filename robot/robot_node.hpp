@@ -51,6 +51,8 @@ struct Decision {
   double spacing_l2 = 0.0;       ///< sqrt(sum x_e^2 dt) so far [m s^0.5]
   std::uint64_t inputs_dropped = 0, held_steps = 0;
   double input_age_s = 0.0;      ///< age of the own state acted on [s]
+  std::uint64_t safety_binds = 0;  ///< steps the safety filter capped so far
+  bool safety_bound = false;       ///< it capped this command
 };
 
 /// Where the controller runs when it answers every state.

@@ -17,7 +17,7 @@ Scenario paper_scenario(int followers) {
   Scenario s;
   s.name = "paper";
   s.duration = core::kPaperDuration;
-  s.spacing = {0.0, 0.0};
+  s.spacing = {0.0, 0.0, core::SpacingPolicy::kPathDelay};
   s.robot_radius = 0.0;  // A converges onto B's posture itself: point robots, no collisions
   s.robots.push_back({0, -1, {0.0, 0.0, 0.0}});  // B, eq. (31)
   for (int i = 1; i <= followers; ++i) {
@@ -39,6 +39,19 @@ Scenario line_scenario(int followers, double spacing_m, core::LeaderProfile::Sha
   s.robots.push_back({0, -1, {0.0, 0.0, 0.0}});
   for (int i = 1; i <= followers; ++i) s.robots.push_back({i, i - 1, {-spacing_m * i, 0.0, 0.0}});
   return s;
+}
+
+core::SafetyConfig safety_config(const Scenario& scenario) {
+  core::SafetyConfig c;
+  c.enabled = scenario.safety;
+  c.min_gap = scenario.safety_min_gap;
+  c.robot_radius = scenario.robot_radius;
+  c.own_brake = c.target_brake = scenario.limits.max_wheel_accel;
+  return c;
+}
+
+core::DriveLimits drive_limits(const WheelLimits& limits) {
+  return {limits.max_wheel_speed, limits.max_wheel_accel};
 }
 
 void track_proximity(std::span<const BodyState> states, double t, Proximity& p) {
@@ -79,7 +92,11 @@ Proximity run_offline(const Scenario& scenario, const core::ControllerSpec& cont
     target[i] = it->second;
     core::Impairment link = options.impairment;
     link.seed += static_cast<std::uint64_t>(scenario.robots[i].id);
-    followers.emplace_back(core::Follower(tracker, scenario.spacing), link, options.compensate);
+    // The reference's speed bound is the trackers' own (--max-wheel-speed), as in a live
+    // follower, so that lockstep equals offline.
+    const core::DriveLimits drive{options.tracker.envelope.max_wheel_speed, scenario.limits.max_wheel_accel};
+    followers.emplace_back(core::Follower(tracker, scenario.spacing, drive), link,
+                           options.compensate, safety_config(scenario));
   }
   World world(std::move(bodies), options.dt);
   const core::LeaderProfile leader(scenario.profile, scenario.robots[0].start, duration,

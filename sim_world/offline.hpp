@@ -13,6 +13,8 @@
 #include "core/impairment.hpp"
 #include "core/posture.hpp"
 #include "core/profile.hpp"
+#include "core/headway.hpp"
+#include "core/safety.hpp"
 #include "core/spacing.hpp"
 #include "sim_world/world.hpp"
 
@@ -33,8 +35,18 @@ struct Scenario {
   core::LeaderProfile::Shape profile;  ///< the leader's; monostate is the paper's eq. (32)
   double leader_start_accel = 0.0;    ///< the leader's speed ramp from rest [m/s^2]
   core::Spacing spacing;              ///< for every follower
-  double robot_radius = 0.15;         ///< for the collision check [m]
+  double robot_radius = core::kDefaultRobotRadius;  ///< for the collision check and the safety filter [m]
+  /// Every follower's safety filter (core/safety.hpp); radius and braking come from
+  /// robot_radius and limits. Off by itself when the spacing is the target itself.
+  bool safety = true;
+  double safety_min_gap = core::kDefaultSafetyGap;  ///< [m]
 };
+
+/// The safety filter of a follower in `scenario` (and of a live follower with the same
+/// settings): its radius, the wheels' acceleration limit as both robots' braking.
+core::SafetyConfig safety_config(const Scenario& scenario);
+/// The drive's limits for a follower's headway reference.
+core::DriveLimits drive_limits(const WheelLimits& limits);
 
 /// Section IV of the paper: B (the leader, id 0) at (0, 0, 0) driving eq. (32) for 2 pi s;
 /// follower 1 (A) at (-0.5, 1, 90 deg). Further followers i > 1 start at (-0.5 i, i, 90 deg)

@@ -49,14 +49,15 @@ struct Flags {
   twr::cli::ControllerFlags controller;
   twr::cli::ProfileFlags profile;
   twr::cli::SpacingFlags spacing;
+  twr::cli::SafetyFlags safety;
   twr::cli::ImpairmentFlags impairment;
   bool spacing_given = false;
   bool wheel_speed_given = false;
 };
 
 // The world's defaults outside the paper scenario (the paper states no limits).
-constexpr double kDefaultWheelSpeed = 1.5;  // [m/s]
-constexpr double kDefaultWheelAccel = 3.0;  // [m/s^2]
+using twr::core::kDefaultWheelAccel;
+using twr::core::kDefaultWheelSpeed;
 
 twr::sim::Scenario make_scenario(const Flags& f) {
   twr::sim::Scenario s;
@@ -79,6 +80,8 @@ twr::sim::Scenario make_scenario(const Flags& f) {
   if (f.max_wheel_accel) s.limits.max_wheel_accel = *f.max_wheel_accel;
   s.limits.track_width = f.controller.track_width;
   if (f.robot_radius) s.robot_radius = *f.robot_radius;
+  s.safety = !f.safety.off;
+  s.safety_min_gap = f.safety.min_gap;
   if (f.duration) s.duration = *f.duration;
   s.leader_start_accel = twr::cli::start_accel(f.profile);
   s.limits.validate();
@@ -267,6 +270,7 @@ int main(int argc, char** argv) {
   twr::cli::add_controller_flags(app, f.controller);
   twr::cli::add_profile_flags(app, f.profile);
   twr::cli::add_spacing_flags(app, f.spacing);
+  twr::cli::add_safety_flags(app, f.safety, false);
   twr::cli::add_impairment_flags(app, f.impairment);
   app.footer(
       "Offline, the controller, profile, spacing and input impairment flags configure the in-process leader and "
@@ -279,7 +283,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return twr::cli::parse_exit(app, e);
   }
-  f.spacing_given = app.count("--gap-s") + app.count("--d0") + app.count("--gap-m") > 0;
+  f.spacing_given = app.count("--gap-s") + app.count("--d0") + app.count("--gap-m") + app.count("--spacing-policy") > 0;
   f.wheel_speed_given = app.count("--max-wheel-speed") > 0;
   f.dt_given = app.count("--dt") > 0;
   try {

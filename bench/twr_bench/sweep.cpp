@@ -15,7 +15,7 @@ using namespace detail;
 namespace {
 
 // The spacing every run uses (the followers' and the world's line defaults).
-const core::Spacing kSpacing{1.0, 0.5};
+const core::Spacing kSpacing{};
 
 SweepPoint make_point(const std::string& axis, const std::string& controller, bool compensate, double delay_ms,
                       double loss_pct) {
@@ -29,7 +29,8 @@ SweepPoint make_point(const std::string& axis, const std::string& controller, bo
 }
 
 std::string label(const SweepPoint& p) {
-  std::string s = p.axis + " " + p.controller + (p.compensate ? " +comp" : "") + ", delay " + num(p.delay_ms) +
+  std::string s = p.axis + " " + p.controller + (p.compensate ? " +comp" : "") +
+                  (p.axis == "string" ? " " + p.policy : "") + ", delay " + num(p.delay_ms) +
                   " ms, loss " + num(p.loss_pct) + " %" + (p.realtime ? ", real time" : "");
   return s;
 }
@@ -46,7 +47,8 @@ void run_point(Context& ctx, const SweepOptions& o, SweepPoint& p) {
   std::vector<std::string> world = p.realtime ? std::vector<std::string>{"--rate", num(1.0 / o.dt)}
                                               : std::vector<std::string>{"--lockstep", "--dt", num(o.dt)};
   const bool string_run = p.axis == "string";
-  const core::Spacing spacing = string_run ? core::Spacing{o.string_gap_s, o.string_d0} : kSpacing;
+  core::Spacing spacing = string_run ? core::Spacing{o.string_gap_s, o.string_d0} : kSpacing;
+  spacing.policy = core::parse_spacing_policy(p.policy);
   s.world = concat(concat(world, {"--scenario", "line", "--followers", std::to_string(followers), "--duration",
                                   num(duration), "--line-spacing", num(spacing.d0), "--record", record,
                                   "--start-timeout", "60"}),
@@ -55,6 +57,7 @@ void run_point(Context& ctx, const SweepOptions& o, SweepPoint& p) {
                                 : std::vector<std::string>{"--profile", "figure8", "--radius", "3"};
   s.leader = concat(concat(s.leader, {"--start-timeout", "60"}), dds);
   s.follower = {"--controller", p.controller, "--gap-s", num(spacing.gap_s), "--d0", num(spacing.d0),
+                "--spacing-policy", p.policy,
                 "--start-timeout", "60", "--delay", num(p.delay_ms / 1000.0),
                 "--loss", num(p.loss_pct), "--impair-seed", "1"};
   if (p.delay_ms > 0 && o.jitter_ms > 0) s.follower = concat(s.follower, {"--jitter", num(o.jitter_ms / 1000.0)});
@@ -72,7 +75,9 @@ void run_point(Context& ctx, const SweepOptions& o, SweepPoint& p) {
   p.wall_s = seconds_since(started);
   if (p.error.empty()) {
     try {
-      p.score = plot::score_convoy(plot::read_recording(record), spacing, o.settle_s);
+      const plot::Recording rec = plot::read_recording(record);
+      p.score = plot::score_convoy(rec, spacing, o.settle_s);
+      p.closest_m = plot::closest_approach(rec);
     } catch (const std::exception& e) {
       p.error = e.what();
     }
@@ -87,13 +92,15 @@ nlohmann::json point_json(const SweepPoint& p) {
   for (const plot::FollowerScore& f : p.score.followers) {
     per.push_back({{"id", f.id}, {"position", f.position}, {"max_error_m", jnum(f.max_error)},
                    {"rms_error_m", jnum(f.rms_error)}, {"spacing_l2", jnum(f.spacing_l2)},
-                   {"string_ratio", jnum(f.string_ratio)}});
+                   {"string_ratio", jnum(f.string_ratio)}, {"peak_x_e_m", jnum(f.peak_x_e)},
+                   {"peak_ratio", jnum(f.peak_ratio)}});
   }
   return {{"axis", p.axis}, {"controller", p.controller}, {"compensate", p.compensate},
           {"delay_ms", p.delay_ms}, {"loss_pct", p.loss_pct}, {"realtime", p.realtime},
           {"stable", p.stable}, {"collision", p.collision}, {"error", p.error},
           {"worst_max_error_m", jnum(p.score.worst_max_error)}, {"worst_rms_error_m", jnum(p.score.worst_rms_error)},
-          {"max_string_ratio", jnum(p.score.max_string_ratio)}, {"wall_s", p.wall_s}, {"followers", per}};
+          {"max_string_ratio", jnum(p.score.max_string_ratio)}, {"max_peak_ratio", jnum(p.score.max_peak_ratio)},
+          {"policy", p.policy}, {"closest_m", jnum(p.closest_m)}, {"wall_s", p.wall_s}, {"followers", per}};
 }
 
 std::string cell(const SweepPoint& p) {
@@ -142,10 +149,17 @@ nlohmann::json run_sweep(Context& ctx, const SweepOptions& o) {
     }
   }
   if (o.string_runs) {
-    for (const std::string& c : o.controllers) {
-      points.push_back(make_point("string", c, false, 0, 0));
-      points.push_back(make_point("string", c, false, o.string_delay_ms, 0));
-      points.push_back(make_point("string", c, true, o.string_delay_ms, 0));
+    for (const char* policy : {"headway", "path-delay"}) {
+      for (const std::string& c : o.controllers) {
+        points.push_back(make_point("string", c, false, 0, 0));
+        points.push_back(make_point("string", c, false, o.string_delay_ms, 0));
+        points.push_back(make_point("string", c, true, o.string_delay_ms, 0));
+        for (std::size_t i = points.size() - 3; i < points.size(); ++i) points[i].policy = policy;
+      }
+    }
+    if (o.realtime) {  // the headway chain's spot check in real time
+      points.push_back(make_point("string", o.controllers.front(), false, o.string_delay_ms, 0));
+      points.back().realtime = true;
     }
   }
   const auto started = SteadyClock::now();
@@ -196,24 +210,31 @@ nlohmann::json run_sweep(Context& ctx, const SweepOptions& o) {
     rt.print();
   }
   if (o.string_runs) {
-    std::vector<std::string> header{"controller", "delay [ms]", "comp"};
-    for (int i = 2; i <= o.string_followers; ++i) header.push_back("f" + std::to_string(i));
-    header.push_back("max");
+    std::vector<std::string> header{"policy", "controller", "delay [ms]", "comp", "mode"};
+    for (int i = 2; i <= std::min(o.string_followers, 10); ++i) header.push_back("f" + std::to_string(i));
+    header.push_back("max L2");
+    header.push_back("max peak");
+    header.push_back("closest [m]");
     header.push_back("worst max error [m]");
     Table st(header);
     for (const SweepPoint& p : points) {
       if (p.axis != "string") continue;
-      std::vector<std::string> row{p.controller, num(p.delay_ms), p.compensate ? "yes" : "no"};
+      std::vector<std::string> row{p.policy, p.controller, num(p.delay_ms), p.compensate ? "yes" : "no",
+                                   p.realtime ? "real time" : "lockstep"};
+      // Per link: the L2 ratio (at most 9 columns; the JSON has every link).
       for (const plot::FollowerScore& f : p.score.followers) {
-        if (f.position >= 2) row.push_back(fmt(f.string_ratio, 2));
+        if (f.position >= 2 && row.size() < 5 + 9) row.push_back(fmt(f.string_ratio, 2));
       }
-      row.resize(header.size() - 2, "-");
+      row.resize(header.size() - 4, "-");
       row.push_back(p.error.empty() ? fmt(p.score.max_string_ratio, 2) : "failed");
+      row.push_back(p.error.empty() ? fmt(p.score.max_peak_ratio, 2) : "failed");
+      row.push_back(fmt(p.closest_m, 3));
       row.push_back(fmt(p.score.worst_max_error, 3) + (p.collision ? " COLLISION" : ""));
       st.row(row);
     }
     std::printf("sweep: string stability, %d robots behind a stop-and-go leader, gap %g s, d0 %g m: "
-                "||e_i||_2 / ||e_(i-1)||_2 of the spacing error (> 1: grows down the chain)\n\n",
+                "||e_i||_2 / ||e_(i-1)||_2 of the spacing error per link, and the largest L2 and peak |x_e| "
+                "ratios over every link (> 1: grows down the chain)\n\n",
                 o.string_followers + 1, o.string_gap_s, o.string_d0);
     st.print();
   }

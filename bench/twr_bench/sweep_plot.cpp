@@ -112,31 +112,48 @@ std::vector<std::string> write_sweep_plots(const std::string& dir, const std::ve
             "Tracking error against input loss (" + chain + ")");
   bool any_string = false;
   {
+    // Per run, a block: position, L2 norm and peak of x_e, and their ratios to the target's.
     std::ofstream f = open_out(d / "string_stability.dat");
     int block = 0;
     for (const SweepPoint& p : points) {
       if (p.axis != "string" || !p.error.empty()) continue;
-      f << (block++ ? "\n\n" : "") << "# " << p.controller << " delay " << p.delay_ms << (p.compensate ? " comp" : "")
-        << "\n";
+      f << (block++ ? "\n\n" : "") << "# " << p.policy << " " << p.controller << " delay " << p.delay_ms
+        << (p.compensate ? " comp" : "") << (p.realtime ? " realtime" : "") << "\n";
       for (const plot::FollowerScore& s : p.score.followers) {
-        if (s.position >= 2) f << s.position << " " << value(s.string_ratio) << "\n";
+        f << s.position << " " << value(s.spacing_l2) << " " << value(s.peak_x_e) << " " << value(s.string_ratio)
+          << " " << value(s.peak_ratio) << "\n";
       }
       any_string = true;
     }
   }
   if (any_string) {
+    const auto series = [&](std::ostream& out, int column) {
+      int block = 0;
+      const char* sep = "";
+      for (const SweepPoint& p : points) {
+        if (p.axis != "string" || !p.error.empty()) continue;
+        out << sep << "'string_stability.dat' index " << block++ << " using 1:" << column
+            << " with linespoints lw 2 " << (p.policy == "headway" ? "dt 1" : "dt 3") << " title '" << p.policy
+            << ", " << p.controller << ", " << p.delay_ms << " ms" << (p.compensate ? " +comp" : "")
+            << (p.realtime ? " (real time)" : "") << "'";
+        sep = ", ";
+      }
+    };
+    const std::string robots = std::to_string(o.string_followers + 1);
     pngs.push_back("string_stability.png");
-    gp << "reset\nset terminal pngcairo size 900,500 font ',11'\nset output 'string_stability.png'\n"
+    gp << "reset\nset terminal pngcairo size 1000,560 font ',11'\nset output 'string_stability.png'\n"
+       << "set grid\nset key outside right\nset logscale y\nset xlabel 'position in the chain'\n"
+       << "set ylabel 'spacing error ||x_e||_2 [m s^{0.5}]'\n"
+       << "set title 'Spacing error along the chain: " << robots << " robots, stop-and-go leader'\nplot ";
+    series(gp, 2);
+    gp << "\n";
+    pngs.push_back("string_ratio.png");
+    gp << "reset\nset terminal pngcairo size 1000,560 font ',11'\nset output 'string_ratio.png'\n"
        << "set grid\nset key outside right\nset xlabel 'position in the chain'\n"
        << "set ylabel '||e_i||_2 / ||e_{i-1}||_2'\n"
-       << "set title 'String stability: spacing error L2 ratio, " << o.string_followers + 1
-       << " robots, stop-and-go leader'\nplot 1 with lines dt 2 lc 'black' title 'ratio 1'";
-    int block = 0;
-    for (const SweepPoint& p : points) {
-      if (p.axis != "string" || !p.error.empty()) continue;
-      gp << ", 'string_stability.dat' index " << block++ << " using 1:2 with linespoints lw 2 title '"
-         << p.controller << ", " << p.delay_ms << " ms" << (p.compensate ? " +comp" : "") << "'";
-    }
+       << "set title 'String stability: spacing error L2 ratio per link, " << robots
+       << " robots, stop-and-go leader'\nplot 1 with lines dt 2 lc 'black' title 'ratio 1', ";
+    series(gp, 4);
     gp << "\n";
   }
   gp.close();

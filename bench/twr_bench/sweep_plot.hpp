@@ -17,9 +17,11 @@ struct SweepPoint {
   bool compensate = false;
   double delay_ms = 0, loss_pct = 0;
   bool realtime = false;
+  std::string policy = "headway";  // the followers' --spacing-policy
   // Outcome
   std::string error;  // the run failed (not: the convoy was unstable)
   bool collision = false;
+  double closest_m = 0;  // closest approach of two robots [m] (NaN: not reported)
   bool stable = false;
   plot::ConvoyScore score;
   double wall_s = 0;

@@ -1,4 +1,5 @@
 add_executable(twr_core_test
+  headway_test.cpp
   impairment_test.cpp
   latency_test.cpp
   leader_profile_test.cpp
@@ -6,6 +7,7 @@ add_executable(twr_core_test
   pole_design_test.cpp
   posture_test.cpp
   profile_test.cpp
+  safety_test.cpp
   spacing_test.cpp
   standstill_test.cpp
   trackers_test.cpp

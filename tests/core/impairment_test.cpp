@@ -102,8 +102,11 @@ TargetSample turning_target(double t) {
 }
 
 TEST(DelayedFollower, WithoutImpairmentIsTheFollowerItself) {
+  // (The safety filter off: it would refuse this follower's reversing at the start.)
   Follower plain(las_2c(), {0.5, 0.3});
-  DelayedFollower linked(Follower(las_2c(), {0.5, 0.3}), {}, false);
+  SafetyConfig off;
+  off.enabled = false;
+  DelayedFollower linked(Follower(las_2c(), {0.5, 0.3}), {}, false, off);
   Posture own{-0.8, 0.1, 0.2};
   for (int k = 0; k <= 300; ++k) {
     const double t = k * 0.01;
@@ -127,7 +130,7 @@ TEST(DelayedFollower, CompensationSeesTheTruePresentInClosedLoop) {
   // prediction replays its own commands, so the error it acts on is its true error now;
   // and the target's path extended at constant velocity is the true path, so its
   // reference is the one an undelayed follower would use.
-  const Spacing spacing{1.0, 0.3};
+  const Spacing spacing{1.0, 0.3, SpacingPolicy::kPathDelay};
   const double dt = 0.01;
   PathHistory truth(4096);
   DelayedFollower delayed(Follower(las_2c(), spacing), {0.2, 0.0, 0.0, 1}, true);

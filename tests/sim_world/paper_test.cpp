@@ -146,10 +146,12 @@ TEST(OfflineRunner, WithoutAStartRampTheMinPolicyKinkBreaksTheChain) {
   // The same chain with the leader at 1 m/s at once: when a follower's reference switches
   // from the d0 term to the time term, its speed drops by the leader's speed change over
   // the gap (here all of 1 m/s); with 3 m/s^2 wheels the followers overshoot and reverse,
-  // and the wave grows down the chain. This pins the reason for the default ramp.
-  Scenario s = line_scenario(5, 0.5, core::CircleProfile{1.0, 3.0}, 20.0, {1.0, 0.5});
+  // and the wave grows down the chain. This pins the reason for the default ramp under the
+  // path-delay policy (without the safety filter, which refuses the reversing).
+  Scenario s = line_scenario(5, 0.5, core::CircleProfile{1.0, 3.0}, 20.0, {1.0, 0.5, core::SpacingPolicy::kPathDelay});
   s.limits.max_wheel_speed = 1.5;
   s.limits.max_wheel_accel = 3.0;
+  s.safety = false;
   double min_u = 0.0;
   double worst_last = 0.0;
   run_offline(s, core::paper_controller("2c"), {}, [&](const Row& r) {
