@@ -1,4 +1,5 @@
-// topics.hpp: topic names (DESIGN.md "Topics"): one topic per robot and kind.
+// topics.hpp: topic names (docs/design.md "Topics, types and QoS"): one topic per robot
+// and kind.
 // Profile names to use with each: state -> "state", cmd -> "cmd", status -> "status",
 // roster -> "roster" (see idl/qos_profiles.xml).
 #pragma once

@@ -1,6 +1,7 @@
-// transport.hpp: the choice of network reach for a Participant (DESIGN.md "Network
-// reach"). The default stays on this machine: loopback-only discovery, shared memory
-// for data. Reaching other hosts is an explicit choice (kUdpInterface).
+// transport.hpp: the choice of network reach for a Participant (docs/design.md
+// "Transports and network reach"). The default stays on this host: loopback-only
+// discovery, shared memory for data. Reaching other hosts is an explicit choice
+// (kUdpInterface).
 #pragma once
 
 #include <optional>
@@ -55,7 +56,8 @@ struct Transport {
   std::vector<std::string> peers;
   // UDP kinds: participant ids probed per initial peer address (Fast DDS's
   // maxInitialPeersRange). 0 keeps the XML value (32). Must be at least the number
-  // of participants on one host (DESIGN.md: the default of 4 breaks at 5+).
+  // of participants on one host (the default of 4 breaks at 5+: docs/design.md
+  // "Fast DDS behaviour the design relies on").
   unsigned max_initial_peers = 0;
   // kUdpLoopback only: the chance in percent that Fast DDS's test UDP transport drops a
   // DATA message of a user writer on send (0: the plain UDP transport). Loss on the real

@@ -58,8 +58,8 @@
        unicast initial peers; no builtin multicast. SHM carries user data.
        Fast DDS 2.9 sends a sample once per transport that can reach a reader's
        announced locators, so SHM + UDP side by side sent every sample twice
-       (DESIGN.md; measured again here: 2000 cmd samples cost 2000 extra UDP
-       datagrams). XML cannot name an SHM locator (it carries a host id only the SHM
+       (docs/design.md "Fast DDS behaviour the design relies on"; measured again:
+       2000 cmd samples cost 2000 extra UDP datagrams). XML cannot name an SHM locator (it carries a host id only the SHM
        transport knows), so comm/ sets this profile's user-data (default unicast)
        locator list to the SHM transport's own locator in code; UDP then carries
        discovery alone (checked by tests/comm: peers announce SHM user locators only). -->

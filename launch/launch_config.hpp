@@ -1,6 +1,6 @@
 #pragma once
 // What twr-convoy launches: one struct, read from a YAML file and overridden by flags.
-// The schema is in the README ("Launching a convoy"); examples are in launch/*.yaml.
+// The schema is in docs/launch.md; examples are in launch/*.yaml.
 
 #include <optional>
 #include <string>

@@ -2,12 +2,12 @@
 // The live world process: owns physics for every robot, publishes the roster and every
 // state over DDS, and steps either in lockstep with the robots or on the wall clock.
 //
-// Lockstep (DESIGN.md "Time"): the roster is fixed before step 0, and stepping starts
-// once every endpoint has matched. State k goes to every robot; a command answers it only
-// if it carries state_seq k, duplicates are ignored. The world re-sends state k every
-// resend period until every answer is in, so a lost best-effort sample only costs time.
-// No wall-clock timeout changes a result; a robot silent for silence_timeout aborts the
-// run, named.
+// Lockstep (docs/design.md "The lockstep protocol"): the roster is fixed before step 0,
+// and stepping starts once every endpoint has matched. State k goes to every robot; a
+// command answers it only if it carries state_seq k, duplicates are ignored. The world
+// re-sends state k every resend period until every answer is in, so a lost best-effort
+// sample only costs time. No wall-clock timeout changes a result; a robot silent for
+// silence_timeout aborts the run, named.
 //
 // Real-time: step k + 1 is due at t0 + (k + 1) / rate on CLOCK_MONOTONIC (absolute
 // deadlines, clock_nanosleep TIMER_ABSTIME). Each robot moves with its newest command

@@ -40,7 +40,7 @@ nlohmann::json run_soak(Context& ctx, const SoakOptions& o) {
   const double duration = o.minutes * 60.0;
   ConvoySpec s;
   s.tag = "soak-d" + std::to_string(domain);
-  // A circle big enough for the chain at 1 s gaps (README "Benchmarks").
+  // A circle big enough for the chain at 1 s gaps (docs/benchmarks.md).
   const double radius = std::max(3.0, 0.5 * (o.followers + 1));
   s.world = concat({"--rate", num(o.rate_hz), "--scenario", "line", "--followers", std::to_string(o.followers),
                     "--duration", num(duration), "--start-timeout", "60"},

@@ -1,7 +1,8 @@
 // Multi-process: 5 helper processes (twr_comm_test_writer) and this one, 6
 // participants in 6 processes on the default loopback-only profile. Every process
 // must discover all 5 others (with Fast DDS's default maxInitialPeersRange of 4,
-// participants 5+ were never discovered: DESIGN.md) and every sample must arrive.
+// participants 5+ were never discovered: docs/design.md "Fast DDS behaviour the design
+// relies on") and every sample must arrive.
 //
 // Data paths: one helper writes state from another process (in-process pairs use
 // Fast DDS's intra-process delivery, which proves nothing about transports), and

@@ -122,7 +122,8 @@ TEST(Transport, UdpOnLoopbackInterfaceDelivers) {
 // Given two participants with the default transport, when they discover each other,
 // then every discovery locator is UDPv4 on 127.0.0.1 (no multicast, no other
 // interface) and every user-data locator is shared memory, so a sample is sent once
-// (SHM) and never also over UDP (DESIGN.md: SHM + UDP side by side doubled samples).
+// (SHM) and never also over UDP (SHM + UDP side by side doubled samples: docs/design.md
+// "Fast DDS behaviour the design relies on").
 TEST(Transport, DefaultIsLoopbackDiscoveryAndShmData) {
   Participant a(TWR_TEST_DOMAIN_LOCATORS, "twr-test-locators-a");
   Participant b(TWR_TEST_DOMAIN_LOCATORS, "twr-test-locators-b");

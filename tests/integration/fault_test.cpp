@@ -71,7 +71,7 @@ TEST_F(Fault, LeaderKilledTheConvoyStopsBehindItSafely) {
   // behind their stopped targets at no less than d0 - 0.1 m, every robot at rest
   // (|u|, |r| < 0.01) within the timeout plus 2 s of the kill. (With d0 = 0.5 m a target
   // braking at the wheel limit brings its follower to within 0.3 m: the reference jumps
-  // from the time term to the distance term, README "Faults".)
+  // from the time term to the distance term, docs/faults.md.)
   const auto dir = test_dir("fault_leader_killed");
   const auto record = dir / "live.csv";
   ProcessGroup g(dir);
