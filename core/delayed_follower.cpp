@@ -68,7 +68,8 @@ std::optional<FollowerStep> DelayedFollower::step(double now) noexcept {
   } else if (!fresh_own_ && last_) {
     out = last_;
   } else {
-    out = follower_.step_held(own_->state.pose, now);
+    // On the samples' time axis (sim time): the target's sample time plus its age.
+    out = follower_.step_held(own_->state.pose, target_->state.t + stats_.target_age);
   }
   last_ = out;
   if (out && safety_.enabled) {

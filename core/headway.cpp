@@ -8,6 +8,10 @@
 namespace twr::core {
 namespace {
 constexpr double kMaxSubstep = 0.01;  // [s]
+// Standstill: behind a target at rest, a reference slower than this and this close to its
+// rest point (d0 behind the target) stops there, instead of creeping on for ever.
+constexpr double kStandstillSpeed = 0.02;  // [m/s]
+constexpr double kStandstillBand = 0.02;   // [m]
 }  // namespace
 
 void DriveLimits::validate() const {
@@ -46,10 +50,19 @@ void HeadwayReference::advance(double s_target, double u_target, double t) noexc
   const double dt = span / steps;
   const double u_t = std::max(0.0, u_target);
   for (int i = 0; i < steps; ++i) {
+    if (u_t == 0.0 && v_ < kStandstillSpeed && s_target - s_ - d0_ <= kStandstillBand) {
+      v_ = 0.0;
+      continue;
+    }
     // The gap at the sub-step's end at the present speed: the law's equilibrium is then
     // exactly d0 + h v at the time the reference is used.
     const double gap = s_target - (s_ + v_ * dt);
-    const double a = std::clamp(law(h_, d0_, gap, u_t, v_), -limits_.max_accel, limits_.max_accel);
+    // Behind a target at rest, brake at the constant rate that stops at the rest point
+    // (d0 behind it): a finite stop, where the law alone would approach it for ever.
+    const double rest = s_target - s_ - d0_;
+    const double wanted =
+        u_t == 0.0 && rest > 0.0 ? -v_ * v_ / (2.0 * rest) : law(h_, d0_, gap, u_t, v_);
+    const double a = std::clamp(wanted, -limits_.max_accel, limits_.max_accel);
     v_ = std::clamp(v_ + a * dt, 0.0, limits_.max_speed);
     s_ += v_ * dt;
     if (s_ > s_target - d0_) {  // never nearer than d0 to the target

@@ -10,8 +10,11 @@
 // so that delta' = -lambda delta. Laplace-transformed, V_r(s) / U_T(s) = 1 / (1 + h s): the
 // reference's speed is the target's through a first-order low-pass, whose gain is below 1 at
 // every frequency and whose impulse response is positive. a_r is clamped to the drive's
-// limits, v_r to [0, max_speed], and s_r never passes s_T - d0. The follower's tracker then
-// tracks the reference with v_r as its feedforward.
+// limits, v_r to [0, max_speed], and s_r never passes s_T - d0. Behind a target at rest, a
+// reference brakes at the constant rate that stops it at its rest point d0 behind (a finite
+// stop; the law alone would approach it for ever), and one below 2 cm/s within 2 cm of that
+// point stops there (standstill). The follower's tracker then tracks the reference with v_r as its
+// feedforward.
 
 #include <cstddef>
 #include <limits>

@@ -7,6 +7,7 @@
 //   twr-bench secure   the hop convoy with and without DDS Security: the latency cost
 //   twr-bench soak     a long real-time run: RSS growth per process, bursts of late steps
 //   twr-bench sweep    tracking error against injected input delay and loss; string stability
+//   twr-bench headway  smallest string-stable headway, measured offline against the analysis
 //   twr-bench all      floor, hop, scale and lockstep
 //
 // Global: --json FILE, --quick, --logs DIR, --domains A-B (default 80-99).
@@ -23,6 +24,8 @@
 
 #include "bench/twr_bench/common.hpp"
 #include "bench/twr_bench/convoy.hpp"
+#include "bench/twr_bench/headway.hpp"
+#include "core/controllers.hpp"
 #include "bench/twr_bench/floor.hpp"
 #include "bench/twr_bench/soak.hpp"
 #include "bench/twr_bench/sweep.hpp"
@@ -144,7 +147,19 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--followers", sweep_o.followers, "followers in the grid's chain")
       ->check(CLI::Range(1, 30))->capture_default_str();
   sweep_cmd->add_option("--string-followers", sweep_o.string_followers, "followers in the string-stability chain")
-      ->check(CLI::Range(2, 30))->capture_default_str();
+      ->check(CLI::Range(2, 100))->capture_default_str();
+  std::string string_policies = "headway,path-delay";
+  sweep_cmd->add_option("--string-policies", string_policies, "spacing policies of the string-stability runs")
+      ->check([](const std::string& v) {
+        for (std::size_t a = 0; a <= v.size();) {
+          const std::size_t b = std::min(v.find(',', a), v.size());
+          const std::string p = v.substr(a, b - a);
+          if (p != "headway" && p != "path-delay") return "unknown policy '" + p + "' (valid: headway, path-delay)";
+          a = b + 1;
+        }
+        return std::string();
+      })
+      ->capture_default_str();
   sweep_cmd->add_option("--string-gap-s", sweep_o.string_gap_s, "time gap of the string-stability chain [s]")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   sweep_cmd->add_option("--string-d0", sweep_o.string_d0, "standstill distance of the string-stability chain [m]")
@@ -158,6 +173,16 @@ int main(int argc, char** argv) {
   sweep_cmd->add_flag("--no-realtime", sweep_no_rt, "skip the real-time spot checks");
   sweep_cmd->add_flag("--no-string", sweep_no_string, "skip the string-stability runs");
   sweep_cmd->add_option("--out", sweep_o.out_dir, "directory of the PNGs and their data")->capture_default_str();
+
+  HeadwayOptions headway_o;
+  std::optional<std::string> headway_delays, headway_controllers;
+  auto* headway_cmd = app.add_subcommand(
+      "headway", "smallest string-stable time headway: measured with the offline runner against the "
+                 "linearised analysis (docs/spacing.md); no processes");
+  headway_cmd->add_option("--controllers", headway_controllers, "paper table rows (default 1a,1b,2c,3a,3c)");
+  headway_cmd->add_option("--delays", headway_delays, "uncompensated input delays [ms] (default 0,50,100)");
+  headway_cmd->add_option("--followers", headway_o.followers, "followers in the chain")
+      ->check(CLI::Range(2, 200))->capture_default_str();
 
   int peer_domain = 0, peer_samples = 0, peer_warmup = 0;
   double peer_rate = 100;
@@ -246,6 +271,19 @@ int main(int argc, char** argv) {
       if (soak_o.warmup_s >= soak_o.minutes * 60.0) throw std::invalid_argument("--warmup must be shorter than the run");
       out["soak"] = run_soak(ctx, soak_o);
     }
+    if (headway_cmd->parsed()) {
+      if (headway_delays) headway_o.delays_ms = parse_number_list("--delays", *headway_delays, 0, 1000);
+      if (headway_controllers) {
+        headway_o.controllers.clear();
+        for (std::size_t a = 0; a <= headway_controllers->size();) {
+          const std::size_t b = std::min(headway_controllers->find(',', a), headway_controllers->size());
+          if (b > a) headway_o.controllers.push_back(headway_controllers->substr(a, b - a));
+          a = b + 1;
+        }
+        for (const std::string& c : headway_o.controllers) twr::core::paper_controller(c);  // names the bad one
+      }
+      out["headway"] = run_headway(headway_o);
+    }
     if (sweep_cmd->parsed()) {
       if (sweep_delays) sweep_o.delays_ms = parse_number_list("--delays", *sweep_delays, 0, 10'000);
       else if (quick) sweep_o.delays_ms = {0, 100, 200};
@@ -258,6 +296,12 @@ int main(int argc, char** argv) {
         a = b + 1;
       }
       if (sweep_o.controllers.empty()) throw std::invalid_argument("--controllers: none given");
+      sweep_o.string_policies.clear();
+      for (std::size_t a = 0; a <= string_policies.size();) {
+        const std::size_t b = std::min(string_policies.find(',', a), string_policies.size());
+        if (b > a) sweep_o.string_policies.push_back(string_policies.substr(a, b - a));
+        a = b + 1;
+      }
       sweep_o.duration_s = sweep_duration.value_or(quick ? 20.0 : 30.0);
       sweep_o.settle_s = sweep_settle.value_or(quick ? 8.0 : 12.0);
       if (sweep_o.settle_s >= sweep_o.duration_s) {

@@ -149,7 +149,7 @@ nlohmann::json run_sweep(Context& ctx, const SweepOptions& o) {
     }
   }
   if (o.string_runs) {
-    for (const char* policy : {"headway", "path-delay"}) {
+    for (const std::string& policy : o.string_policies) {
       for (const std::string& c : o.controllers) {
         points.push_back(make_point("string", c, false, 0, 0));
         points.push_back(make_point("string", c, false, o.string_delay_ms, 0));

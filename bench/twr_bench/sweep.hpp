@@ -20,7 +20,8 @@ struct SweepOptions {
   int followers = 3;            // the delay and loss grid's chain
   int string_followers = 9;     // the string-stability chain (10 robots)
   double string_delay_ms = 100;  // its impaired runs
-  double string_gap_s = 1.0;    // its spacing (the grid uses the convoy's default, 1 s / 0.5 m)
+  double string_gap_s = 0.5;    // its spacing (the grid uses the convoy's default, 0.5 s / 0.5 m)
+  std::vector<std::string> string_policies{"headway", "path-delay"};
   double string_d0 = 0.5;
   double dt = 0.01;             // world step, lockstep and real time (100 Hz) [s]
   double duration_s = 30.0;     // sim time per run [s]

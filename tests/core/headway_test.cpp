@@ -39,7 +39,7 @@ TEST(HeadwayReference, StopsD0BehindAStoppedTargetAndNeverNearer) {
     nearest = std::min(nearest, d.s_target - d.ref.position());
   }
   EXPECT_GE(nearest, 0.5 - 1e-12);
-  EXPECT_NEAR(d.s_target - d.ref.position(), 0.5, 1e-4);
+  EXPECT_NEAR(d.s_target - d.ref.position(), 0.5, 1e-3);  // a constant-rate stop, then standstill
   EXPECT_NEAR(d.ref.speed(), 0.0, 1e-4);
 }
 

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "convoy_fixture.hpp"
+#include "core/spacing.hpp"
 
 namespace twr::test {
 namespace {
@@ -69,9 +70,9 @@ TEST_F(Fault, LeaderKilledTheConvoyStopsBehindItSafely) {
   // Leader + 2 followers (2c, gap 1 s, d0 1 m) on a circle; the leader is SIGKILLed at
   // about t = 4 s. Its robot is braked when its command times out; the followers stop
   // behind their stopped targets at no less than d0 - 0.1 m, every robot at rest
-  // (|u|, |r| < 0.01) within the timeout plus 2 s of the kill. (With d0 = 0.5 m a target
-  // braking at the wheel limit brings its follower to within 0.3 m: the reference jumps
-  // from the time term to the distance term, docs/faults.md.)
+  // (|u|, |r| < 0.01) within the timeout plus 1 s, plus 2 h (1 s at the default headway) per
+  // place in the chain: a headway reference behind a stopped target brakes at the constant
+  // rate that stops it d0 behind, from its gap d0 + h u (docs/spacing.md).
   const auto dir = test_dir("fault_leader_killed");
   const auto record = dir / "live.csv";
   ProcessGroup g(dir);
@@ -95,9 +96,9 @@ TEST_F(Fault, LeaderKilledTheConvoyStopsBehindItSafely) {
   while (k_brake < r0.size() && !r0[k_brake].braking) ++k_brake;
   ASSERT_LT(k_brake, r0.size());
   EXPECT_NEAR(r0[k_brake].t - t_kill, kCmdTimeout, 2 * kDt);
-  // At rest within the timeout plus 2 s, and never closer than d0 - 0.1 to the robot ahead.
-  const double t_rest = t_kill + kCmdTimeout + 2.0;
+  // At rest in time, and never closer than d0 - 0.1 to the robot ahead.
   for (const auto& [id, r] : rec.robots) {
+    const double t_rest = t_kill + kCmdTimeout + 1.0 + 2.0 * core::Spacing{}.gap_s * id;
     double settled_at = NAN;
     for (std::size_t k = 0; k < r.size(); ++k) {
       if (id > 0) {

@@ -72,7 +72,7 @@ TEST_F(Impairment, RealTimeDelayActsOnTheWallClockAndCompensationConverges) {
   g.start("monitor", with_domain({TWR_MONITOR_BIN, "--headless", "--until-finished", "--json", report.string()}));
   ASSERT_TRUE(g.wait_all(90s)) << g.report();
   ASSERT_EQ(g.exit_code("world"), 0) << g.report();
-  const auto score = plot::score_convoy(plot::read_recording(record.string()), {1.0, 0.5}, 8.0);
+  const auto score = plot::score_convoy(plot::read_recording(record.string()), core::Spacing{}, 8.0);
   ASSERT_EQ(score.followers.size(), 1u);
   std::printf("real time, 100 ms input delay, compensated: max %.4f m, rms %.4f m after 8 s\n",
               score.worst_max_error, score.worst_rms_error);
@@ -106,7 +106,7 @@ TEST_F(Impairment, TwentyPercentNetworkLossFiveRobotsCompleteTheRun) {
   double travelled = 0.0;  // the leader moved (its commands got through)
   for (const plot::Sample& s : rec.robots.at(0).samples) travelled += std::abs(s.u) * 0.01;
   EXPECT_GT(travelled, 8.0);
-  const auto score = plot::score_convoy(rec, {1.0, 0.5}, 8.0);
+  const auto score = plot::score_convoy(rec, core::Spacing{}, 8.0);
   ASSERT_EQ(score.followers.size(), 4u);
   // Reported, not bounded (the issue asks for the figure): it varies with where the
   // random losses fall.
