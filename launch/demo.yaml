@@ -17,7 +17,7 @@ leader:
 followers:
   count: 3
   controller: 2c
-  gap_s: 1.0
+  gap_s: 0.5
   d0: 0.5
 monitor:
   dashboard: true

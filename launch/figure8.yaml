@@ -1,5 +1,5 @@
 # Five robots in real time: the leader drives a figure-eight of radius 3 m at 1 m/s and
-# four followers, each tracking the one ahead with controller 2c, keep a 1 s time gap
+# four followers, each tracking the one ahead with controller 2c, keep a 0.5 s time headway
 # plus 0.5 m. The world steps at 200 Hz against the wall clock; the dashboard shows the
 # convoy live (q ends the run early).
 #
@@ -18,7 +18,7 @@ leader:
 followers:
   count: 4
   controller: 2c
-  gap_s: 1.0
+  gap_s: 0.5
   d0: 0.5
 monitor:
   dashboard: true

@@ -55,7 +55,7 @@ struct LaunchConfig {
   // Followers (all the same unless listed one by one)
   int followers = 3;
   std::string controller = "2c";
-  double gap_s = 1.0, d0 = 0.5;
+  double gap_s = 0.5, d0 = 0.5;  // core::Spacing{}'s
   ImpairmentSpec impairment;
   std::vector<FollowerSpec> follower_specs;  ///< empty: followers 1..N with the defaults
   // Monitor and output

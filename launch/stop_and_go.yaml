@@ -17,7 +17,7 @@ leader:
   args: ["--go-s", "4", "--stop-s", "2"]
 followers:
   controller: 2c
-  gap_s: 1.0
+  gap_s: 0.5
   d0: 0.5
   list:
     - {id: 1}

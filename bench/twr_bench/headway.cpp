@@ -69,9 +69,13 @@ ChainFigures chain(const std::string& controller, double h, double delay_s,
       });
   ChainFigures f;
   f.closest = near.min_distance;
+  // Links whose predecessor's figure is below 1 mm are not judged: down a long chain the
+  // error falls to the level of rounding, where a ratio says nothing.
   for (int i = 2; i <= o.followers; ++i) {
-    f.worst_l2_ratio = std::max(f.worst_l2_ratio, std::sqrt(l2[i] / l2[i - 1]));
-    f.worst_peak_ratio = std::max(f.worst_peak_ratio, peak[i] / peak[i - 1]);
+    if (std::sqrt(l2[i - 1]) >= 1e-3)
+      f.worst_l2_ratio = std::max(f.worst_l2_ratio, std::sqrt(l2[i] / l2[i - 1]));
+    if (peak[i - 1] >= 1e-3)
+      f.worst_peak_ratio = std::max(f.worst_peak_ratio, peak[i] / peak[i - 1]);
   }
   return f;
 }
@@ -103,8 +107,9 @@ nlohmann::json run_headway(const HeadwayOptions& o) {
         measured = hi;
       }
       const ChainFigures at_default = chain(c, 0.5, d / 1000.0, o);
+      const auto ratio = [](double r) { return r > 0.0 ? fmt(r, 3) : std::string("< 1 mm"); };
       t.row({c, fmt(k, 0), num(d), fmt(predicted, 3), fmt(measured, 2),
-             fmt(at_default.worst_l2_ratio, 3) + " / " + fmt(at_default.worst_peak_ratio, 3),
+             ratio(at_default.worst_l2_ratio) + " / " + ratio(at_default.worst_peak_ratio),
              fmt(at_default.closest, 3)});
       rows.push_back({{"controller", c},
                       {"k", k},
@@ -121,7 +126,9 @@ nlohmann::json run_headway(const HeadwayOptions& o) {
       "%g s, "
       "uncompensated input delay; predicted from |G(jw)| <= 1 with tau = dt + delay, measured as "
       "the "
-      "smallest h (0.01 s grid) with every link's L2 and peak |x_e| ratio <= 1\n\n",
+      "smallest h (0.01 s grid) with every link's L2 and peak |x_e| ratio <= 1 (x_e to the true "
+      "reference; "
+      "links behind an error below 1 mm are not judged)\n\n",
       o.followers, o.dt);
   t.print();
   return {{"followers", o.followers}, {"dt_s", o.dt}, {"rows", rows}};

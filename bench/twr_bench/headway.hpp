@@ -13,7 +13,7 @@ struct HeadwayOptions {
   std::vector<double> delays_ms{0, 50, 100};  // uncompensated input delay
   int followers = 10;                         // the chain behind a stop-and-go leader
   double dt = 0.01;                           // [s]
-  double duration_s = 40.0;                   // [s]
+  double duration_s = 80.0;                   // [s]: long enough for a 50-robot chain's response
   double d0 = 0.5;                            // [m]
 };
 

@@ -164,6 +164,10 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   sweep_cmd->add_option("--string-d0", sweep_o.string_d0, "standstill distance of the string-stability chain [m]")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  sweep_cmd->add_option("--grid-policy", sweep_o.grid_policy, "spacing policy of the delay and loss grid")
+      ->check(CLI::IsMember({"headway", "path-delay"}))->capture_default_str();
+  sweep_cmd->add_option("--grid-gap-s", sweep_o.grid_gap_s, "time gap of the delay and loss grid [s] (d0 0.5 m)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   sweep_cmd->add_option("--duration", sweep_duration, "sim time per run [s] (default 30; --quick 20)")
       ->check(CLI::PositiveNumber);
   sweep_cmd->add_option("--settle", sweep_settle, "errors count from this sim time on [s] (default 12; --quick 8)")
@@ -183,6 +187,8 @@ int main(int argc, char** argv) {
   headway_cmd->add_option("--delays", headway_delays, "uncompensated input delays [ms] (default 0,50,100)");
   headway_cmd->add_option("--followers", headway_o.followers, "followers in the chain")
       ->check(CLI::Range(2, 200))->capture_default_str();
+  headway_cmd->add_option("--duration", headway_o.duration_s, "sim time per run [s]")
+      ->check(CLI::Range(1.0, 3600.0))->capture_default_str();
 
   int peer_domain = 0, peer_samples = 0, peer_warmup = 0;
   double peer_rate = 100;

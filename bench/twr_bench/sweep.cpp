@@ -14,8 +14,6 @@ using namespace detail;
 
 namespace {
 
-// The spacing every run uses (the followers' and the world's line defaults).
-const core::Spacing kSpacing{};
 
 SweepPoint make_point(const std::string& axis, const std::string& controller, bool compensate, double delay_ms,
                       double loss_pct) {
@@ -47,8 +45,8 @@ void run_point(Context& ctx, const SweepOptions& o, SweepPoint& p) {
   std::vector<std::string> world = p.realtime ? std::vector<std::string>{"--rate", num(1.0 / o.dt)}
                                               : std::vector<std::string>{"--lockstep", "--dt", num(o.dt)};
   const bool string_run = p.axis == "string";
-  core::Spacing spacing = string_run ? core::Spacing{o.string_gap_s, o.string_d0} : kSpacing;
-  spacing.policy = core::parse_spacing_policy(p.policy);
+  core::Spacing spacing = string_run ? core::Spacing{o.string_gap_s, o.string_d0} : core::Spacing{o.grid_gap_s, 0.5};
+  spacing.policy = core::parse_spacing_policy(string_run ? p.policy : o.grid_policy);
   s.world = concat(concat(world, {"--scenario", "line", "--followers", std::to_string(followers), "--duration",
                                   num(duration), "--line-spacing", num(spacing.d0), "--record", record,
                                   "--start-timeout", "60"}),
@@ -57,7 +55,7 @@ void run_point(Context& ctx, const SweepOptions& o, SweepPoint& p) {
                                 : std::vector<std::string>{"--profile", "figure8", "--radius", "3"};
   s.leader = concat(concat(s.leader, {"--start-timeout", "60"}), dds);
   s.follower = {"--controller", p.controller, "--gap-s", num(spacing.gap_s), "--d0", num(spacing.d0),
-                "--spacing-policy", p.policy,
+                "--spacing-policy", core::to_string(spacing.policy).data(),
                 "--start-timeout", "60", "--delay", num(p.delay_ms / 1000.0),
                 "--loss", num(p.loss_pct), "--impair-seed", "1"};
   if (p.delay_ms > 0 && o.jitter_ms > 0) s.follower = concat(s.follower, {"--jitter", num(o.jitter_ms / 1000.0)});

@@ -22,6 +22,8 @@ struct SweepOptions {
   double string_delay_ms = 100;  // its impaired runs
   double string_gap_s = 0.5;    // its spacing (the grid uses the convoy's default, 0.5 s / 0.5 m)
   std::vector<std::string> string_policies{"headway", "path-delay"};
+  std::string grid_policy = "headway";  // the delay and loss grid's spacing policy ...
+  double grid_gap_s = 0.5;              // ... and time gap (d0 0.5 m)
   double string_d0 = 0.5;
   double dt = 0.01;             // world step, lockstep and real time (100 Hz) [s]
   double duration_s = 30.0;     // sim time per run [s]

@@ -7,10 +7,11 @@ target_link_libraries(twr-injector PRIVATE twr_comm twr_guard CLI11::CLI11)
 twr_warnings(twr-injector)
 
 add_executable(twr_integration_test bad_input_test.cpp cli_test.cpp fault_test.cpp hosts_test.cpp impairment_test.cpp
-  launcher_test.cpp lockstep_test.cpp monitor_test.cpp process_group.cpp realtime_test.cpp secure_test.cpp)
+  launch_files_test.cpp launcher_test.cpp lockstep_test.cpp monitor_test.cpp process_group.cpp realtime_test.cpp secure_test.cpp)
 target_link_libraries(twr_integration_test PRIVATE twr_launch twr_plot nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(twr_integration_test PRIVATE
   TWR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+  TWR_LAUNCH_DIR="${PROJECT_SOURCE_DIR}/launch"
 )
 twr_program_paths(twr_integration_test twr-sim twr-leader twr-follower twr-monitor twr-convoy twr-injector)
 twr_warnings(twr_integration_test)
@@ -62,6 +63,11 @@ twr_integration_test_case(launcher.failing_child
   Launcher.AFailingChildFailsTheLaunchAndIsNamed 130 120)
 twr_integration_test_case(launcher.restart_killed_child
   Launcher.AKilledChildIsRestartedAndItsSegmentsRemoved 133 180 realtime)
+twr_integration_test_case(launch_files.stop_and_go LaunchFiles.StopAndGo 110 300)
+twr_integration_test_case(launch_files.figure8 LaunchFiles.FigureEight 111 300)
+twr_integration_test_case(launch_files.demo LaunchFiles.Demo 112 300)
+twr_integration_test_case(launch_files.chain20 LaunchFiles.ChainOfTwenty 113 300)
+twr_integration_test_case(launch_files.paper LaunchFiles.Paper 114 300)
 twr_integration_test_case(launcher.bad_yaml Launcher.BadYamlNamesFileLineAndColumn 131 60)
 twr_integration_test_case(launcher.busy_domain Launcher.RefusesABusyDomainUnlessForced 132 90)
 
