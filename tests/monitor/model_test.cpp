@@ -187,5 +187,25 @@ TEST(MonitorModel, StringRatioIsEachFollowersSpacingL2OverItsTargets) {
   EXPECT_NEAR(j["robots"][2]["spacing_l2"].get<double>(), 0.3, 1e-12);
 }
 
+TEST(MonitorModel, SafetyFilterBindsAreAlertedOnceAndReported) {
+  Model m;
+  m.on_roster(roster(true));
+  twr::TrackerStatus st;
+  st.id(2);
+  st.target(1);
+  st.gap(0.62);
+  st.safety_binds(5);
+  st.safety_bound(true);
+  m.on_status(st);
+  st.safety_binds(6);
+  m.on_status(st);  // still bound: no second alert
+  const Snapshot s = m.snapshot(0);
+  int alerts = 0;
+  for (const Alert& a : s.alerts) alerts += a.text == "robot 2: safety filter caps its speed (gap 0.62 m)";
+  EXPECT_EQ(alerts, 1);
+  const nlohmann::json j = nlohmann::json::parse(json_report(s, 1, 1.0));
+  EXPECT_EQ(j["robots"][2]["safety_binds"], 6);
+}
+
 }  // namespace
 }  // namespace twr::monitor
