@@ -9,11 +9,14 @@ namespace twr::cli {
 
 namespace {
 
-// A directory of identities made by scripts/make-pki.
+// One process's bundle, or the directory of bundles, made by scripts/make-pki.
 std::string check_security_dir(const std::string& dir) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(std::filesystem::path(dir) / "governance.p7s", ec)) {
-    return "'" + dir + "' has no governance.p7s (make one with scripts/make-pki)";
+  if (!comm::is_security_bundle(dir) &&
+      !std::filesystem::is_directory(std::filesystem::path(dir) / "bundles", ec)) {
+    return "'" + dir +
+           "' is neither a bundle (no cert.pem) nor a directory of bundles (no bundles/); make "
+           "them with scripts/make-pki";
   }
   return {};
 }
@@ -53,13 +56,15 @@ void add_dds_flags(CLI::App& app, DdsFlags& f) {
       ->check(CLI::Validator(check_ipv4_port, "A.B.C.D:PORT"))
       ->group(group);
   app.add_option("--secure", f.secure,
-                 "DDS Security: a directory made by scripts/make-pki; this process uses its own "
-                 "identity in it (PKI-DH, Access-Permissions, AES-GCM-GMAC)")
+                 "DDS Security (PKI-DH, Access-Permissions, AES-GCM-GMAC): this process's bundle "
+                 "made by scripts/make-pki (DIR/cert.pem, key.pem, permissions.p7s, "
+                 "governance.p7s, ca.pem), or the directory make-pki wrote, whose "
+                 "bundles/<this process's name> is then used")
       ->check(CLI::Validator(check_security_dir, "DIR"))
       ->group(group);
   app.add_option("--identity", f.identity,
-                 "with --secure: use this identity of DIR instead of the process's own (world, "
-                 "leader, follower-<id>, monitor)")
+                 "with --secure OUT_DIR: use the bundle of this identity instead of the "
+                 "process's own (world, leader, follower-<id>, monitor)")
       ->group(group);
 }
 
@@ -83,6 +88,10 @@ comm::Transport transport(const DdsFlags& f, const std::string& own_identity) {
   t.discovery_server = f.discovery_server;
   if (!f.identity.empty() && f.secure.empty()) {
     throw BadFlag("--identity " + f.identity + " needs --secure DIR");
+  }
+  if (!f.identity.empty() && comm::is_security_bundle(f.secure)) {
+    throw BadFlag("--identity " + f.identity + " needs --secure OUT_DIR (the directory of bundles); '" +
+                  f.secure + "' is one bundle");
   }
   if (!f.secure.empty()) {
     t.security.dir = f.secure;

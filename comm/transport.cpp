@@ -70,10 +70,21 @@ bool allows_data_sharing(const Transport& transport) {
   return transport.kind == TransportKind::kLoopback && !transport.security.enabled();
 }
 
+bool is_security_bundle(const std::string& dir) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(std::filesystem::path(dir) / "cert.pem", ec);
+}
+
+std::string security_bundle(const Security& security) {
+  if (is_security_bundle(security.dir)) return security.dir;
+  if (security.identity.empty())
+    throw std::invalid_argument("twr::comm: security needs an identity");
+  return (std::filesystem::path(security.dir) / "bundles" / security.identity).string();
+}
+
 SecurityFiles security_files(const Security& security) {
   namespace fs = std::filesystem;
-  const fs::path dir = security.dir;
-  const fs::path own = dir / security.identity;
+  const fs::path own = security_bundle(security);
   const auto existing = [](const fs::path& path) {
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) {
@@ -82,14 +93,17 @@ SecurityFiles security_files(const Security& security) {
     }
     return fs::absolute(path).lexically_normal().string();
   };
-  if (security.identity.empty())
-    throw std::invalid_argument("twr::comm: security needs an identity");
+  std::error_code ec;
+  if (!fs::is_directory(own, ec)) {
+    throw std::invalid_argument("twr::comm: security bundle '" + own.string() +
+                                "' not found (make the bundles with scripts/make-pki)");
+  }
   SecurityFiles f;
-  f.identity_ca = existing(dir / "ca" / "cert.pem");
+  f.identity_ca = existing(own / "ca.pem");
   f.identity_certificate = existing(own / "cert.pem");
   f.private_key = existing(own / "key.pem");
   f.permissions_ca = f.identity_ca;
-  f.governance = existing(dir / "governance.p7s");
+  f.governance = existing(own / "governance.p7s");
   f.permissions = existing(own / "permissions.p7s");
   return f;
 }

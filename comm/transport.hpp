@@ -25,17 +25,25 @@ enum class TransportKind {
 };
 
 // DDS Security with Fast DDS's builtin plugins (PKI-DH authentication, Access-Permissions,
-// AES-GCM-GMAC). `dir` is a directory made by scripts/make-pki:
-//   dir/ca/cert.pem                  identity CA and permissions CA
-//   dir/governance.p7s               governance, signed by the CA
-//   dir/<identity>/cert.pem key.pem  this participant's identity
-//   dir/<identity>/permissions.p7s   its permissions, signed by the CA
-// Empty `dir`: security off.
+// AES-GCM-GMAC). `dir` is one process's bundle made by scripts/make-pki:
+//   dir/cert.pem key.pem   this participant's identity
+//   dir/permissions.p7s    its permissions, signed by the CA
+//   dir/governance.p7s     the governance, signed by the CA
+//   dir/ca.pem             the identity and permissions CA's certificate
+// or the directory scripts/make-pki wrote (no cert.pem in it), whose
+// bundles/<identity> is then used. Empty `dir`: security off.
 struct Security {
   std::string dir;
   std::string identity;  // "world", "leader", "follower-<id>", "monitor"
   bool enabled() const { return !dir.empty(); }
 };
+
+// Whether `dir` is one process's bundle (it holds cert.pem) rather than the directory
+// scripts/make-pki wrote (which holds bundles/).
+bool is_security_bundle(const std::string& dir);
+
+// The bundle a Security uses: `dir` itself if it is a bundle, else dir/bundles/<identity>.
+std::string security_bundle(const Security& security);
 
 // The files of a Security, in the order Fast DDS's properties name them.
 struct SecurityFiles {

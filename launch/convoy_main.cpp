@@ -67,6 +67,14 @@ std::string write_world_file(const LaunchConfig& c, const fs::path& dir) {
   return path.string();
 }
 
+// A child's DDS flags: the convoy's, and under security only the child's own bundle.
+std::vector<std::string> dds_of(const LaunchConfig& c, const std::vector<std::string>& dds,
+                                const std::string& child) {
+  std::vector<std::string> out = dds;
+  if (!c.security.empty()) out.insert(out.end(), {"--secure", twr::launch::security_bundle_of(c, child)});
+  return out;
+}
+
 std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::path& dir) {
   using twr::launch::ChildSpec;
   const auto followers = twr::launch::followers_of(c);
@@ -74,7 +82,6 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
   const std::size_t peers = std::min<std::size_t>(120, std::max<std::size_t>(32, followers.size() + 6));
   std::vector<std::string> dds{"--domain",    std::to_string(c.domain), "--transport", c.transport,
                                "--max-peers", std::to_string(peers)};
-  if (!c.security.empty()) dds.insert(dds.end(), {"--secure", c.security});
   if (!c.discovery_server.empty())
     dds.insert(dds.end(), {"--discovery-server", c.discovery_server});
   std::vector<ChildSpec> out;
@@ -92,14 +99,16 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
   }
   world.argv.insert(world.argv.end(), {"--duration", num(c.duration_s), "--monitors", "1", "--record",
                                        (dir / "world.csv").string()});
-  world.argv.insert(world.argv.end(), dds.begin(), dds.end());
+  const auto world_dds = dds_of(c, dds, "world");
+  world.argv.insert(world.argv.end(), world_dds.begin(), world_dds.end());
   world.argv.insert(world.argv.end(), c.world_args.begin(), c.world_args.end());
   out.push_back(world);
 
   ChildSpec leader{"leader", {TWR_LEADER_BIN, "--profile", c.profile, "--speed", num(c.speed),
                               "--radius", num(c.radius)}, c.leader_restart, false};
   if (!c.waypoints_file.empty()) leader.argv.insert(leader.argv.end(), {"--waypoints", c.waypoints_file});
-  leader.argv.insert(leader.argv.end(), dds.begin(), dds.end());
+  const auto leader_dds = dds_of(c, dds, "leader");
+  leader.argv.insert(leader.argv.end(), leader_dds.begin(), leader_dds.end());
   leader.argv.insert(leader.argv.end(), c.leader_args.begin(), c.leader_args.end());
   out.push_back(leader);
 
@@ -117,7 +126,8 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
                                            num(imp.loss_pct), "--impair-seed", std::to_string(imp.seed)});
       if (imp.compensate) child.argv.push_back("--compensate");
     }
-    child.argv.insert(child.argv.end(), dds.begin(), dds.end());
+    const auto follower_dds = dds_of(c, dds, child.name);
+    child.argv.insert(child.argv.end(), follower_dds.begin(), follower_dds.end());
     child.argv.insert(child.argv.end(), f.extra_args.begin(), f.extra_args.end());
     out.push_back(child);
   }
@@ -127,7 +137,8 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
   if (!c.dashboard) {
     monitor.argv.insert(monitor.argv.end(), {"--headless", "--until-finished", "--csv", (dir / "samples.csv").string()});
   }
-  monitor.argv.insert(monitor.argv.end(), dds.begin(), dds.end());
+  const auto monitor_dds = dds_of(c, dds, "monitor");
+  monitor.argv.insert(monitor.argv.end(), monitor_dds.begin(), monitor_dds.end());
   out.push_back(monitor);
   return out;
 }
@@ -240,7 +251,8 @@ int main(int argc, char** argv) {
   run_cmd
       ->add_option(
           "--secure", flags.security,
-          "DDS Security: a directory made by scripts/make-pki; each process uses its own identity")
+          "DDS Security: the directory scripts/make-pki wrote; each process gets only its own "
+          "bundle from it")
       ->check(CLI::ExistingDirectory);
   run_cmd->add_option("--discovery-server", flags.discovery_server,
                       "IPv4:PORT of a Fast DDS Discovery Server every process discovers through");

@@ -337,9 +337,10 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
     // Relative to the launch file, as leader.waypoints.
     std::filesystem::path p = r.text(*v);
     if (p.is_relative()) p = (std::filesystem::path(path).parent_path() / p).lexically_normal();
-    if (!std::filesystem::is_regular_file(p / "governance.p7s")) {
-      r.fail(v->mark,
-             "security: " + p.string() + " has no governance.p7s (make one with scripts/make-pki)");
+    if (!std::filesystem::is_directory(p / "bundles")) {
+      r.fail(v->mark, "security: " + p.string() +
+                          " has no bundles/ (give the directory scripts/make-pki wrote; each "
+                          "process gets its own bundle from it)");
     }
     c.security = p.string();
   }
@@ -453,6 +454,10 @@ std::vector<FollowerSpec> followers_of(const LaunchConfig& c) {
   return out;
 }
 
+std::string security_bundle_of(const LaunchConfig& c, const std::string& name) {
+  return (std::filesystem::path(c.security) / "bundles" / name).string();
+}
+
 void validate(const LaunchConfig& c) {
   const auto fail = [&](const std::string& what) { throw std::invalid_argument(c.source + ": " + what); };
   const auto positive = [&](double v, const char* field) {
@@ -468,6 +473,10 @@ void validate(const LaunchConfig& c) {
   };
 
   if (c.domain < 0 || c.domain > kMaxDomain) fail("domain must be in 0..232 (got " + std::to_string(c.domain) + ")");
+  if (!c.security.empty() && !std::filesystem::is_directory(std::filesystem::path(c.security) / "bundles")) {
+    fail("security: " + c.security +
+         " has no bundles/ (give the directory scripts/make-pki wrote; each process gets its own bundle from it)");
+  }
   if (!valid_transport(c.transport)) {
     fail("transport must be one of " + join(kTransports) + " (got " + in_quotes(c.transport) + ")");
   }

@@ -35,7 +35,7 @@ struct LaunchConfig {
   std::string source = "flags";  ///< the YAML file, for messages
   int domain = 0;
   std::string transport = "loopback";
-  std::string security;          ///< DDS Security directory (scripts/make-pki); empty: off
+  std::string security;          ///< directory scripts/make-pki wrote (with bundles/); empty: off
   std::string discovery_server;  ///< "IPv4:PORT" of a Fast DDS Discovery Server; empty: none
   // World
   bool lockstep = false;
@@ -73,6 +73,10 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig base = {});
 
 /// The followers to start: follower_specs, or 1..followers with the defaults.
 std::vector<FollowerSpec> followers_of(const LaunchConfig& c);
+
+/// Under security, the bundle child `name` ("world", "leader", "follower-3", "monitor")
+/// is given: <security>/bundles/<name>, and nothing else of the directory.
+std::string security_bundle_of(const LaunchConfig& c, const std::string& name);
 
 /// Checks cross-field rules (targets exist, ids unique and > 0, paper scenario with one
 /// chain, ...). Throws std::invalid_argument naming the field and value.

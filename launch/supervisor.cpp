@@ -47,6 +47,9 @@ void Supervisor::start(const ChildSpec& spec) {
   const std::string log = log_dir_ + "/" + spec.name + ".log";
   c->log.reset(std::fopen(log.c_str(), "we"));  // close-on-exec: no child inherits it
   if (!c->log) throw std::runtime_error("cannot write " + log);
+  std::string command;  // the log names what was started, flags included
+  for (const std::string& a : spec.argv) command += (command.empty() ? "" : " ") + a;
+  std::fprintf(c->log.get(), "twr-convoy: command: %s\n", command.c_str());
   spawn(*c);
   order_.push_back(spec.name);
   children_[spec.name] = std::move(c);

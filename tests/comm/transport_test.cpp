@@ -54,26 +54,45 @@ TEST(Transport, ParsesIpv4AndPort) {
   }
 }
 
-TEST(Transport, SecurityFilesAreNamedByIdentityAndAMissingOneIsNamed) {
-  const std::filesystem::path dir =
-      std::filesystem::path(::testing::TempDir()) / "twr_security_files";
-  std::filesystem::create_directories(dir / "ca");
-  std::filesystem::create_directories(dir / "follower-3");
-  for (const auto& f :
-       {dir / "ca" / "cert.pem", dir / "governance.p7s", dir / "follower-3" / "cert.pem",
-        dir / "follower-3" / "key.pem", dir / "follower-3" / "permissions.p7s"}) {
-    std::ofstream(f) << "x";
+TEST(Transport, SecurityFilesComeFromOneBundleAndAMissingOneIsNamed) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / "twr_security_files";
+  fs::remove_all(dir);
+  const fs::path bundle = dir / "bundles" / "follower-3";
+  fs::create_directories(bundle);
+  fs::create_directories(dir / "ca");
+  for (const char* name : {"ca.pem", "cert.pem", "key.pem", "permissions.p7s", "governance.p7s"}) {
+    std::ofstream(bundle / name) << "x";
   }
+  std::ofstream(dir / "ca" / "key.pem") << "the CA's key";
+  // The directory scripts/make-pki wrote: the identity's bundle in it.
+  EXPECT_FALSE(is_security_bundle(dir.string()));
   const SecurityFiles f = security_files({dir.string(), "follower-3"});
-  EXPECT_EQ(f.identity_ca, (dir / "ca" / "cert.pem").string());
+  EXPECT_EQ(f.identity_ca, (bundle / "ca.pem").string());
   EXPECT_EQ(f.permissions_ca, f.identity_ca);
-  EXPECT_EQ(f.private_key, (dir / "follower-3" / "key.pem").string());
-  EXPECT_EQ(f.permissions, (dir / "follower-3" / "permissions.p7s").string());
+  EXPECT_EQ(f.identity_certificate, (bundle / "cert.pem").string());
+  EXPECT_EQ(f.private_key, (bundle / "key.pem").string());
+  EXPECT_EQ(f.governance, (bundle / "governance.p7s").string());
+  EXPECT_EQ(f.permissions, (bundle / "permissions.p7s").string());
+  // The bundle itself: every file from it, whatever the identity.
+  EXPECT_TRUE(is_security_bundle(bundle.string()));
+  const SecurityFiles b = security_files({bundle.string(), "monitor"});
+  EXPECT_EQ(b.private_key, f.private_key);
+  EXPECT_EQ(b.governance, f.governance);
   try {
     security_files({dir.string(), "follower-4"});
     FAIL() << "a missing identity was accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("follower-4/cert.pem"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bundles/follower-4' not found"), std::string::npos)
+        << e.what();
+  }
+  fs::remove(bundle / "governance.p7s");
+  try {
+    security_files({bundle.string(), "follower-3"});
+    FAIL() << "a bundle without governance was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("follower-3/governance.p7s' not found"), std::string::npos)
+        << e.what();
   }
   Transport secure = Transport::loopback();
   secure.security = {dir.string(), "follower-3"};

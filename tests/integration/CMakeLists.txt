@@ -97,8 +97,11 @@ twr_integration_test_case(bad_input.missing_target
 # DDS Security: two PKIs made at test time (never committed), the second with another
 # CA. Domains 150-153.
 add_test(NAME secure.pki COMMAND sh -c
-  "'${PROJECT_SOURCE_DIR}/scripts/make-pki' '${CMAKE_CURRENT_BINARY_DIR}/pki' 3 'twr-test CA' && '${PROJECT_SOURCE_DIR}/scripts/make-pki' '${CMAKE_CURRENT_BINARY_DIR}/pki-other' 1 'twr-other CA'")
+  "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/pki' '${CMAKE_CURRENT_BINARY_DIR}/pki-other' && '${PROJECT_SOURCE_DIR}/scripts/make-pki' '${CMAKE_CURRENT_BINARY_DIR}/pki' 3 'twr-test CA' && '${PROJECT_SOURCE_DIR}/scripts/make-pki' '${CMAKE_CURRENT_BINARY_DIR}/pki-other' 1 'twr-other CA'")
 set_tests_properties(secure.pki PROPERTIES FIXTURES_SETUP twr_pki TIMEOUT 60 LABELS "integration")
+add_test(NAME secure.bundles COMMAND twr_integration_test
+  --gtest_filter=SecureBundles.EachBundleHoldsExactlyItsOwnCredentialsWithPrivateKeys)
+set_tests_properties(secure.bundles PROPERTIES FIXTURES_REQUIRED twr_pki TIMEOUT 30 LABELS "integration")
 twr_integration_test_case(secure.launched_convoy_converges
   Secure.LaunchedConvoyRunsAndConverges 150 120)
 twr_integration_test_case(secure.no_credentials

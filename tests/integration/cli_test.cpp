@@ -112,13 +112,21 @@ TEST(CommandLine, BadConfigurationIsNamedAndExitsWith2) {
 }
 
 TEST(CommandLine, BadDiscoveryAndSecurityFlagsAreNamedAndExitWithTwo) {
+  // A bundle is one identity: --identity cannot pick another one in it.
+  const std::filesystem::path bundle = std::filesystem::path(TWR_TEST_TMP) / "cli_bundle";
+  std::filesystem::create_directories(bundle);
+  std::ofstream(bundle / "cert.pem") << "x";
   struct Case {
     std::vector<std::string> argv;
     std::string needle;
   };
   const std::vector<Case> cases{
       {{TWR_FOLLOWER_BIN, "--id", "1", "--secure", "/nonexistent/pki"},
-       "--secure: '/nonexistent/pki' has no governance.p7s"},
+       "--secure: '/nonexistent/pki' is neither a bundle (no cert.pem) nor a directory of "
+       "bundles (no bundles/)"},
+      {{TWR_FOLLOWER_BIN, "--id", "1", "--secure", bundle.string(), "--identity", "follower-2"},
+       "--identity follower-2 needs --secure OUT_DIR (the directory of bundles); '" +
+           bundle.string() + "' is one bundle"},
       {{TWR_SIM_BIN, "--discovery-server", "10.0.0.1"}, "'10.0.0.1' is not A.B.C.D:PORT"},
       {{TWR_FOLLOWER_BIN, "--id", "1", "--multicast"},
        "--multicast needs --transport udp:<interface>"},

@@ -1,13 +1,19 @@
-// DDS Security end to end (scripts/make-pki, --secure): a secure convoy converges, and
-// processes without credentials, with another robot's identity or with a certificate
-// of another CA receive nothing and move no robot. The PKIs are made by the ctest
-// fixture "secure.pki" (tests/integration/CMakeLists.txt) in the build tree.
+// DDS Security end to end (scripts/make-pki, --secure): each process's bundle holds its
+// own credentials only, a secure convoy converges from bundles, and processes without
+// credentials, with another robot's identity or with a certificate of another CA
+// receive nothing and move no robot. The PKIs are made by the ctest fixture
+// "secure.pki" (tests/integration/CMakeLists.txt) in the build tree.
 
+#include <sys/stat.h>
+
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include "convoy_fixture.hpp"
@@ -52,15 +58,27 @@ class Secure : public ConvoyTest {
     return argv;
   }
 
+  // The bundle of identity `name` in the test PKI.
+  static std::string bundle(const std::string& name) {
+    return (std::filesystem::path(TWR_TEST_PKI) / "bundles" / name).string();
+  }
+
   // World (real time, 100 Hz, line start, `followers` robots behind the leader), leader on
-  // a circle and followers 1..followers, every one with its own identity.
+  // a circle and followers 1..followers, every one given only its own bundle.
   static void start_secure_convoy(ProcessGroup& g, const std::filesystem::path& record,
                                   int followers, double duration_s) {
-    start_convoy(
-        g,
-        secure({"--scenario", "line", "--followers", std::to_string(followers), "--rate", "100",
-                "--duration", std::to_string(duration_s), "--record", record.string()}),
-        secure({"--profile", "circle", "--radius", "3"}), secure({}), followers);
+    g.start("world", with_domain(secure(
+                         {TWR_SIM_BIN, "--start-timeout", "60", "--scenario", "line", "--followers",
+                          std::to_string(followers), "--rate", "100", "--duration",
+                          std::to_string(duration_s), "--record", record.string()},
+                         bundle("world"))));
+    g.start("leader", with_domain(secure({TWR_LEADER_BIN, "--profile", "circle", "--radius", "3"},
+                                         bundle("leader"))));
+    for (int i = 1; i <= followers; ++i) {
+      const std::string name = "follower-" + std::to_string(i);
+      g.start(name,
+              with_domain(secure({TWR_FOLLOWER_BIN, "--id", std::to_string(i)}, bundle(name))));
+    }
   }
 
   // An intruder writing robot `id`'s commands for `seconds`, with extra DDS flags.
@@ -101,6 +119,64 @@ class Secure : public ConvoyTest {
   }
 };
 
+// scripts/make-pki (run by the fixture under ctest's umask): the CA's key stays in ca/;
+// each bundle holds exactly its identity's certificate and key, its signed permissions,
+// the signed governance and the CA's certificate, readable by the owner only.
+TEST(SecureBundles, EachBundleHoldsExactlyItsOwnCredentialsWithPrivateKeys) {
+  namespace fs = std::filesystem;
+  const fs::path pki = TWR_TEST_PKI;
+  const auto mode = [](const fs::path& p) {
+    struct stat st {};
+    EXPECT_EQ(::stat(p.c_str(), &st), 0) << p;
+    return st.st_mode & 0777;
+  };
+  const std::string ca_key = read_file(pki / "ca" / "key.pem");
+  const std::string ca_cert = read_file(pki / "ca" / "cert.pem");
+  ASSERT_NE(ca_key.find("PRIVATE KEY"), std::string::npos);
+  EXPECT_EQ(mode(pki / "ca" / "key.pem"), 0600u);
+  EXPECT_EQ(mode(pki / "ca"), 0700u);
+  const std::set<std::string> names{"world",      "leader",     "follower-1",
+                                    "follower-2", "follower-3", "monitor"};
+  std::set<std::string> found;
+  for (const auto& e : fs::directory_iterator(pki / "bundles")) found.insert(e.path().filename());
+  EXPECT_EQ(found, names);
+  const std::set<std::string> files{"ca.pem", "cert.pem", "key.pem", "permissions.p7s",
+                                    "governance.p7s"};
+  std::map<std::string, std::string> keys;  // identity -> its key
+  for (const std::string& name : names) {
+    SCOPED_TRACE(name);
+    const fs::path b = pki / "bundles" / name;
+    EXPECT_EQ(mode(b), 0700u);
+    std::set<std::string> held;
+    for (const auto& e : fs::directory_iterator(b)) {
+      held.insert(e.path().filename());
+      const std::string text = read_file(e.path());
+      EXPECT_EQ(mode(e.path()) & 077, 0u) << e.path() << " is readable by group or others";
+      EXPECT_NE(text, ca_key) << e.path() << " is the CA's key";
+      if (e.path().filename() != "key.pem") {
+        EXPECT_EQ(text.find("PRIVATE KEY"), std::string::npos) << e.path() << " holds a key";
+      }
+    }
+    EXPECT_EQ(held, files);
+    EXPECT_EQ(mode(b / "key.pem"), 0600u);
+    EXPECT_EQ(read_file(b / "ca.pem"), ca_cert);
+    EXPECT_EQ(read_file(b / "governance.p7s"),
+              read_file(pki / "bundles" / "world" / "governance.p7s"));
+    // The permissions are this identity's: they grant CN=twr-<name>.
+    EXPECT_NE(
+        read_file(b / "permissions.p7s").find("<subject_name>CN=twr-" + name + "</subject_name>"),
+        std::string::npos);
+    keys[name] = read_file(b / "key.pem");
+    ASSERT_NE(keys[name].find("PRIVATE KEY"), std::string::npos);
+  }
+  // No bundle holds another identity's key.
+  for (const auto& [a, ka] : keys) {
+    for (const auto& [b, kb] : keys) {
+      if (a != b) EXPECT_NE(ka, kb) << a << " and " << b << " hold one key";
+    }
+  }
+}
+
 TEST_F(Secure, LaunchedConvoyRunsAndConverges) {
   const auto dir = test_dir("secure_launch");
   const auto yaml = dir / "convoy.yaml";
@@ -113,7 +189,20 @@ TEST_F(Secure, LaunchedConvoyRunsAndConverges) {
                      (dir / "out").string()});
   ASSERT_TRUE(g.wait_all(100s)) << g.report();
   ASSERT_EQ(g.exit_code("convoy"), 0) << g.report();
-  // Every child was given the directory and picked its own identity from it.
+  // Every child was given its own bundle, and only that (the first line of its log is
+  // its command).
+  for (const std::string name : {"world", "leader", "follower-1", "follower-2", "monitor"}) {
+    SCOPED_TRACE(name);
+    const std::string log = read_file(dir / "out" / "logs" / (name + ".log"));
+    const std::string command = log.substr(0, log.find('\n'));
+    std::istringstream words(command);
+    std::vector<std::string> argv{std::istream_iterator<std::string>(words), {}};
+    EXPECT_EQ(std::count(argv.begin(), argv.end(), "--secure"), 1) << command;
+    const auto flag = std::find(argv.begin(), argv.end(), "--secure");
+    ASSERT_TRUE(flag != argv.end() && flag + 1 != argv.end()) << command;
+    EXPECT_EQ(flag[1], bundle(name)) << command;
+    EXPECT_EQ(command.find(std::string(TWR_TEST_PKI) + "/ca"), std::string::npos) << command;
+  }
   const std::string world_log = read_file(dir / "out" / "logs" / "world.log");
   EXPECT_NE(world_log.find("every endpoint matched"), std::string::npos) << world_log;
   const nlohmann::json j = nlohmann::json::parse(read_file(dir / "out" / "summary.json"));

@@ -90,21 +90,28 @@ TEST(LaunchExamples, EachShowsWhatItsHeaderSays) {
 
 // --- Reading -------------------------------------------------------------------------
 
-TEST(LaunchFile, SecurityIsRelativeToTheFileAndNeedsAGovernance) {
+TEST(LaunchFile, SecurityIsRelativeToTheFileAndEachChildGetsItsOwnBundle) {
   const fs::path dir = fs::path(::testing::TempDir()) / "launch_security";
-  fs::create_directories(dir / "pki");
-  std::ofstream(dir / "pki" / "governance.p7s") << "signed";
+  fs::create_directories(dir / "pki" / "bundles");
+  fs::create_directories(dir / "bundle");
+  std::ofstream(dir / "bundle" / "cert.pem") << "x";
   std::ofstream(dir / "convoy.yaml") << "security: pki\ndiscovery_server: 10.0.0.1:11811\n";
   const LaunchConfig c = read_launch_file((dir / "convoy.yaml").string());
   EXPECT_EQ(c.security, (dir / "pki").lexically_normal().string());
   EXPECT_EQ(c.discovery_server, "10.0.0.1:11811");
-  std::ofstream(dir / "bad.yaml") << "security: nowhere\n";
-  try {
-    read_launch_file((dir / "bad.yaml").string());
-    FAIL() << "a security directory without governance.p7s was accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.yaml:1:11: security: "), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("has no governance.p7s"), std::string::npos) << e.what();
+  EXPECT_EQ(security_bundle_of(c, "follower-2"), (dir / "pki" / "bundles" / "follower-2").string());
+  EXPECT_EQ(security_bundle_of(c, "monitor"), (dir / "pki" / "bundles" / "monitor").string());
+  // Neither a missing directory nor one process's bundle is a convoy's PKI.
+  for (const char* bad : {"nowhere", "bundle"}) {
+    SCOPED_TRACE(bad);
+    std::ofstream(dir / "bad.yaml") << "security: " << bad << "\n";
+    try {
+      read_launch_file((dir / "bad.yaml").string());
+      FAIL() << "a security directory without bundles/ was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("bad.yaml:1:11: security: "), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("has no bundles/"), std::string::npos) << e.what();
+    }
   }
 }
 
