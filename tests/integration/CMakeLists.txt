@@ -7,7 +7,8 @@ target_link_libraries(twr-injector PRIVATE twr_comm twr_guard CLI11::CLI11)
 twr_warnings(twr-injector)
 
 add_executable(twr_integration_test bad_input_test.cpp cli_test.cpp fault_test.cpp hosts_test.cpp impairment_test.cpp
-  launcher_test.cpp lockstep_test.cpp monitor_test.cpp process_group.cpp realtime_test.cpp secure_test.cpp)
+  launcher_test.cpp lockstep_test.cpp monitor_test.cpp process_group.cpp realtime_test.cpp secure_test.cpp
+  capture_test.cpp)
 target_link_libraries(twr_integration_test PRIVATE twr_launch twr_plot nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(twr_integration_test PRIVATE
   TWR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
@@ -110,8 +111,15 @@ twr_integration_test_case(secure.impostor_identity
   Secure.Robot2sIdentityCannotWriteRobot3sCommands 152 90 realtime)
 twr_integration_test_case(secure.other_ca
   Secure.ACertificateFromAnotherCaIsRejected 153 90 realtime)
+# What the wire shows (raw socket on lo, root only: exit code 77 = skipped, the reason
+# printed). Domains 174-175.
+twr_integration_test_case(secure.capture_plain
+  Capture.WithoutSecurityTheWireShowsStatesAndTopicNames 174 120 realtime)
+twr_integration_test_case(secure.capture_secure
+  Capture.WithSecurityNoStateAndNoTopicOutsideTheHandshakeIsOnTheWire 175 120 realtime)
+set_tests_properties(secure.capture_plain secure.capture_secure PROPERTIES SKIP_RETURN_CODE 77)
 set_tests_properties(secure.launched_convoy_converges secure.no_credentials secure.impostor_identity
-  secure.other_ca PROPERTIES FIXTURES_REQUIRED twr_pki)
+  secure.other_ca secure.capture_secure PROPERTIES FIXTURES_REQUIRED twr_pki)
 
 # Across hosts: network namespaces (root only; exit code 77 = skipped, the reason
 # printed). Domains 154-155.

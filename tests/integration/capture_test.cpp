@@ -1,0 +1,222 @@
+// What an eavesdropper on the network sees: the UDP datagrams of a convoy on the
+// loopback interface, captured with a raw AF_PACKET socket (root only; the test skips
+// with the reason otherwise) and filtered on the ports of the test's DDS domain, so
+// that no other traffic is counted. Without --secure the wire shows a robot's position
+// (a state's x as its 8 little-endian bytes) and topic names; with --secure it shows
+// neither, except the topic names of each participant's permissions document, which
+// the DDS Security authentication handshake sends in the clear.
+
+#include <arpa/inet.h>
+#include <linux/if_ether.h>
+#include <linux/if_packet.h>
+#include <net/if.h>
+#include <netinet/ip.h>
+#include <netinet/udp.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <bit>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "convoy_fixture.hpp"
+
+namespace twr::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+constexpr int kSkipCode = 77;  // SKIP_RETURN_CODE in CMake
+
+// Every UDP datagram to a port in [lo, hi) on the loopback interface, from start() to
+// stop(). The socket sees each datagram twice (sent and received); both are kept.
+class LoopbackCapture {
+ public:
+  LoopbackCapture(int lo, int hi) : lo_(lo), hi_(hi) {
+    fd_ = ::socket(AF_PACKET, SOCK_DGRAM | SOCK_CLOEXEC, htons(ETH_P_IP));
+    if (fd_ < 0) {
+      error_ = errno;
+      return;
+    }
+    int rcvbuf = 8 << 20;
+    ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUFFORCE, &rcvbuf, sizeof rcvbuf);
+    sockaddr_ll addr{};
+    addr.sll_family = AF_PACKET;
+    addr.sll_protocol = htons(ETH_P_IP);
+    addr.sll_ifindex = static_cast<int>(if_nametoindex("lo"));
+    if (addr.sll_ifindex == 0 ||
+        ::bind(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
+      error_ = errno;
+      ::close(fd_);
+      fd_ = -1;
+    }
+  }
+  ~LoopbackCapture() {
+    stop();
+    if (fd_ >= 0) ::close(fd_);
+  }
+  /// errno of the socket's creation (EPERM without CAP_NET_RAW); 0 when it is open.
+  int error() const { return error_; }
+
+  void start() {
+    thread_ = std::thread([this] {
+      std::vector<unsigned char> buf(1 << 17);
+      while (!stop_) {
+        pollfd p{fd_, POLLIN, 0};
+        if (::poll(&p, 1, 100) <= 0) continue;
+        const ssize_t n = ::recv(fd_, buf.data(), buf.size(), 0);
+        if (n > 0) keep(buf.data(), static_cast<std::size_t>(n));
+      }
+    });
+  }
+  void stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  std::vector<std::string> datagrams() const {
+    std::lock_guard lock(mutex_);
+    return datagrams_;
+  }
+
+ private:
+  void keep(const unsigned char* ip, std::size_t n) {
+    if (n < sizeof(iphdr)) return;
+    iphdr h;
+    std::memcpy(&h, ip, sizeof h);
+    const std::size_t ihl = h.ihl * 4u;
+    if (h.version != 4 || h.protocol != IPPROTO_UDP || n < ihl + sizeof(udphdr)) return;
+    udphdr u;
+    std::memcpy(&u, ip + ihl, sizeof u);
+    const int port = ntohs(u.dest);
+    if (port < lo_ || port >= hi_) return;
+    std::lock_guard lock(mutex_);
+    datagrams_.emplace_back(reinterpret_cast<const char*>(ip + ihl + sizeof(udphdr)),
+                            n - ihl - sizeof(udphdr));
+  }
+
+  int lo_, hi_;
+  int fd_ = -1;
+  int error_ = 0;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+  mutable std::mutex mutex_;
+  std::vector<std::string> datagrams_;
+};
+
+// Robot 1 starts at x = -kSpacing (twr-sim --line-spacing): the first states it
+// publishes carry exactly these 8 bytes (CDR, little-endian on this host).
+constexpr double kSpacing = 0.7071234567;
+const char* const kSpacingText = "0.7071234567";
+
+std::string le_bytes(double v) {
+  static_assert(std::endian::native == std::endian::little);
+  std::string out(sizeof v, '\0');
+  std::memcpy(out.data(), &v, sizeof v);
+  return out;
+}
+
+struct Seen {
+  std::size_t datagrams = 0;
+  std::size_t with_x = 0;                   // datagrams holding robot 1's first x
+  std::size_t with_topic = 0;               // ... the name "twr/1/state"
+  std::size_t topic_outside_handshake = 0;  // ... that name outside an authentication handshake
+};
+
+Seen look(const std::vector<std::string>& datagrams) {
+  const std::string x = le_bytes(-kSpacing);
+  Seen s;
+  s.datagrams = datagrams.size();
+  for (const std::string& d : datagrams) {
+    if (d.find(x) != std::string::npos) ++s.with_x;
+    if (d.find("twr/1/state") != std::string::npos) {
+      ++s.with_topic;
+      // The PKI-DH handshake messages carry the signed permissions document as the
+      // binary property "c.perm" (DDS Security 1.1, 9.3.2.5).
+      if (d.find("c.perm") == std::string::npos) ++s.topic_outside_handshake;
+    }
+  }
+  return s;
+}
+
+class Capture : public ConvoyTest {
+ protected:
+  // World (real time, 100 Hz, 3 s), leader and follower 1 over UDP on 127.0.0.1, each
+  // with `dds(name)` appended; the datagrams on this domain's ports while they ran.
+  std::vector<std::string> run(const std::string& label,
+                               const std::function<std::vector<std::string>(std::string)>& dds) {
+    const auto dir = test_dir(label);
+    const int base = 7400 + 250 * std::stoi(test_domain());  // Fast DDS's port map
+    LoopbackCapture cap(base, base + 250);
+    if (cap.error() != 0) {
+      std::printf("SKIPPED: a raw AF_PACKET socket on lo needs CAP_NET_RAW (root): %s\n",
+                  std::strerror(cap.error()));
+      std::fflush(stdout);
+      std::_Exit(kSkipCode);
+    }
+    cap.start();
+    ProcessGroup g(dir);
+    const auto with = [&](std::vector<std::string> argv, const std::string& name) {
+      argv.insert(argv.end(), {"--transport", "udp-loopback"});
+      const auto extra = dds(name);
+      argv.insert(argv.end(), extra.begin(), extra.end());
+      return with_domain(argv);
+    };
+    g.start("world", with({TWR_SIM_BIN, "--start-timeout", "60", "--scenario", "line",
+                           "--followers", "1", "--line-spacing", kSpacingText, "--rate", "100",
+                           "--duration", "3", "--record", (dir / "live.csv").string()},
+                          "world"));
+    g.start("leader", with({TWR_LEADER_BIN, "--profile", "circle", "--radius", "3"}, "leader"));
+    g.start("follower-1", with({TWR_FOLLOWER_BIN, "--id", "1"}, "follower-1"));
+    EXPECT_TRUE(g.wait_all(90s)) << g.report();
+    cap.stop();
+    EXPECT_EQ(g.exit_code("world"), 0) << g.report();
+    // The convoy really ran: robot 1 received commands and moved off its start.
+    const Record rec = parse_record(read_file(dir / "live.csv"));
+    const auto& r = rec.robots.at(1);
+    EXPECT_GT(r.size(), 100u);
+    if (!r.empty()) {
+      EXPECT_GT(std::hypot(r.back().x - r.front().x, r.back().y - r.front().y), 0.05)
+          << "robot 1 did not move";
+    }
+    return cap.datagrams();
+  }
+};
+
+TEST_F(Capture, WithoutSecurityTheWireShowsStatesAndTopicNames) {
+  const auto datagrams =
+      run("capture_plain", [](const std::string&) { return std::vector<std::string>{}; });
+  const Seen s = look(datagrams);
+  std::printf("plain: %zu datagrams, %zu with robot 1's x, %zu with 'twr/1/state'\n", s.datagrams,
+              s.with_x, s.with_topic);
+  EXPECT_GT(s.datagrams, 100u);
+  EXPECT_GT(s.with_x, 0u);
+  EXPECT_GT(s.topic_outside_handshake, 0u);
+}
+
+TEST_F(Capture, WithSecurityNoStateAndNoTopicOutsideTheHandshakeIsOnTheWire) {
+  const auto datagrams = run("capture_secure", [](const std::string& name) {
+    return std::vector<std::string>{
+        "--secure", (std::filesystem::path(TWR_TEST_PKI) / "bundles" / name).string()};
+  });
+  const Seen s = look(datagrams);
+  std::printf(
+      "secure: %zu datagrams, %zu with robot 1's x, %zu with 'twr/1/state' (%zu outside "
+      "the handshake)\n",
+      s.datagrams, s.with_x, s.with_topic, s.topic_outside_handshake);
+  EXPECT_GT(s.datagrams, 100u);
+  EXPECT_EQ(s.with_x, 0u);
+  EXPECT_EQ(s.topic_outside_handshake, 0u);
+}
+
+}  // namespace
+}  // namespace twr::test
