@@ -98,7 +98,7 @@ void Link::sync() {
         }));
     statuses_.push_back(std::make_unique<comm::Reader<twr::TrackerStatus>>(
         participant_, comm::status_topic(id), comm::kStatusProfile, comm::ReaderOptions{},
-        [this](const twr::TrackerStatus& s) { model_.on_status(s); }));
+        [this, id](const twr::TrackerStatus& s) { model_.on_status(id, s); }));
   }
 }
 

@@ -158,10 +158,16 @@ void Model::on_command(const twr::VelocityCommand& c, std::int64_t recv_ns) {
   }
 }
 
-void Model::on_status(const twr::TrackerStatus& s) {
+void Model::on_status(std::uint32_t topic_id, const twr::TrackerStatus& s) {
   std::lock_guard lock(mutex_);
-  RobotView* v = find(s.id());
+  RobotView* v = find(topic_id);
   if (v == nullptr) return;
+  if (s.id() != topic_id) {
+    ++v->bad_samples;
+    alert(comm_now(), "robot " + std::to_string(topic_id) + ": status sample dropped (it claims id " +
+                          std::to_string(s.id()) + ")");
+    return;
+  }
   const std::uint64_t before = v->status ? v->status->state_drops().total() : 0;
   if (s.state_drops().total() > before) {
     alert(comm_now(), "robot " + std::to_string(s.id()) + ": " +

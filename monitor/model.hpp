@@ -97,7 +97,11 @@ class Model {
   void on_roster(const twr::Roster& roster);
   void on_state(const twr::RobotState& s, std::int64_t recv_ns);
   void on_command(const twr::VelocityCommand& c, std::int64_t recv_ns);
-  void on_status(const twr::TrackerStatus& s);
+  /// A status read on robot `topic_id`'s status topic: it belongs to that robot, whatever
+  /// its payload's id says (under security only robot i may write twr/i/status, but
+  /// nothing checks the id inside). A status whose id differs is counted in that robot's
+  /// bad_samples, with an alert, and not shown.
+  void on_status(std::uint32_t topic_id, const twr::TrackerStatus& s);
   void on_world(const twr::WorldStatus& w);
   /// A sample on robot `topic_id`'s topic that the link's checks dropped (`kind`: "state",
   /// "command"): counted in bad_samples, with an alert.

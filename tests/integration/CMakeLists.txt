@@ -118,8 +118,14 @@ twr_integration_test_case(secure.capture_plain
 twr_integration_test_case(secure.capture_secure
   Capture.WithSecurityNoStateAndNoTopicOutsideTheHandshakeIsOnTheWire 175 120 realtime)
 set_tests_properties(secure.capture_plain secure.capture_secure PROPERTIES SKIP_RETURN_CODE 77)
+# Read and write access control of single identities. Domains 176-177.
+twr_integration_test_case(secure.read_other_cmd
+  Secure.AFollowersIdentityCannotReadAnotherRobotsCommands 176 60)
+twr_integration_test_case(secure.monitor_writes_nothing
+  Secure.TheMonitorsIdentityCannotWriteAnything 177 90)
 set_tests_properties(secure.launched_convoy_converges secure.no_credentials secure.impostor_identity
-  secure.other_ca secure.capture_secure PROPERTIES FIXTURES_REQUIRED twr_pki)
+  secure.other_ca secure.capture_secure secure.read_other_cmd secure.monitor_writes_nothing
+  PROPERTIES FIXTURES_REQUIRED twr_pki)
 
 # Across hosts: network namespaces (root only; exit code 77 = skipped, the reason
 # printed). Domains 154-155.

@@ -265,5 +265,57 @@ TEST_F(Secure, ACertificateFromAnotherCaIsRejected) {
   expect_tracked_unharmed(parse_record(read_file(record)), 1);
 }
 
+// Read access control: robot 2's identity may not read robot 3's commands (the reader is
+// refused when it is created), while the world's identity may.
+TEST_F(Secure, AFollowersIdentityCannotReadAnotherRobotsCommands) {
+  const auto dir = test_dir("secure_read_other_cmd");
+  ProcessGroup g(dir);
+  const auto reader = [&](const std::string& identity) {
+    auto argv = intruder(3, 0.5, secure({"--read", "--identity", identity}));
+    return argv;
+  };
+  g.start("follower-2-reads", reader("follower-2"));
+  ASSERT_TRUE(g.wait_all(30s)) << g.report();
+  EXPECT_EQ(g.exit_code("follower-2-reads"), 1) << g.report();
+  EXPECT_NE(g.log("follower-2-reads").find("create_datareader failed for topic 'twr/3/cmd'"),
+            std::string::npos)
+      << g.log("follower-2-reads");
+  g.start("world-reads", reader("world"));  // the same reader where it is granted
+  ASSERT_TRUE(g.wait_all(30s)) << g.report();
+  EXPECT_EQ(g.exit_code("world-reads"), 0) << g.report();
+  EXPECT_NE(g.log("world-reads").find("done, 0 writers matched"), std::string::npos)
+      << g.log("world-reads");
+}
+
+// Write access control: the monitor's identity may write no topic at all (commands,
+// states, statuses, the roster), while the identities that own them may.
+TEST_F(Secure, TheMonitorsIdentityCannotWriteAnything) {
+  const auto dir = test_dir("secure_monitor_writes");
+  ProcessGroup g(dir);
+  const std::vector<std::pair<std::string, std::string>> topics{{"cmd", "twr/1/cmd"},
+                                                                {"state", "twr/1/state"},
+                                                                {"status", "twr/1/status"},
+                                                                {"roster", "twr/roster"}};
+  for (const auto& [kind, topic] : topics) {
+    SCOPED_TRACE(kind);
+    const std::string name = "monitor-writes-" + kind;
+    g.start(name, intruder(1, 0.3, secure({"--kind", kind, "--identity", "monitor"})));
+    ASSERT_TRUE(g.wait_all(30s)) << g.report();
+    EXPECT_EQ(g.exit_code(name), 1) << g.report();
+    EXPECT_NE(g.log(name).find("create_datawriter failed for topic '" + topic + "'"),
+              std::string::npos)
+        << g.log(name);
+  }
+  // The owners can: follower-1 its status, the world the states and the roster.
+  for (const auto& [kind, identity] : std::vector<std::pair<std::string, std::string>>{
+           {"status", "follower-1"}, {"state", "world"}, {"roster", "world"}}) {
+    SCOPED_TRACE(kind);
+    const std::string name = identity + "-writes-" + kind;
+    g.start(name, intruder(1, 0.3, secure({"--kind", kind, "--identity", identity})));
+    ASSERT_TRUE(g.wait_all(30s)) << g.report();
+    EXPECT_EQ(g.exit_code(name), 0) << g.report();
+  }
+}
+
 }  // namespace
 }  // namespace twr::test

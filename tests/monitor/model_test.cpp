@@ -141,7 +141,7 @@ TEST(MonitorModel, DropsFromStatusWorldAndItsOwnChecksAreCountedAlertedAndReport
   st.state_drops().total(3);
   st.state_drops().by_reason()[twr::DROP_WRONG_ID] = 3;
   st.state_drops().last_detail("twr/1/state: wrong id, seq 7 (last good 6)");
-  m.on_status(st);
+  m.on_status(1, st);
   twr::WorldStatus w;
   w.robots().resize(1);
   w.robots()[0].id(2);
@@ -166,6 +166,37 @@ TEST(MonitorModel, DropsFromStatusWorldAndItsOwnChecksAreCountedAlertedAndReport
   EXPECT_EQ(j["robots"][2]["cmd_drops"], 2);
 }
 
+TEST(MonitorModel, AStatusBelongsToTheRobotOfItsTopicNotToTheIdInsideIt) {
+  // Follower 3 (allowed to write twr/3/status only) writes a status claiming to be
+  // robot 1: robot 1 keeps its own status, robot 3 counts a bad sample.
+  Model m;
+  twr::Roster r = roster(true);
+  r.robots().push_back(r.robots().back());
+  r.robots().back().id(3);
+  r.robots().back().target(2);
+  m.on_roster(r);
+  twr::TrackerStatus genuine;
+  genuine.id(1);
+  genuine.commands_sent(10);
+  m.on_status(1, genuine);
+  twr::TrackerStatus forged;
+  forged.id(1);
+  forged.commands_sent(999);
+  forged.detail("forged by robot 3");
+  m.on_status(3, forged);
+  const Snapshot s = m.snapshot(0);
+  ASSERT_EQ(s.robots.size(), 4u);
+  ASSERT_TRUE(s.robots[1].status.has_value());
+  EXPECT_EQ(s.robots[1].status->commands_sent(), 10u);
+  EXPECT_EQ(s.robots[1].bad_samples, 0u);
+  EXPECT_FALSE(s.robots[3].status.has_value());
+  EXPECT_EQ(s.robots[3].bad_samples, 1u);
+  std::string alerts;
+  for (const Alert& a : s.alerts) alerts += a.text + "\n";
+  EXPECT_NE(alerts.find("robot 3: status sample dropped (it claims id 1)"), std::string::npos)
+      << alerts;
+}
+
 TEST(MonitorModel, StringRatioIsEachFollowersSpacingL2OverItsTargets) {
   // Followers 1 and 2 report the L2 norms of their spacing errors; robot 2's ratio is
   // 0.3 / 0.2, robot 1's target is the leader (no ratio).
@@ -176,7 +207,7 @@ TEST(MonitorModel, StringRatioIsEachFollowersSpacingL2OverItsTargets) {
     st.id(id);
     st.target(static_cast<std::int32_t>(id) - 1);
     st.spacing_l2(l2);
-    m.on_status(st);
+    m.on_status(id, st);
   }
   const Snapshot s = m.snapshot(0);
   EXPECT_TRUE(std::isnan(s.robots[1].string_ratio));
