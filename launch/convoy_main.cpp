@@ -15,6 +15,7 @@
 #include "cli/shutdown.hpp"
 #include "comm/participant.hpp"
 #include "comm/transport.hpp"
+#include "launch/grants.hpp"
 #include "launch/launch_config.hpp"
 #include "launch/shm_cleanup.hpp"
 #include "launch/summary.hpp"
@@ -143,8 +144,20 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
   return out;
 }
 
+// Under security, refuses a convoy whose followers the PKI does not allow to read the
+// states they track (their readers would be refused at start), naming each gap.
+void check_grants(const LaunchConfig& c) {
+  const auto missing = twr::launch::missing_grants(c);
+  if (missing.empty()) return;
+  std::string list;
+  for (const std::string& m : missing) list += (list.empty() ? "" : "; ") + m;
+  throw std::invalid_argument("security: the PKI in " + c.security + " does not grant what this convoy needs: " +
+                              list + " (make it with scripts/make-pki --launch FILE, or --targets ID:T and --retarget)");
+}
+
 int run(const LaunchConfig& c) {
   twr::launch::validate(c);
+  check_grants(c);
   if (!c.force) check_domain_free(c);
   const fs::path dir = c.out_dir;
   fs::create_directories(dir);
@@ -260,10 +273,27 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out-dir", flags.out_dir, "recordings, logs and summary");
   run_cmd->add_option("--summary", flags.summary_path, "summary JSON (default: OUT_DIR/summary.json)");
   run_cmd->add_option("--grace", flags.grace_s, "SIGTERM to SIGKILL [s]")->check(CLI::PositiveNumber);
+  CLI::App* targets_cmd = app.add_subcommand(
+      "targets", "print each follower's target and re-targeting (what scripts/make-pki --launch reads)");
+  std::string targets_file;
+  targets_cmd->add_option("file", targets_file, "launch file (YAML)")->required()->check(CLI::ExistingFile);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return twr::cli::parse_exit(app, e);
+  }
+  if (targets_cmd->parsed()) {
+    try {
+      const LaunchConfig c = twr::launch::read_launch_file(targets_file);
+      twr::launch::validate(c);
+      for (const auto& f : twr::launch::followers_of(c)) {
+        std::printf("follower %d %d %s\n", f.id, f.target.value_or(f.id - 1),
+                    twr::launch::retargets(f) ? "retarget" : "hold");
+      }
+      return 0;
+    } catch (const std::exception& e) {
+      return twr::cli::error_exit("twr-convoy", e);
+    }
   }
   try {
     LaunchConfig c = file.empty() ? LaunchConfig{} : twr::launch::read_launch_file(file);

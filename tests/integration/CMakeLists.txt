@@ -25,6 +25,7 @@ target_compile_definitions(twr_integration_test PRIVATE
   TWR_TEST_PKI="${CMAKE_CURRENT_BINARY_DIR}/pki"
   TWR_TEST_PKI_OTHER="${CMAKE_CURRENT_BINARY_DIR}/pki-other"
   TWR_DISCOVERY_SERVER_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/discovery-server"
+  TWR_MAKE_PKI="${PROJECT_SOURCE_DIR}/scripts/make-pki"
 )
 add_dependencies(twr_integration_test twr_test_cmd_writer)
 
@@ -123,9 +124,14 @@ twr_integration_test_case(secure.read_other_cmd
   Secure.AFollowersIdentityCannotReadAnotherRobotsCommands 176 60)
 twr_integration_test_case(secure.monitor_writes_nothing
   Secure.TheMonitorsIdentityCannotWriteAnything 177 90)
+# Targets the PKI does not grant. Domains 178-179.
+twr_integration_test_case(secure.ungranted_target
+  Secure.AFollowerTrackingARobotThePkiDoesNotGrantExitsOne 178 60)
+twr_integration_test_case(secure.launch_ungranted
+  Secure.TheLauncherRefusesTargetsThePkiDoesNotGrant 179 60)
 set_tests_properties(secure.launched_convoy_converges secure.no_credentials secure.impostor_identity
   secure.other_ca secure.capture_secure secure.read_other_cmd secure.monitor_writes_nothing
-  PROPERTIES FIXTURES_REQUIRED twr_pki)
+  secure.ungranted_target secure.launch_ungranted PROPERTIES FIXTURES_REQUIRED twr_pki)
 
 # Across hosts: network namespaces (root only; exit code 77 = skipped, the reason
 # printed). Domains 154-155.

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
@@ -180,10 +181,23 @@ TEST(SecureBundles, EachBundleHoldsExactlyItsOwnCredentialsWithPrivateKeys) {
 TEST_F(Secure, LaunchedConvoyRunsAndConverges) {
   const auto dir = test_dir("secure_launch");
   const auto yaml = dir / "convoy.yaml";
-  std::ofstream(yaml) << "security: " << TWR_TEST_PKI << "\n"
+  // Follower 2 re-targets on a lost target: the PKI made from the launch file grants it
+  // the chain ahead (robot 1's and the leader's states), and the launcher checks that.
+  const auto pki = dir / "pki";
+  std::ofstream(yaml) << "security: pki\n"
                       << "world: {mode: lockstep, dt: 0.005, duration_s: 10, scenario: line}\n"
                          "leader: {profile: circle, radius: 3, speed: 1}\n"
-                         "followers: {count: 2, controller: 2c, gap_s: 1, d0: 0.5}\n";
+                         "followers: {controller: 2c, gap_s: 1, d0: 0.5, list: [{id: 1}, "
+                         "{id: 2, args: [--on-target-lost, retarget]}]}\n";
+  ASSERT_EQ(std::system(("TWR_CONVOY='" + std::string(TWR_CONVOY_BIN) + "' '" +
+                         std::string(TWR_MAKE_PKI) + "' --launch '" + yaml.string() + "' '" +
+                         pki.string() + "' > '" + (dir / "make-pki.log").string() + "' 2>&1")
+                            .c_str()),
+            0)
+      << read_file(dir / "make-pki.log");
+  const std::string f2 = read_file(pki / "bundles" / "follower-2" / "permissions.p7s");
+  EXPECT_NE(f2.find("<topic>twr/1/state</topic><topic>twr/0/state</topic>"), std::string::npos)
+      << f2;
   ProcessGroup g(dir / "proc");
   g.start("convoy", {TWR_CONVOY_BIN, "run", yaml.string(), "--domain", test_domain(), "--out-dir",
                      (dir / "out").string()});
@@ -200,8 +214,8 @@ TEST_F(Secure, LaunchedConvoyRunsAndConverges) {
     EXPECT_EQ(std::count(argv.begin(), argv.end(), "--secure"), 1) << command;
     const auto flag = std::find(argv.begin(), argv.end(), "--secure");
     ASSERT_TRUE(flag != argv.end() && flag + 1 != argv.end()) << command;
-    EXPECT_EQ(flag[1], bundle(name)) << command;
-    EXPECT_EQ(command.find(std::string(TWR_TEST_PKI) + "/ca"), std::string::npos) << command;
+    EXPECT_EQ(flag[1], (pki / "bundles" / name).string()) << command;
+    EXPECT_EQ(command.find((pki / "ca").string()), std::string::npos) << command;
   }
   const std::string world_log = read_file(dir / "out" / "logs" / "world.log");
   EXPECT_NE(world_log.find("every endpoint matched"), std::string::npos) << world_log;
@@ -315,6 +329,61 @@ TEST_F(Secure, TheMonitorsIdentityCannotWriteAnything) {
     ASSERT_TRUE(g.wait_all(30s)) << g.report();
     EXPECT_EQ(g.exit_code(name), 0) << g.report();
   }
+}
+
+// make-pki grants follower i the state of robot i - 1 only: a follower told to track
+// another robot is refused its reader and exits 1; with a PKI made for that target
+// (make-pki --targets 3:1) the same follower gets its reader (and then waits for a
+// world, which this test does not start).
+TEST_F(Secure, AFollowerTrackingARobotThePkiDoesNotGrantExitsOne) {
+  const auto dir = test_dir("secure_ungranted_target");
+  const auto pki = dir / "pki";
+  ASSERT_EQ(std::system(("'" + std::string(TWR_MAKE_PKI) + "' --targets 3:1 '" + pki.string() +
+                         "' 3 > '" + (dir / "make-pki.log").string() + "' 2>&1")
+                            .c_str()),
+            0)
+      << read_file(dir / "make-pki.log");
+  ProcessGroup g(dir);
+  const auto follower = [&](const std::filesystem::path& bundle) {
+    return with_domain({TWR_FOLLOWER_BIN, "--id", "3", "--target", "1", "--start-timeout", "1",
+                        "--secure", bundle.string()});
+  };
+  g.start("default-pki", follower(std::filesystem::path(TWR_TEST_PKI) / "bundles" / "follower-3"));
+  ASSERT_TRUE(g.wait_all(30s)) << g.report();
+  EXPECT_EQ(g.exit_code("default-pki"), 1) << g.report();
+  EXPECT_NE(g.log("default-pki").find("create_datareader failed for topic 'twr/1/state'"),
+            std::string::npos)
+      << g.log("default-pki");
+  g.start("targets-pki", follower(pki / "bundles" / "follower-3"));
+  ASSERT_TRUE(g.wait_all(30s)) << g.report();
+  EXPECT_EQ(g.log("targets-pki").find("create_datareader failed"), std::string::npos)
+      << g.log("targets-pki");
+  EXPECT_NE(g.log("targets-pki").find("no state from the world"), std::string::npos)
+      << g.log("targets-pki");
+}
+
+// The launcher refuses a secure convoy whose PKI does not grant a follower the states it
+// tracks (its target's; with re-targeting the chain ahead), naming each, with exit code
+// 2 before any child starts.
+TEST_F(Secure, TheLauncherRefusesTargetsThePkiDoesNotGrant) {
+  const auto dir = test_dir("secure_launch_ungranted");
+  const auto yaml = dir / "convoy.yaml";
+  std::ofstream(yaml) << "security: " << TWR_TEST_PKI << "\n"
+                      << "world: {mode: lockstep, dt: 0.005, duration_s: 1, scenario: line}\n"
+                         "followers: {list: [{id: 1}, {id: 2, args: [--on-target-lost, "
+                         "retarget]}, {id: 3, target: 1}, {id: 4}]}\n";
+  ProcessGroup g(dir / "proc");
+  g.start("convoy", {TWR_CONVOY_BIN, "run", yaml.string(), "--domain", test_domain(), "--out-dir",
+                     (dir / "out").string()});
+  ASSERT_TRUE(g.wait_all(30s)) << g.report();
+  EXPECT_EQ(g.exit_code("convoy"), 2) << g.report();
+  const std::string log = g.log("convoy");
+  for (const char* gap : {"follower-2 may not read twr/0/state",
+                          "follower-3 may not read twr/1/state", "follower-4 has no bundle"}) {
+    EXPECT_NE(log.find(gap), std::string::npos) << gap << "\n" << log;
+  }
+  EXPECT_EQ(log.find("follower-1 may not"), std::string::npos) << log;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out" / "logs")) << "the launcher started children";
 }
 
 }  // namespace

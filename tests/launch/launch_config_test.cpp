@@ -1,3 +1,4 @@
+#include "launch/grants.hpp"
 #include "launch/launch_config.hpp"
 
 #include <gmock/gmock.h>
@@ -490,6 +491,71 @@ TEST(Validate, NamesTheLaunchFile) {
   const LaunchConfig c = read_launch_file(path);
   EXPECT_THAT([&] { validate(c); },
               ThrowsMessage<std::invalid_argument>(HasSubstr(path + ": world.scenario 'paper' requires leader.profile")));
+}
+
+// --- What a secure convoy's followers must be granted -------------------------------
+
+TEST(Grants, AFollowerReadsItsTargetAndWhenItRetargetsTheChainAhead) {
+  LaunchConfig c;
+  FollowerSpec f1, f2, f3, f4;
+  f1.id = 1;
+  f2.id = 2;
+  f2.extra_args = {"--on-target-lost", "retarget"};
+  f3.id = 3;
+  f3.target = 1;
+  f3.extra_args = {"--on-target-lost=retarget"};
+  f4.id = 4;
+  f4.extra_args = {"--on-target-lost", "hold"};
+  c.follower_specs = {f1, f2, f3, f4};
+  EXPECT_FALSE(retargets(f1));
+  EXPECT_TRUE(retargets(f2));
+  EXPECT_TRUE(retargets(f3));
+  EXPECT_FALSE(retargets(f4));
+  EXPECT_EQ(tracked_robots(c, f1), (std::vector<int>{0}));
+  EXPECT_EQ(tracked_robots(c, f2), (std::vector<int>{1, 0}));
+  EXPECT_EQ(tracked_robots(c, f3), (std::vector<int>{1, 0}));
+  EXPECT_EQ(tracked_robots(c, f4), (std::vector<int>{3}));
+}
+
+TEST(Grants, OnlySubscribeRulesGrantReading) {
+  const std::string doc =
+      "<grant><allow_rule><publish><topics><topic>twr/2/cmd</topic></topics></publish>\n"
+      "<subscribe><topics><topic>twr/2/state</topic><topic>twr/*/status</topic></topics>"
+      "</subscribe></allow_rule></grant>";
+  EXPECT_EQ(subscribe_patterns(doc), (std::vector<std::string>{"twr/2/state", "twr/*/status"}));
+  EXPECT_TRUE(subscribe_patterns("no rules").empty());
+}
+
+TEST(Grants, MissingGrantsNameEachFollowerAndTopic) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "launch_grants";
+  fs::remove_all(dir);
+  const auto grant = [&](const std::string& name, const std::string& topics) {
+    fs::create_directories(dir / "bundles" / name);
+    std::ofstream(dir / "bundles" / name / "permissions.p7s")
+        << "<subscribe><topics>" << topics << "</topics></subscribe>";
+  };
+  grant("follower-1", "<topic>twr/1/state</topic><topic>twr/0/state</topic>");
+  grant("follower-2", "<topic>twr/*</topic>");
+  grant("follower-3", "<topic>twr/2/state</topic>");
+  LaunchConfig c;
+  c.followers = 4;
+  c.security = dir.string();
+  FollowerSpec f1, f2, f3, f4;
+  f1.id = 1;
+  f2.id = 2;
+  f2.extra_args = {"--on-target-lost", "retarget"};
+  f3.id = 3;
+  f3.target = 1;
+  f4.id = 4;
+  c.follower_specs = {f1, f2, f3, f4};
+  EXPECT_EQ(
+      missing_grants(c),
+      (std::vector<std::string>{"follower-3 may not read twr/1/state",
+                                "follower-4 has no bundle (" +
+                                    (dir / "bundles" / "follower-4" / "permissions.p7s").string() +
+                                    " not found)"}));
+  c.security.clear();
+  EXPECT_TRUE(missing_grants(c).empty());  // no security: nothing to grant
 }
 
 }  // namespace
