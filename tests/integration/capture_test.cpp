@@ -25,6 +25,7 @@
 #include <cstring>
 #include <functional>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -113,9 +114,8 @@ class LoopbackCapture {
   std::vector<std::string> datagrams_;
 };
 
-// Robot 1 starts at x = -kSpacing (twr-sim --line-spacing): the first states it
-// publishes carry exactly these 8 bytes (CDR, little-endian on this host).
-constexpr double kSpacing = 0.7071234567;
+// Robot 1 starts at x = -0.7071234567 (twr-sim --line-spacing) and moves off it; the
+// world's recording holds every x it published (%.17g: the very doubles).
 const char* const kSpacingText = "0.7071234567";
 
 std::string le_bytes(double v) {
@@ -127,17 +127,22 @@ std::string le_bytes(double v) {
 
 struct Seen {
   std::size_t datagrams = 0;
-  std::size_t with_x = 0;                   // datagrams holding robot 1's first x
+  std::size_t with_x = 0;                   // datagrams holding one of robot 1's x
   std::size_t with_topic = 0;               // ... the name "twr/1/state"
   std::size_t topic_outside_handshake = 0;  // ... that name outside an authentication handshake
 };
 
-Seen look(const std::vector<std::string>& datagrams) {
-  const std::string x = le_bytes(-kSpacing);
+// `xs`: the 8-byte images (CDR, little-endian on this host) of robot 1's x.
+Seen look(const std::vector<std::string>& datagrams, const std::set<std::string>& xs) {
   Seen s;
   s.datagrams = datagrams.size();
   for (const std::string& d : datagrams) {
-    if (d.find(x) != std::string::npos) ++s.with_x;
+    for (std::size_t at = 0; at + 8 <= d.size(); ++at) {
+      if (xs.count(d.substr(at, 8))) {
+        ++s.with_x;
+        break;
+      }
+    }
     if (d.find("twr/1/state") != std::string::npos) {
       ++s.with_topic;
       // The PKI-DH handshake messages carry the signed permissions document as the
@@ -151,9 +156,10 @@ Seen look(const std::vector<std::string>& datagrams) {
 class Capture : public ConvoyTest {
  protected:
   // World (real time, 100 Hz, 3 s), leader and follower 1 over UDP on 127.0.0.1, each
-  // with `dds(name)` appended; the datagrams on this domain's ports while they ran.
-  std::vector<std::string> run(const std::string& label,
-                               const std::function<std::vector<std::string>(std::string)>& dds) {
+  // with `dds(name)` appended; what the datagrams on this domain's ports showed while
+  // they ran.
+  Seen run(const std::string& label,
+           const std::function<std::vector<std::string>(std::string)>& dds) {
     const auto dir = test_dir(label);
     const int base = 7400 + 250 * std::stoi(test_domain());  // Fast DDS's port map
     LoopbackCapture cap(base, base + 250);
@@ -184,34 +190,36 @@ class Capture : public ConvoyTest {
     const Record rec = parse_record(read_file(dir / "live.csv"));
     const auto& r = rec.robots.at(1);
     EXPECT_GT(r.size(), 100u);
+    std::set<std::string> xs;
+    for (const Sample& p : r) {
+      if (p.x != 0.0) xs.insert(le_bytes(p.x));
+    }
     if (!r.empty()) {
       EXPECT_GT(std::hypot(r.back().x - r.front().x, r.back().y - r.front().y), 0.05)
           << "robot 1 did not move";
     }
-    return cap.datagrams();
+    return look(cap.datagrams(), xs);
   }
 };
 
 TEST_F(Capture, WithoutSecurityTheWireShowsStatesAndTopicNames) {
-  const auto datagrams =
+  const Seen s =
       run("capture_plain", [](const std::string&) { return std::vector<std::string>{}; });
-  const Seen s = look(datagrams);
-  std::printf("plain: %zu datagrams, %zu with robot 1's x, %zu with 'twr/1/state'\n", s.datagrams,
-              s.with_x, s.with_topic);
+  std::printf("plain: %zu datagrams, %zu with one of robot 1's x, %zu with 'twr/1/state'\n",
+              s.datagrams, s.with_x, s.with_topic);
   EXPECT_GT(s.datagrams, 100u);
-  EXPECT_GT(s.with_x, 0u);
+  EXPECT_GT(s.with_x, 100u);  // about one state of robot 1 per world step
   EXPECT_GT(s.topic_outside_handshake, 0u);
 }
 
 TEST_F(Capture, WithSecurityNoStateAndNoTopicOutsideTheHandshakeIsOnTheWire) {
-  const auto datagrams = run("capture_secure", [](const std::string& name) {
+  const Seen s = run("capture_secure", [](const std::string& name) {
     return std::vector<std::string>{
         "--secure", (std::filesystem::path(TWR_TEST_PKI) / "bundles" / name).string()};
   });
-  const Seen s = look(datagrams);
   std::printf(
-      "secure: %zu datagrams, %zu with robot 1's x, %zu with 'twr/1/state' (%zu outside "
-      "the handshake)\n",
+      "secure: %zu datagrams, %zu with one of robot 1's x, %zu with 'twr/1/state' (%zu "
+      "outside the handshake)\n",
       s.datagrams, s.with_x, s.with_topic, s.topic_outside_handshake);
   EXPECT_GT(s.datagrams, 100u);
   EXPECT_EQ(s.with_x, 0u);
