@@ -66,7 +66,10 @@ int main(int argc, char** argv) {
     const std::string name = "follower-" + std::to_string(id);
     twr::comm::Participant participant(dds.domain, "twr-test-" + name,
                                        twr::cli::transport(dds, name));
-    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(duration);
+    const std::chrono::steady_clock::time_point end =
+        std::chrono::steady_clock::now() +
+        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+            std::chrono::duration<double>(duration));
     if (read) {
       std::atomic<long> samples{0};
       twr::comm::Reader<twr::VelocityCommand> reader(

@@ -173,7 +173,9 @@ TEST(SecureBundles, EachBundleHoldsExactlyItsOwnCredentialsWithPrivateKeys) {
   // No bundle holds another identity's key.
   for (const auto& [a, ka] : keys) {
     for (const auto& [b, kb] : keys) {
-      if (a != b) EXPECT_NE(ka, kb) << a << " and " << b << " hold one key";
+      if (a != b) {
+        EXPECT_NE(ka, kb) << a << " and " << b << " hold one key";
+      }
     }
   }
 }
