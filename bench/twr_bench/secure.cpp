@@ -17,11 +17,13 @@ struct Mode {
   std::vector<std::string> flags;
 };
 
-// Makes a PKI for one follower in the logs directory; its path.
-std::string make_pki(const Context& ctx) {
-  const std::string dir = ctx.logs + "/pki";
-  const std::string command =
-      std::string("'") + TWR_MAKE_PKI + "' '" + dir + "' 1 'twr-bench CA' >/dev/null";
+// Makes a PKI for one follower in the logs directory (`origin_auth`: make-pki's
+// --origin-auth on or off); its path.
+std::string make_pki(const Context& ctx, bool origin_auth) {
+  const std::string dir = ctx.logs + (origin_auth ? "/pki" : "/pki-no-origin-auth");
+  const std::string command = std::string("'") + TWR_MAKE_PKI + "' --origin-auth " +
+                              (origin_auth ? "on" : "off") + " '" + dir +
+                              "' 1 'twr-bench CA' >/dev/null";
   if (std::system(command.c_str()) != 0)
     throw std::runtime_error("scripts/make-pki failed: " + command);
   return dir;
@@ -30,9 +32,16 @@ std::string make_pki(const Context& ctx) {
 }  // namespace
 
 nlohmann::json run_secure(Context& ctx, const SecureOptions& o) {
-  const std::string pki = o.pki.empty() ? make_pki(ctx) : o.pki;
-  const std::vector<Mode> modes{
+  const std::string pki = o.pki.empty() ? make_pki(ctx, true) : o.pki;
+  std::vector<Mode> modes{
       {"loopback", {}}, {"shm", {"--transport", "shm"}}, {"secure", {"--secure", pki}}};
+  // Without --pki, also the PKI whose cmd and state submessages carry the common MAC only
+  // (no receiver-specific MACs): what origin authentication costs.
+  std::string pki_plain;
+  if (o.pki.empty()) {
+    pki_plain = make_pki(ctx, false);
+    modes.push_back({"secure-no-origin-auth", {"--secure", pki_plain}});
+  }
   // medians[rate][mode] of the follower's own state hop and the world's loop.
   std::map<int, std::map<std::string, std::vector<double>>> hop50, hop99, loop50, loop99;
   nlohmann::json runs = nlohmann::json::array();
@@ -96,7 +105,8 @@ nlohmann::json run_secure(Context& ctx, const SecureOptions& o) {
       "secure: the hop convoy (world, leader, 1 follower, monitor) with the default transport "
       "(loopback: data-sharing), with --transport shm (data-sharing off, as under security) and "
       "with --secure (PKI-DH, Access-Permissions, AES-GCM; discovery, metadata and data "
-      "encrypted), "
+      "encrypted; cmd and state with receiver-specific MACs, and without them as "
+      "secure-no-origin-auth unless --pki is given), "
       "interleaved, %d rep(s), %g s each; medians; loop = the world's state stamp -> the command "
       "answering it\n\n",
       o.reps, o.duration_s);
@@ -104,6 +114,7 @@ nlohmann::json run_secure(Context& ctx, const SecureOptions& o) {
   return {{"reps", o.reps},
           {"duration_s", o.duration_s},
           {"pki", pki},
+          {"pki_no_origin_auth", pki_plain},
           {"rates", per_rate},
           {"runs", runs}};
 }

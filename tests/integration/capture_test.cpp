@@ -127,16 +127,42 @@ std::string le_bytes(double v) {
 
 struct Seen {
   std::size_t datagrams = 0;
+  std::size_t postfixes = 0;                // SEC_POSTFIX submessages (DDS Security 7.3.6.5)
+  std::size_t receiver_macs = 0;            // ... with at least one receiver-specific MAC
   std::size_t with_x = 0;                   // datagrams holding one of robot 1's x
   std::size_t with_topic = 0;               // ... the name "twr/1/state"
   std::size_t topic_outside_handshake = 0;  // ... that name outside an authentication handshake
 };
+
+// Walks the submessages of an RTPS message and counts its SEC_POSTFIX (id 0x32) ones, and
+// those whose receiver_specific_macs sequence is not empty: the builtin AES-GCM-GMAC
+// plugin writes the common MAC (16 bytes) and then the sequence's length as a big-endian
+// uint32, then 20 bytes per receiver.
+void count_postfixes(const std::string& d, Seen& s) {
+  if (d.size() < 20 || d.compare(0, 4, "RTPS") != 0) return;
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(d[i]); };
+  for (std::size_t at = 20; at + 4 <= d.size();) {
+    const bool little = (byte(at + 1) & 1) != 0;
+    const std::size_t length =
+        little ? (byte(at + 2) | byte(at + 3) << 8) : (byte(at + 2) << 8 | byte(at + 3));
+    const std::size_t body = at + 4;
+    if (byte(at) == 0x32 && body + 20 <= d.size()) {
+      ++s.postfixes;
+      const std::uint32_t macs = std::uint32_t{byte(body + 16)} << 24 | byte(body + 17) << 16 |
+                                 byte(body + 18) << 8 | byte(body + 19);
+      if (macs > 0) ++s.receiver_macs;
+    }
+    if (length == 0) break;  // the last submessage: it runs to the end
+    at = body + length;
+  }
+}
 
 // `xs`: the 8-byte images (CDR, little-endian on this host) of robot 1's x.
 Seen look(const std::vector<std::string>& datagrams, const std::set<std::string>& xs) {
   Seen s;
   s.datagrams = datagrams.size();
   for (const std::string& d : datagrams) {
+    count_postfixes(d, s);
     for (std::size_t at = 0; at + 8 <= d.size(); ++at) {
       if (xs.count(d.substr(at, 8))) {
         ++s.with_x;
@@ -205,11 +231,14 @@ class Capture : public ConvoyTest {
 TEST_F(Capture, WithoutSecurityTheWireShowsStatesAndTopicNames) {
   const Seen s =
       run("capture_plain", [](const std::string&) { return std::vector<std::string>{}; });
-  std::printf("plain: %zu datagrams, %zu with one of robot 1's x, %zu with 'twr/1/state'\n",
-              s.datagrams, s.with_x, s.with_topic);
+  std::printf(
+      "plain: %zu datagrams, %zu with one of robot 1's x, %zu with 'twr/1/state', %zu "
+      "SEC_POSTFIX\n",
+      s.datagrams, s.with_x, s.with_topic, s.postfixes);
   EXPECT_GT(s.datagrams, 100u);
   EXPECT_GT(s.with_x, 100u);  // about one state of robot 1 per world step
   EXPECT_GT(s.topic_outside_handshake, 0u);
+  EXPECT_EQ(s.postfixes, 0u);
 }
 
 TEST_F(Capture, WithSecurityNoStateAndNoTopicOutsideTheHandshakeIsOnTheWire) {
@@ -219,11 +248,15 @@ TEST_F(Capture, WithSecurityNoStateAndNoTopicOutsideTheHandshakeIsOnTheWire) {
   });
   std::printf(
       "secure: %zu datagrams, %zu with one of robot 1's x, %zu with 'twr/1/state' (%zu "
-      "outside the handshake)\n",
-      s.datagrams, s.with_x, s.with_topic, s.topic_outside_handshake);
+      "outside the handshake), %zu SEC_POSTFIX (%zu with receiver-specific MACs)\n",
+      s.datagrams, s.with_x, s.with_topic, s.topic_outside_handshake, s.postfixes, s.receiver_macs);
   EXPECT_GT(s.datagrams, 100u);
   EXPECT_EQ(s.with_x, 0u);
   EXPECT_EQ(s.topic_outside_handshake, 0u);
+  // Protected submessages, and those of states and commands authenticated per receiver
+  // (governance: ENCRYPT_WITH_ORIGIN_AUTHENTICATION for twr/*/state and twr/*/cmd).
+  EXPECT_GT(s.postfixes, 0u);
+  EXPECT_GT(s.receiver_macs, 0u);
 }
 
 }  // namespace
