@@ -129,9 +129,15 @@ twr_integration_test_case(secure.ungranted_target
   Secure.AFollowerTrackingARobotThePkiDoesNotGrantExitsOne 178 60)
 twr_integration_test_case(secure.launch_ungranted
   Secure.TheLauncherRefusesTargetsThePkiDoesNotGrant 179 60)
+# Re-targeting at run time under security. Domains 180-181.
+twr_integration_test_case(secure.retarget_denied
+  SecureRetarget.WithoutTheChainGrantedTheFollowerIsRefusedItsNewTargetAndExitsOne 180 120 realtime)
+twr_integration_test_case(secure.retarget_granted
+  SecureRetarget.WithTheChainGrantedTheFollowerTracksItsNewTarget 181 120 realtime)
 set_tests_properties(secure.launched_convoy_converges secure.no_credentials secure.impostor_identity
   secure.other_ca secure.capture_secure secure.read_other_cmd secure.monitor_writes_nothing
-  secure.ungranted_target secure.launch_ungranted PROPERTIES FIXTURES_REQUIRED twr_pki)
+  secure.ungranted_target secure.launch_ungranted secure.retarget_denied secure.retarget_granted
+  PROPERTIES FIXTURES_REQUIRED twr_pki)
 
 # Across hosts: network namespaces (root only; exit code 77 = skipped, the reason
 # printed). Domains 154-155.

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
@@ -16,6 +17,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "convoy_fixture.hpp"
 
@@ -386,6 +388,86 @@ TEST_F(Secure, TheLauncherRefusesTargetsThePkiDoesNotGrant) {
   }
   EXPECT_EQ(log.find("follower-1 may not"), std::string::npos) << log;
   EXPECT_FALSE(std::filesystem::exists(dir / "out" / "logs")) << "the launcher started children";
+}
+
+// Re-targeting under security (the fault test's convoy: follower 2 is killed at about
+// t = 3 s, the world removes robot 2 and the roster gives robot 3 robot 1 to track), each
+// process with its bundle of `pki`. Returns when every process has ended.
+class SecureRetarget : public Secure {
+ protected:
+  // The SIGKILLed follower leaves its shared-memory files: remove those nothing uses, as
+  // the launcher does after a killed child (and the fault tests).
+  void TearDown() override {
+    launch::remove_orphaned_segments(shm_before_);
+    Secure::TearDown();
+  }
+
+  void run(ProcessGroup& g, const std::filesystem::path& pki, const std::filesystem::path& record) {
+    const auto own = [&](std::vector<std::string> argv, const std::string& name) {
+      argv.insert(argv.end(), {"--secure", (pki / "bundles" / name).string()});
+      return with_domain(argv);
+    };
+    g.start("world", own({TWR_SIM_BIN, "--start-timeout", "60", "--scenario", "line", "--followers",
+                          "3", "--rate", "100", "--duration", "10", "--line-spacing", "1",
+                          "--remove-after", "1", "--record", record.string()},
+                         "world"));
+    g.start("leader", own({TWR_LEADER_BIN, "--profile", "circle", "--radius", "4"}, "leader"));
+    for (int i = 1; i <= 3; ++i) {
+      const std::string name = "follower-" + std::to_string(i);
+      std::vector<std::string> f{TWR_FOLLOWER_BIN, "--id", std::to_string(i), "--d0", "1"};
+      if (i == 3) f.insert(f.end(), {"--on-target-lost", "retarget"});
+      g.start(name, own(f, name));
+    }
+    // Synchronise on the world's progress lines ("t = X s").
+    const auto end = std::chrono::steady_clock::now() + 60s;
+    bool reached = false;
+    while (!reached && std::chrono::steady_clock::now() < end) {
+      const std::string log = g.log("world");
+      for (std::size_t at = log.find("t = "); at != std::string::npos && !reached;
+           at = log.find("t = ", at + 1)) {
+        reached = std::atof(log.c_str() + at + 4) >= 3.0;
+      }
+      if (!reached) std::this_thread::sleep_for(50ms);
+    }
+    ASSERT_TRUE(reached) << g.report();
+    g.signal("follower-2", SIGKILL);
+    ASSERT_TRUE(g.wait_all(60s)) << g.report();
+    ASSERT_EQ(g.exit_code("world"), 0) << g.report();
+  }
+};
+
+// make-pki's default grants follower 3 robot 2's state only: told to track robot 1, its
+// new reader is refused and it exits 1.
+TEST_F(SecureRetarget, WithoutTheChainGrantedTheFollowerIsRefusedItsNewTargetAndExitsOne) {
+  const auto dir = test_dir("secure_retarget_denied");
+  ProcessGroup g(dir);
+  run(g, TWR_TEST_PKI, dir / "live.csv");
+  EXPECT_EQ(g.exit_code("follower-3"), 1) << g.report();
+  const std::string log = g.log("follower-3");
+  EXPECT_NE(log.find("target 2 left the world: now tracking 1"), std::string::npos) << log;
+  EXPECT_NE(log.find("create_datareader failed for topic 'twr/1/state'"), std::string::npos) << log;
+}
+
+// With make-pki --retarget 3 follower 3 may read the chain ahead (robots 2, 1, 0): it
+// re-targets and tracks robot 1 to the end.
+TEST_F(SecureRetarget, WithTheChainGrantedTheFollowerTracksItsNewTarget) {
+  const auto dir = test_dir("secure_retarget_granted");
+  const auto pki = dir / "pki";
+  ASSERT_EQ(std::system(("'" + std::string(TWR_MAKE_PKI) + "' --retarget 3 '" + pki.string() +
+                         "' 3 > '" + (dir / "make-pki.log").string() + "' 2>&1")
+                            .c_str()),
+            0)
+      << read_file(dir / "make-pki.log");
+  ProcessGroup g(dir);
+  const auto record = dir / "live.csv";
+  run(g, pki, record);
+  EXPECT_EQ(g.exit_code("follower-3"), 0) << g.report();
+  EXPECT_NE(g.log("follower-3").find("target 2 left the world: now tracking 1"), std::string::npos)
+      << g.log("follower-3");
+  const Record rec = parse_record(read_file(record));
+  const auto& r3 = rec.robots.at(3);
+  ASSERT_GT(r3.size(), 100u);
+  EXPECT_GT(std::abs(r3.back().u), 0.5);  // moving on behind robot 1
 }
 
 }  // namespace
