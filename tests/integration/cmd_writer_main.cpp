@@ -2,7 +2,7 @@
 // for robot --id every 10 ms for --duration seconds, whatever it receives, each
 // answering --state-seq (a marker the world's recording would show if the world
 // applied one), with the DDS flags of every process (--secure, --identity, ...).
-// --kind state|status|roster writes one of those samples instead (to show an identity
+// --kind state|status|roster|world writes one of those samples instead (to show an identity
 // may not); --read reads robot --id's commands instead of writing them.
 // Exit codes: 0 wrote (or read) for the whole duration; 1 error (e.g. the writer or
 // reader was denied).
@@ -51,8 +51,9 @@ int main(int argc, char** argv) {
   app.add_option("--u", u, "forward speed [m/s]")->capture_default_str();
   app.add_option("--r", r, "yaw rate [rad/s]")->capture_default_str();
   std::string kind = "cmd";
-  app.add_option("--kind", kind, "what to write: cmd, state, status (robot --id's) or roster")
-      ->check(CLI::IsMember({"cmd", "state", "status", "roster"}))
+  app.add_option("--kind", kind,
+                 "what to write: cmd, state, status (robot --id's), roster or world (its status)")
+      ->check(CLI::IsMember({"cmd", "state", "status", "roster", "world"}))
       ->capture_default_str();
   bool read = false;
   app.add_flag("--read", read, "read robot --id's commands instead of writing");
@@ -94,6 +95,11 @@ int main(int argc, char** argv) {
       twr::TrackerStatus st;
       st.id(id);
       write_for(participant, twr::comm::status_topic(id), twr::comm::kStatusProfile, st, end);
+      return 0;
+    }
+    if (kind == "world") {
+      write_for(participant, twr::comm::world_status_topic(), twr::comm::kStatusProfile,
+                twr::WorldStatus{}, end);
       return 0;
     }
     if (kind == "roster") {

@@ -306,14 +306,16 @@ TEST_F(Secure, AFollowersIdentityCannotReadAnotherRobotsCommands) {
 }
 
 // Write access control: the monitor's identity may write no topic at all (commands,
-// states, statuses, the roster), while the identities that own them may.
+// states, statuses, the roster, the world's status), while the identities that own them
+// may.
 TEST_F(Secure, TheMonitorsIdentityCannotWriteAnything) {
   const auto dir = test_dir("secure_monitor_writes");
   ProcessGroup g(dir);
   const std::vector<std::pair<std::string, std::string>> topics{{"cmd", "twr/1/cmd"},
                                                                 {"state", "twr/1/state"},
                                                                 {"status", "twr/1/status"},
-                                                                {"roster", "twr/roster"}};
+                                                                {"roster", "twr/roster"},
+                                                                {"world", "twr/world/status"}};
   for (const auto& [kind, topic] : topics) {
     SCOPED_TRACE(kind);
     const std::string name = "monitor-writes-" + kind;
@@ -324,9 +326,9 @@ TEST_F(Secure, TheMonitorsIdentityCannotWriteAnything) {
               std::string::npos)
         << g.log(name);
   }
-  // The owners can: follower-1 its status, the world the states and the roster.
+  // The owners can: follower-1 its status, the world the states, the roster and its status.
   for (const auto& [kind, identity] : std::vector<std::pair<std::string, std::string>>{
-           {"status", "follower-1"}, {"state", "world"}, {"roster", "world"}}) {
+           {"status", "follower-1"}, {"state", "world"}, {"roster", "world"}, {"world", "world"}}) {
     SCOPED_TRACE(kind);
     const std::string name = identity + "-writes-" + kind;
     g.start(name, intruder(1, 0.3, secure({"--kind", kind, "--identity", identity})));
