@@ -15,6 +15,7 @@
 #include "cli/shutdown.hpp"
 #include "comm/participant.hpp"
 #include "comm/transport.hpp"
+#include "launch/grants.hpp"
 #include "launch/launch_config.hpp"
 #include "launch/shm_cleanup.hpp"
 #include "launch/summary.hpp"
@@ -67,6 +68,14 @@ std::string write_world_file(const LaunchConfig& c, const fs::path& dir) {
   return path.string();
 }
 
+// A child's DDS flags: the convoy's, and under security only the child's own bundle.
+std::vector<std::string> dds_of(const LaunchConfig& c, const std::vector<std::string>& dds,
+                                const std::string& child) {
+  std::vector<std::string> out = dds;
+  if (!c.security.empty()) out.insert(out.end(), {"--secure", twr::launch::security_bundle_of(c, child)});
+  return out;
+}
+
 std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::path& dir) {
   using twr::launch::ChildSpec;
   const auto followers = twr::launch::followers_of(c);
@@ -74,7 +83,6 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
   const std::size_t peers = std::min<std::size_t>(120, std::max<std::size_t>(32, followers.size() + 6));
   std::vector<std::string> dds{"--domain",    std::to_string(c.domain), "--transport", c.transport,
                                "--max-peers", std::to_string(peers)};
-  if (!c.security.empty()) dds.insert(dds.end(), {"--secure", c.security});
   if (!c.discovery_server.empty())
     dds.insert(dds.end(), {"--discovery-server", c.discovery_server});
   std::vector<ChildSpec> out;
@@ -92,14 +100,16 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
   }
   world.argv.insert(world.argv.end(), {"--duration", num(c.duration_s), "--monitors", "1", "--record",
                                        (dir / "world.csv").string()});
-  world.argv.insert(world.argv.end(), dds.begin(), dds.end());
+  const auto world_dds = dds_of(c, dds, "world");
+  world.argv.insert(world.argv.end(), world_dds.begin(), world_dds.end());
   world.argv.insert(world.argv.end(), c.world_args.begin(), c.world_args.end());
   out.push_back(world);
 
   ChildSpec leader{"leader", {TWR_LEADER_BIN, "--profile", c.profile, "--speed", num(c.speed),
                               "--radius", num(c.radius)}, c.leader_restart, false};
   if (!c.waypoints_file.empty()) leader.argv.insert(leader.argv.end(), {"--waypoints", c.waypoints_file});
-  leader.argv.insert(leader.argv.end(), dds.begin(), dds.end());
+  const auto leader_dds = dds_of(c, dds, "leader");
+  leader.argv.insert(leader.argv.end(), leader_dds.begin(), leader_dds.end());
   leader.argv.insert(leader.argv.end(), c.leader_args.begin(), c.leader_args.end());
   out.push_back(leader);
 
@@ -117,7 +127,8 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
                                            num(imp.loss_pct), "--impair-seed", std::to_string(imp.seed)});
       if (imp.compensate) child.argv.push_back("--compensate");
     }
-    child.argv.insert(child.argv.end(), dds.begin(), dds.end());
+    const auto follower_dds = dds_of(c, dds, child.name);
+    child.argv.insert(child.argv.end(), follower_dds.begin(), follower_dds.end());
     child.argv.insert(child.argv.end(), f.extra_args.begin(), f.extra_args.end());
     out.push_back(child);
   }
@@ -127,13 +138,26 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
   if (!c.dashboard) {
     monitor.argv.insert(monitor.argv.end(), {"--headless", "--until-finished", "--csv", (dir / "samples.csv").string()});
   }
-  monitor.argv.insert(monitor.argv.end(), dds.begin(), dds.end());
+  const auto monitor_dds = dds_of(c, dds, "monitor");
+  monitor.argv.insert(monitor.argv.end(), monitor_dds.begin(), monitor_dds.end());
   out.push_back(monitor);
   return out;
 }
 
+// Under security, refuses a convoy whose followers the PKI does not allow to read the
+// states they track (their readers would be refused at start), naming each gap.
+void check_grants(const LaunchConfig& c) {
+  const auto missing = twr::launch::missing_grants(c);
+  if (missing.empty()) return;
+  std::string list;
+  for (const std::string& m : missing) list += (list.empty() ? "" : "; ") + m;
+  throw std::invalid_argument("security: the PKI in " + c.security + " does not grant what this convoy needs: " +
+                              list + " (make it with scripts/make-pki --launch FILE, or --targets ID:T and --retarget)");
+}
+
 int run(const LaunchConfig& c) {
   twr::launch::validate(c);
+  check_grants(c);
   if (!c.force) check_domain_free(c);
   const fs::path dir = c.out_dir;
   fs::create_directories(dir);
@@ -240,7 +264,8 @@ int main(int argc, char** argv) {
   run_cmd
       ->add_option(
           "--secure", flags.security,
-          "DDS Security: a directory made by scripts/make-pki; each process uses its own identity")
+          "DDS Security: the directory scripts/make-pki wrote; each process gets only its own "
+          "bundle from it")
       ->check(CLI::ExistingDirectory);
   run_cmd->add_option("--discovery-server", flags.discovery_server,
                       "IPv4:PORT of a Fast DDS Discovery Server every process discovers through");
@@ -248,10 +273,27 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out-dir", flags.out_dir, "recordings, logs and summary");
   run_cmd->add_option("--summary", flags.summary_path, "summary JSON (default: OUT_DIR/summary.json)");
   run_cmd->add_option("--grace", flags.grace_s, "SIGTERM to SIGKILL [s]")->check(CLI::PositiveNumber);
+  CLI::App* targets_cmd = app.add_subcommand(
+      "targets", "print each follower's target and re-targeting (what scripts/make-pki --launch reads)");
+  std::string targets_file;
+  targets_cmd->add_option("file", targets_file, "launch file (YAML)")->required()->check(CLI::ExistingFile);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return twr::cli::parse_exit(app, e);
+  }
+  if (targets_cmd->parsed()) {
+    try {
+      const LaunchConfig c = twr::launch::read_launch_file(targets_file);
+      twr::launch::validate(c);
+      for (const auto& f : twr::launch::followers_of(c)) {
+        std::printf("follower %d %d %s\n", f.id, f.target.value_or(f.id - 1),
+                    twr::launch::retargets(f) ? "retarget" : "hold");
+      }
+      return 0;
+    } catch (const std::exception& e) {
+      return twr::cli::error_exit("twr-convoy", e);
+    }
   }
   try {
     LaunchConfig c = file.empty() ? LaunchConfig{} : twr::launch::read_launch_file(file);

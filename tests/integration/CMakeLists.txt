@@ -7,7 +7,8 @@ target_link_libraries(twr-injector PRIVATE twr_comm twr_guard CLI11::CLI11)
 twr_warnings(twr-injector)
 
 add_executable(twr_integration_test bad_input_test.cpp cli_test.cpp fault_test.cpp hosts_test.cpp impairment_test.cpp
-  launch_files_test.cpp launcher_test.cpp lockstep_test.cpp monitor_test.cpp process_group.cpp realtime_test.cpp secure_test.cpp)
+  launch_files_test.cpp launcher_test.cpp lockstep_test.cpp monitor_test.cpp process_group.cpp realtime_test.cpp
+  secure_test.cpp capture_test.cpp)
 target_link_libraries(twr_integration_test PRIVATE twr_launch twr_plot nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(twr_integration_test PRIVATE
   TWR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
@@ -25,6 +26,7 @@ target_compile_definitions(twr_integration_test PRIVATE
   TWR_TEST_PKI="${CMAKE_CURRENT_BINARY_DIR}/pki"
   TWR_TEST_PKI_OTHER="${CMAKE_CURRENT_BINARY_DIR}/pki-other"
   TWR_DISCOVERY_SERVER_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/discovery-server"
+  TWR_MAKE_PKI="${PROJECT_SOURCE_DIR}/scripts/make-pki"
 )
 add_dependencies(twr_integration_test twr_test_cmd_writer)
 
@@ -103,8 +105,11 @@ twr_integration_test_case(bad_input.missing_target
 # DDS Security: two PKIs made at test time (never committed), the second with another
 # CA. Domains 150-153.
 add_test(NAME secure.pki COMMAND sh -c
-  "'${PROJECT_SOURCE_DIR}/scripts/make-pki' '${CMAKE_CURRENT_BINARY_DIR}/pki' 3 'twr-test CA' && '${PROJECT_SOURCE_DIR}/scripts/make-pki' '${CMAKE_CURRENT_BINARY_DIR}/pki-other' 1 'twr-other CA'")
+  "rm -rf '${CMAKE_CURRENT_BINARY_DIR}/pki' '${CMAKE_CURRENT_BINARY_DIR}/pki-other' && '${PROJECT_SOURCE_DIR}/scripts/make-pki' '${CMAKE_CURRENT_BINARY_DIR}/pki' 3 'twr-test CA' && '${PROJECT_SOURCE_DIR}/scripts/make-pki' '${CMAKE_CURRENT_BINARY_DIR}/pki-other' 1 'twr-other CA'")
 set_tests_properties(secure.pki PROPERTIES FIXTURES_SETUP twr_pki TIMEOUT 60 LABELS "integration")
+add_test(NAME secure.bundles COMMAND twr_integration_test
+  --gtest_filter=SecureBundles.EachBundleHoldsExactlyItsOwnCredentialsWithPrivateKeys)
+set_tests_properties(secure.bundles PROPERTIES FIXTURES_REQUIRED twr_pki TIMEOUT 30 LABELS "integration")
 twr_integration_test_case(secure.launched_convoy_converges
   Secure.LaunchedConvoyRunsAndConverges 150 120)
 twr_integration_test_case(secure.no_credentials
@@ -113,8 +118,32 @@ twr_integration_test_case(secure.impostor_identity
   Secure.Robot2sIdentityCannotWriteRobot3sCommands 152 90 realtime)
 twr_integration_test_case(secure.other_ca
   Secure.ACertificateFromAnotherCaIsRejected 153 90 realtime)
+# What the wire shows (raw socket on lo, root only: exit code 77 = skipped, the reason
+# printed). Domains 174-175.
+twr_integration_test_case(secure.capture_plain
+  Capture.WithoutSecurityTheWireShowsStatesAndTopicNames 174 120 realtime)
+twr_integration_test_case(secure.capture_secure
+  Capture.WithSecurityNoStateAndNoTopicOutsideTheHandshakeIsOnTheWire 175 120 realtime)
+set_tests_properties(secure.capture_plain secure.capture_secure PROPERTIES SKIP_RETURN_CODE 77)
+# Read and write access control of single identities. Domains 176-177.
+twr_integration_test_case(secure.read_other_cmd
+  Secure.AFollowersIdentityCannotReadAnotherRobotsCommands 176 60)
+twr_integration_test_case(secure.monitor_writes_nothing
+  Secure.TheMonitorsIdentityCannotWriteAnything 177 90)
+# Targets the PKI does not grant. Domains 178-179.
+twr_integration_test_case(secure.ungranted_target
+  Secure.AFollowerTrackingARobotThePkiDoesNotGrantExitsOne 178 60)
+twr_integration_test_case(secure.launch_ungranted
+  Secure.TheLauncherRefusesTargetsThePkiDoesNotGrant 179 60)
+# Re-targeting at run time under security. Domains 180-181.
+twr_integration_test_case(secure.retarget_denied
+  SecureRetarget.WithoutTheChainGrantedTheFollowerIsRefusedItsNewTargetAndExitsOne 180 120 realtime)
+twr_integration_test_case(secure.retarget_granted
+  SecureRetarget.WithTheChainGrantedTheFollowerTracksItsNewTarget 181 120 realtime)
 set_tests_properties(secure.launched_convoy_converges secure.no_credentials secure.impostor_identity
-  secure.other_ca PROPERTIES FIXTURES_REQUIRED twr_pki)
+  secure.other_ca secure.capture_secure secure.read_other_cmd secure.monitor_writes_nothing
+  secure.ungranted_target secure.launch_ungranted secure.retarget_denied secure.retarget_granted
+  PROPERTIES FIXTURES_REQUIRED twr_pki)
 
 # Across hosts: network namespaces (root only; exit code 77 = skipped, the reason
 # printed). Domains 154-155.
