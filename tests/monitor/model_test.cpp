@@ -227,9 +227,9 @@ TEST(MonitorModel, SafetyFilterBindsAreAlertedOnceAndReported) {
   st.gap(0.62);
   st.safety_binds(5);
   st.safety_bound(true);
-  m.on_status(st);
+  m.on_status(2, st);
   st.safety_binds(6);
-  m.on_status(st);  // still bound: no second alert
+  m.on_status(2, st);  // still bound: no second alert
   const Snapshot s = m.snapshot(0);
   int alerts = 0;
   for (const Alert& a : s.alerts) alerts += a.text == "robot 2: safety filter caps its speed (gap 0.62 m)";
