@@ -13,16 +13,25 @@ SampleLog::SampleLog(const std::string& path) : path_(path) {
   std::fprintf(file_.get(), "%s\n", kHeader);
 }
 
+void SampleLog::flush_if_due_locked(std::int64_t recv_ns) {
+  if (flushed_ns_ && recv_ns - *flushed_ns_ < kFlushNs) return;
+  std::fflush(file_.get());
+  flushed_ns_ = recv_ns;
+}
+
 void SampleLog::state(const twr::RobotState& s, std::int64_t recv_ns) {
   std::lock_guard lock(mutex_);
+  if (!file_) return;  // closed
   std::fprintf(file_.get(), "state,%u,%llu,,%.17g,%lld,,%lld,%.17g,%.17g,%.17g,%.17g,%.17g,,,\n",
                s.id(), static_cast<unsigned long long>(s.seq()), s.sim_time(),
                static_cast<long long>(s.stamp_ns()), static_cast<long long>(recv_ns), s.x(), s.y(),
                s.psi(), s.u(), s.r());
+  flush_if_due_locked(recv_ns);
 }
 
 void SampleLog::command(const twr::VelocityCommand& c, std::int64_t recv_ns) {
   std::lock_guard lock(mutex_);
+  if (!file_) return;  // closed
   std::fprintf(file_.get(), "cmd,%u,%llu,%llu,,%lld,%lld,%lld,,,,%.17g,%.17g,", c.id(),
                static_cast<unsigned long long>(c.seq()),
                static_cast<unsigned long long>(c.state_seq()), static_cast<long long>(c.stamp_ns()),
@@ -33,6 +42,7 @@ void SampleLog::command(const twr::VelocityCommand& c, std::int64_t recv_ns) {
   } else {
     std::fputs(",,\n", file_.get());
   }
+  flush_if_due_locked(recv_ns);
 }
 
 void SampleLog::close() {
@@ -57,7 +67,9 @@ Link::Link(int domain, const comm::Transport& transport, Model& model, SampleLog
       [this](const twr::WorldStatus& w) { model_.on_world(w); });
 }
 
-Link::~Link() {
+Link::~Link() { stop(); }
+
+void Link::stop() {
   // Callbacks stop before the model and log they use can go away.
   statuses_.clear();
   commands_.clear();

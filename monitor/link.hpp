@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -19,7 +20,9 @@
 
 namespace twr::monitor {
 
-/// Every state and command with its receive stamp, as CSV (thread-safe).
+/// Every state and command with its receive stamp, as CSV (thread-safe). Rows reach the
+/// file at least every kFlushNs of receive time (a monitor killed loses at most that);
+/// rows offered after close() are not written.
 class SampleLog {
  public:
   /// Columns of the file.
@@ -28,14 +31,17 @@ class SampleLog {
       "psi_e";
   /// Opens `path` for writing; throws std::runtime_error naming it.
   explicit SampleLog(const std::string& path);
+  static constexpr std::int64_t kFlushNs = 100'000'000;
   void state(const twr::RobotState& s, std::int64_t recv_ns);
   void command(const twr::VelocityCommand& c, std::int64_t recv_ns);
-  /// Flushes; throws std::runtime_error if writing failed.
+  /// Flushes and closes; throws std::runtime_error if writing failed.
   void close();
 
  private:
+  void flush_if_due_locked(std::int64_t recv_ns);
   std::mutex mutex_;
   std::string path_;
+  std::optional<std::int64_t> flushed_ns_;  // receive time of the last flush
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_{nullptr, &std::fclose};
 };
 
@@ -46,6 +52,9 @@ class Link {
   ~Link();
   /// Creates the readers of robots that joined the roster. Call from the main thread.
   void sync();
+  /// Stops every reader: no callback runs once it returns (call before the model or the
+  /// log is closed). Idempotent.
+  void stop();
 
  private:
   Model& model_;

@@ -106,6 +106,7 @@ int main(int argc, char** argv) {
         if (!dash.handle_keys(100)) break;
       }
     }
+    link.stop();  // no reader writes to the log or the model from here on
     model.tick(twr::comm::monotonic_ns());
     if (log) log->close();
     if (!json_path.empty()) {

@@ -75,6 +75,30 @@ TEST_F(Monitor, HeadlessJsonMatchesTheWorldsRecording) {
   EXPECT_GE(std::count(csv.begin(), csv.end(), '\n'), 3 * 2850 + 2 * 1000);
 }
 
+TEST_F(Monitor, StoppingWhileSamplesArriveNeverCrashes) {
+  // --duration ends the monitor while every reader still delivers: the readers must stop
+  // before the CSV closes. Eight monitors in turn against one real-time convoy; each exits
+  // 0 with its CSV and JSON complete.
+  const auto dir = test_dir("monitor_stop");
+  ProcessGroup g(dir);
+  start_convoy(g, {"--scenario", "line", "--followers", "2", "--rate", "200", "--duration", "120"},
+               {"--profile", "circle", "--radius", "3"}, {}, 2);
+  for (int i = 0; i < 8; ++i) {
+    SCOPED_TRACE("monitor run " + std::to_string(i));
+    const std::string name = "monitor-" + std::to_string(i);
+    const auto csv = dir / (name + ".csv"), json = dir / (name + ".json");
+    g.start(name, with_domain({TWR_MONITOR_BIN, "--headless", "--duration", "1.5", "--csv", csv.string(),
+                               "--json", json.string()}));
+    ASSERT_TRUE(g.wait_for(name, 60s)) << g.report();
+    EXPECT_EQ(g.exit_code(name), 0) << g.report();
+    EXPECT_NO_THROW(nlohmann::json::parse(read_file(json))) << read_file(json);
+    const std::string text = read_file(csv);
+    EXPECT_TRUE(!text.empty() && text.back() == '\n');
+  }
+  g.signal("world", SIGINT);
+  ASSERT_TRUE(g.wait_all(60s)) << g.report();
+}
+
 // tmux on a socket of this test's own.
 struct Tmux {
   std::string socket = "twr-test-" + test_domain();
