@@ -178,6 +178,12 @@ int run(const LaunchConfig& c) {
     if (world_done && !c.dashboard && std::chrono::steady_clock::now() - world_end > grace + std::chrono::seconds(2)) break;
   }
   const bool killed = sup.stop_all(grace) || sup.any_signalled();
+  // A child that crashed on its way out (its recording or report may be incomplete).
+  for (const std::string& name : sup.crashed_while_stopping()) {
+    const std::string what = name + " crashed while stopping: it " + sup.exit_of(name).describe() +
+                             " (see " + (dir / "logs" / (name + ".log")).string() + ")";
+    failure += (failure.empty() ? "" : "; ") + what;
+  }
   if (killed) {
     // A process killed (or crashed) leaves its shared-memory files: remove the ones this
     // run made that nothing has open any more.

@@ -29,14 +29,16 @@ std::string fmt(const char* f, double v) {
 Summary summarize(const SummaryInputs& in) {
   const plot::Recording rec = plot::read_recording(in.recording);
   nlohmann::json monitor;
-  if (!in.monitor_json.empty()) {
-    std::ifstream f(in.monitor_json);
-    if (f) {
-      try {
-        monitor = nlohmann::json::parse(f);
-      } catch (const nlohmann::json::exception& e) {
-        throw std::runtime_error(in.monitor_json + ": not the monitor's JSON: " + e.what());
-      }
+  std::string no_monitor;  // why there is no monitor report, when there is none
+  if (in.monitor_json.empty()) {
+    no_monitor = "none given";
+  } else if (std::ifstream f(in.monitor_json); !f) {
+    no_monitor = "missing: " + in.monitor_json + " (did the monitor exit cleanly?)";
+  } else {
+    try {
+      monitor = nlohmann::json::parse(f);
+    } catch (const nlohmann::json::exception& e) {
+      throw std::runtime_error(in.monitor_json + ": not the monitor's JSON: " + e.what());
     }
   }
   std::map<int, nlohmann::json> mon;
@@ -71,7 +73,15 @@ Summary summarize(const SummaryInputs& in) {
   out["min_distance_m"] = number(overall);
   out["converged_band_m"] = in.converged_band_m;
   if (monitor.contains("world")) out["world"] = monitor["world"];
+  out["cut_rows"] = rec.cut_rows;
+  if (!no_monitor.empty()) out["monitor_report"] = no_monitor;
   std::ostringstream table;
+  if (!no_monitor.empty()) {
+    table << "no monitor report (" << no_monitor << "): no sample counts, drops or latency\n";
+  }
+  if (rec.cut_rows > 0) {
+    table << "the recording ended in a cut row: " << rec.cut_rows << " row cut at the end, left out\n";
+  }
   table << "robot target  converged_at   max|e|    rms|e|   nearest  states(rx) cmds(tx/rx)  late  "
            "hop p50/p99 us  loop p50/p99 us\n";
   nlohmann::json robots = nlohmann::json::array();

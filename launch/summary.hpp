@@ -14,7 +14,10 @@ struct SummaryInputs {
 };
 
 /// Builds the summary as JSON text (pretty) and a human-readable table. Throws
-/// std::runtime_error naming a file that cannot be read.
+/// std::runtime_error naming a file that cannot be read. Without the monitor's JSON the
+/// summary says so ("monitor_report" in the JSON, a line in the table); a recording whose
+/// last row was cut (a world killed mid-write) is read up to its last complete row and
+/// "cut_rows" counts what was left out.
 struct Summary {
   std::string json;
   std::string table;

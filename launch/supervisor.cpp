@@ -30,7 +30,11 @@ struct Supervisor::Child {
 
 std::string Exit::describe() const {
   if (running) return "still running";
-  if (signal != 0) return std::string("was killed by signal ") + std::to_string(signal) + " (" + strsignal(signal) + ")";
+  if (signal != 0) {
+    const char* abbrev = sigabbrev_np(signal);
+    return "was killed by signal " + std::to_string(signal) + " (" +
+           (abbrev ? "SIG" + std::string(abbrev) + ": " : std::string()) + strsignal(signal) + ")";
+  }
   return "exited with status " + std::to_string(status);
 }
 
@@ -196,6 +200,18 @@ bool Supervisor::stop_all(std::chrono::milliseconds grace) {
   }
   while (any_running()) poll(20);
   return killed;
+}
+
+std::vector<std::string> Supervisor::crashed_while_stopping() const {
+  std::vector<std::string> out;
+  for (const std::string& name : order_) {
+    const Child& c = *children_.at(name);
+    const int sig = c.exit.signal;
+    if (c.stopping && !c.exit.running && sig != 0 && sig != SIGTERM && sig != SIGINT && sig != SIGKILL) {
+      out.push_back(name);
+    }
+  }
+  return out;
 }
 
 const Exit& Supervisor::exit_of(const std::string& name) const { return children_.at(name)->exit; }

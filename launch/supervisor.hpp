@@ -30,7 +30,7 @@ struct Exit {
   bool running = true;
   int status = 0;  ///< exit status, when it exited
   int signal = 0;  ///< the signal that ended it, when one did
-  std::string describe() const;
+  std::string describe() const;  ///< "was killed by signal 11 (SIGSEGV: Segmentation fault)"
   bool failed() const { return !running && (signal != 0 || status != 0); }
 };
 
@@ -60,6 +60,9 @@ class Supervisor {
   std::vector<std::string> names() const;
   /// True once any child (or any earlier run of a restarted one) ended by a signal.
   bool any_signalled() const { return signalled_; }
+  /// Children that a signal other than SIGTERM, SIGINT or SIGKILL ended after they were told
+  /// to stop (a crash on the way out), in start order.
+  std::vector<std::string> crashed_while_stopping() const;
 
   static constexpr int kMaxRestarts = 5;
 

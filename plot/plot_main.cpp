@@ -99,6 +99,10 @@ int main(int argc, char** argv) {
     if (!recording_path.empty()) {
       recording = twr::plot::read_recording(recording_path);
       describe(*recording);
+      if (recording->cut_rows > 0) {
+        std::fprintf(stderr, "twr-plot: %s: the last row was cut (the writer stopped mid-row): %zu row left out\n",
+                     recording_path.c_str(), recording->cut_rows);
+      }
     }
     if (!latency_path.empty()) latency = twr::plot::read_latency(latency_path);
     if (out_dir.empty()) out_dir = default_out_dir(recording ? recording_path : latency_path);

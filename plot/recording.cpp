@@ -33,6 +33,10 @@ Recording read_recording(const std::string& path) {
   std::size_t line_no = 1;
   while (std::getline(in, line)) {
     ++line_no;
+    if (in.eof()) {  // no end of line: the writer stopped mid-row
+      if (!line.empty()) ++rec.cut_rows;
+      break;
+    }
     if (line.empty() || line == "\r") continue;
     const std::vector<std::string_view> f = row_fields(line, header.size(), path, line_no);
     auto num = [&](std::size_t c) { return number_field(f[c], expected[c], path, line_no); };
@@ -48,7 +52,10 @@ Recording read_recording(const std::string& path) {
     rec.robots[it->second].samples.push_back(
         {num(0), num(3), num(4), num(5), num(6), num(7), num(8), num(9), num(10)});
   }
-  if (rec.robots.empty()) throw std::runtime_error(path + ": a header but no rows");
+  if (rec.robots.empty()) {
+    throw std::runtime_error(path + ": a header but no rows" +
+                             (rec.cut_rows ? std::string(" (1 row cut at the end)") : std::string()));
+  }
   return rec;
 }
 

@@ -31,13 +31,15 @@ struct Recording {
   std::string path;
   std::vector<std::string> extra_columns;  ///< after psi_e, e.g. answered_seq,late,braking
   std::vector<RobotTrack> robots;          ///< in order of first appearance
+  std::size_t cut_rows = 0;  ///< rows left out at the end: the last line had no end of line
 };
 
 /// Reads a recording. The header must begin with the columns of twr::sim::kCsvHeader; any
 /// further columns (the real-time world's) are accepted and ignored. Throws
 /// std::runtime_error naming the file, and the line for a bad row: a missing file, a
 /// header that is not a recording (expected and found), a row whose field count differs
-/// from the header's, a field that is not a number, or a file with no rows.
+/// from the header's, a field that is not a number, or a file with no rows. A last line
+/// without its end of line (a writer killed mid-row) is left out and counted in cut_rows.
 Recording read_recording(const std::string& path);
 
 }  // namespace twr::plot

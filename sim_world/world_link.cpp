@@ -210,6 +210,13 @@ void WorldLink::record(const World& world,
                   errors[i]};
     write_csv_row(record_.get(), row, extra ? extra(i) : std::string());
   }
+  // At least every kRecordFlushNs of wall time the rows reach the file: a world killed
+  // loses no more than that (and a reader sees its rows while it runs).
+  const std::int64_t now = comm::monotonic_ns();
+  if (now - record_flushed_ns_ >= kRecordFlushNs) {
+    std::fflush(record_.get());
+    record_flushed_ns_ = now;
+  }
 }
 
 void WorldLink::remove_robot(std::size_t i, twr::RunState state) {

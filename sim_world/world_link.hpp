@@ -48,6 +48,7 @@ class WorldLink {
   /// Commands dropped so far, over every robot.
   std::uint64_t command_drops() const;
   /// Appends the rows of step k; `extra(i)` gives robot i's extra columns (real-time).
+  /// The rows reach the file at least every kRecordFlushNs of wall time.
   void record(const World& world, const std::vector<std::optional<core::PostureError>>& errors,
               const std::function<std::string(std::size_t)>& extra = {});
   /// Waits (bounded) until the final roster has reached every robot; flushes the record.
@@ -68,6 +69,8 @@ class WorldLink {
   bool lockstep_;
   std::vector<int> state_readers_;  // expected readers per state topic
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> record_{nullptr, &std::fclose};
+  static constexpr std::int64_t kRecordFlushNs = 100'000'000;
+  std::int64_t record_flushed_ns_ = 0;  // CLOCK_MONOTONIC of the last flush
   std::mt19937_64 rng_;
   std::uint64_t epoch_;  // this world's run, in the roster
   comm::Participant participant_;

@@ -64,6 +64,8 @@ twr_integration_test_case(launcher.restart_killed_child
   Launcher.AKilledChildIsRestartedAndItsSegmentsRemoved 133 180 realtime)
 twr_integration_test_case(monitor.stop_while_samples_arrive
   Monitor.StoppingWhileSamplesArriveNeverCrashes 142 150 realtime)
+twr_integration_test_case(launcher.world_killed_summary
+  Launcher.AWorldKilledMidRunStillGetsItsSummary 143 150 realtime)
 twr_integration_test_case(launcher.bad_yaml Launcher.BadYamlNamesFileLineAndColumn 131 60)
 twr_integration_test_case(launcher.busy_domain Launcher.RefusesABusyDomainUnlessForced 132 90)
 

@@ -139,6 +139,39 @@ followers:
   EXPECT_EQ(live_children(), 0);
 }
 
+TEST_F(Launcher, AWorldKilledMidRunStillGetsItsSummary) {
+  // SIGKILL the world once its recording has grown (it cannot flush): the recording is
+  // read up to its last complete row, the summary says how many rows were cut, and the
+  // launcher names the world's signal.
+  const auto dir = test_dir("launch_world_killed");
+  ProcessGroup g(dir / "proc");
+  g.start("convoy", {TWR_CONVOY_BIN, "run", "--followers", "2", "--rate", "200", "--duration", "600",
+                     "--domain", test_domain(), "--out-dir", (dir / "out").string()});
+  const auto csv = dir / "out" / "world.csv";
+  const auto end = std::chrono::steady_clock::now() + 90s;
+  std::error_code ec;
+  while (std::chrono::steady_clock::now() < end &&
+         !(std::filesystem::exists(csv, ec) && std::filesystem::file_size(csv, ec) > 200'000)) {
+    std::this_thread::sleep_for(50ms);
+  }
+  ASSERT_EQ(std::system(("pkill -KILL -f -- 'twr-sim .*--domain " + test_domain() + "( |$)'").c_str()), 0)
+      << g.report();
+  ASSERT_TRUE(g.wait_all(60s)) << g.report();
+  EXPECT_EQ(g.exit_code("convoy"), 1) << g.report();
+  const std::string out = g.log("convoy");
+  EXPECT_NE(out.find("world was killed by signal 9 (SIGKILL"), std::string::npos) << out;
+  EXPECT_EQ(out.find("no summary"), std::string::npos) << out;
+  EXPECT_NE(out.find("robot target  converged_at"), std::string::npos) << out;
+  const nlohmann::json j = nlohmann::json::parse(read_file(dir / "out" / "summary.json"));
+  ASSERT_TRUE(j.contains("cut_rows")) << j.dump();
+  EXPECT_LE(j["cut_rows"].get<int>(), 1);
+  if (j["cut_rows"] == 1) {
+    EXPECT_NE(out.find("1 row cut at the end"), std::string::npos) << out;
+  }
+  EXPECT_GT(j["sim_time_s"].get<double>(), 1.0);
+  EXPECT_EQ(live_children(), 0);
+}
+
 TEST_F(Launcher, BadYamlNamesFileLineAndColumn) {
   const auto dir = test_dir("launch_bad");
   const auto yaml = write(dir, "world:\n  mode: lockstep\n  rat_hz: 100\n");

@@ -4,3 +4,8 @@ target_link_libraries(twr_launch_config_test PRIVATE twr_launch GTest::gmock_mai
 target_compile_definitions(twr_launch_config_test PRIVATE TWR_LAUNCH_DIR="${PROJECT_SOURCE_DIR}/launch")
 twr_warnings(twr_launch_config_test)
 twr_discover_tests(twr_launch_config_test LABELS "unit;launch" PROPERTIES TIMEOUT 60)
+# The child supervisor and the run summary (shell children; no DDS).
+add_executable(twr_supervisor_test supervisor_test.cpp)
+target_link_libraries(twr_supervisor_test PRIVATE twr_launch nlohmann_json::nlohmann_json GTest::gmock_main)
+twr_warnings(twr_supervisor_test)
+twr_discover_tests(twr_supervisor_test LABELS "unit;launch" PROPERTIES TIMEOUT 60)

@@ -138,6 +138,23 @@ TEST(ReadRecording, NamesWhatIsWrong) {
   EXPECT_THAT(what_of(read_rec, header_only), HasSubstr("a header but no rows"));
 }
 
+TEST(ReadRecording, ReadsUpToTheLastCompleteRowAndCountsTheCutOne) {
+  // A world killed mid-write leaves its last row without its end of line.
+  const std::string text = std::string(kHeader) + "\n0,0,,1,2,0.5,1,0,,,\n0,1,0,0,2,0.5,1,0,0.3,0.4,0.1\n"
+                                                   "0.01,0,,1.01,2,0.5,1,0,,,\n0.01,1,0,0.0";
+  const Recording r = read_recording(write_temp("cut.csv", text));
+  EXPECT_EQ(r.cut_rows, 1u);
+  ASSERT_EQ(r.robots.size(), 2u);
+  EXPECT_EQ(r.robots[0].samples.size(), 2u);
+  EXPECT_EQ(r.robots[1].samples.size(), 1u);
+  // A complete file cuts nothing; a complete row that is short is still an error.
+  EXPECT_EQ(read_recording(write_temp("whole.csv", std::string(kHeader) + "\n0,0,,1,2,0.5,1,0,,,\n")).cut_rows,
+            0u);
+  // A file whose only row is cut has no rows.
+  const std::string only_cut = write_temp("only_cut.csv", std::string(kHeader) + "\n0,0,,1");
+  EXPECT_THAT(what_of(read_rec, only_cut), HasSubstr("a header but no rows (1 row cut at the end)"));
+}
+
 // A monitor CSV: state seq 1 stamped at 1 000 000 ns, seen 50 us later; its command
 // stamped 1 080 000 ns, seen at 1 100 000 ns: command hop 20 us, loop 100 us.
 std::string monitor_text() {

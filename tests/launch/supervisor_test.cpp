@@ -1,0 +1,101 @@
+// The launcher's child supervisor and run summary, in process (shell children, no DDS).
+
+#include "launch/supervisor.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "launch/summary.hpp"
+
+namespace twr::launch {
+namespace {
+
+using ::testing::HasSubstr;
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::path(::testing::TempDir()) / ("twr_supervisor_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string read_all(const fs::path& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// Polls the supervisor until the child's log holds `needle` (bounded).
+bool wait_for_line(Supervisor& sup, const fs::path& log, const std::string& needle) {
+  const auto end = std::chrono::steady_clock::now() + 20s;
+  while (std::chrono::steady_clock::now() < end) {
+    sup.poll(20);
+    if (read_all(log).find(needle) != std::string::npos) return true;
+  }
+  return false;
+}
+
+TEST(Supervisor, AChildThatCrashesWhileStoppingIsNamedWithItsSignal) {
+  const fs::path dir = fresh_dir("crash_on_stop");
+  Supervisor sup(dir.string(), false);
+  // On SIGTERM it dies by SIGSEGV, as a process writing to a closed sink would.
+  sup.start(
+      {"crasher",
+       {"/bin/sh", "-c", "trap 'kill -SEGV $$' TERM; echo ready; while :; do sleep 0.02; done"}});
+  sup.start({"clean",
+             {"/bin/sh", "-c", "trap 'exit 143' TERM; echo ready; while :; do sleep 0.02; done"}});
+  ASSERT_TRUE(wait_for_line(sup, dir / "crasher.log", "ready"));
+  ASSERT_TRUE(wait_for_line(sup, dir / "clean.log", "ready"));
+  sup.stop_all(5000ms);
+  EXPECT_EQ(sup.exit_of("crasher").signal, SIGSEGV);
+  EXPECT_THAT(sup.exit_of("crasher").describe(), HasSubstr("SIGSEGV"));
+  EXPECT_THAT(sup.crashed_while_stopping(), ::testing::ElementsAre("crasher"));
+}
+
+TEST(Supervisor, AChildKilledAfterTheGraceIsNotACrash) {
+  const fs::path dir = fresh_dir("killed");
+  Supervisor sup(dir.string(), false);
+  sup.start(
+      {"stubborn", {"/bin/sh", "-c", "trap '' TERM; echo ready; while :; do sleep 0.02; done"}});
+  ASSERT_TRUE(wait_for_line(sup, dir / "stubborn.log", "ready"));
+  EXPECT_TRUE(sup.stop_all(200ms));
+  EXPECT_EQ(sup.exit_of("stubborn").signal, SIGKILL);
+  EXPECT_TRUE(sup.crashed_while_stopping().empty());
+}
+
+const char* kHeader = "t,robot,target,x,y,psi,u,r,x_e,y_e,psi_e";
+
+TEST(Summary, WithoutTheMonitorsReportItSaysSo) {
+  const fs::path dir = fresh_dir("summary_no_monitor");
+  std::ofstream(dir / "world.csv") << kHeader << "\n0,0,,0,0,0,1,0,,,\n0,1,0,-1,0,0,1,0,0,0,0\n";
+  const Summary s = summarize({(dir / "world.csv").string(), (dir / "monitor.json").string()});
+  const nlohmann::json j = nlohmann::json::parse(s.json);
+  EXPECT_THAT(j.value("monitor_report", ""), HasSubstr("missing"));
+  EXPECT_THAT(j.value("monitor_report", ""), HasSubstr((dir / "monitor.json").string()));
+  EXPECT_THAT(s.table, HasSubstr("no monitor report"));
+}
+
+TEST(Summary, ARecordingWithACutRowIsSummarizedAndSaysSo) {
+  const fs::path dir = fresh_dir("summary_cut");
+  std::ofstream(dir / "world.csv")
+      << kHeader << "\n0,0,,0,0,0,1,0,,,\n0,1,0,-1,0,0,1,0,0,0,0\n0.01,0,,0.0";
+  std::ofstream(dir / "monitor.json") << R"({"robots": []})";
+  const Summary s = summarize({(dir / "world.csv").string(), (dir / "monitor.json").string()});
+  const nlohmann::json j = nlohmann::json::parse(s.json);
+  EXPECT_EQ(j["steps"], 1);
+  EXPECT_EQ(j["cut_rows"], 1);
+  EXPECT_THAT(s.table, HasSubstr("1 row cut"));
+  EXPECT_FALSE(j.contains("monitor_report"));
+}
+
+}  // namespace
+}  // namespace twr::launch
