@@ -297,7 +297,10 @@ int RobotNode::run() {
       status_writer_.wait_for_acknowledgments(std::chrono::milliseconds(500));
       return run_end_;
     }
-    if (cli::shutdown_requested()) return 128 + cli::shutdown_signal();
+    if (cli::shutdown_requested()) {
+      write_hold_locked();  // the last word: the world stops the robot now, not at its timeout
+      return 128 + cli::shutdown_signal();
+    }
     const auto now = Clock::now();
     if (!got_state_ && now - started > std::chrono::duration<double>(config_.start_timeout_s)) {
       throw std::runtime_error("no state from the world on domain " +
@@ -348,18 +351,23 @@ void RobotNode::hold_locked(const std::string& why) {
   const auto now = Clock::now();
   if (now - last_hold_write_ < std::chrono::milliseconds(500)) return;
   last_hold_write_ = now;
-  twr::VelocityCommand cmd;  // zero, HOLD: what a world that comes back first applies
-  cmd.id(config_.id);
-  cmd.seq(commands_sent_++);
-  cmd.mode(twr::HOLD);
-  cmd.stamp_ns(comm::monotonic_ns());
-  cmd_writer_.write(cmd);
+  write_hold_locked();  // what a world that comes back first applies
   twr::TrackerStatus& s = last_status_;
   fill_status_locked(s);
   s.health(twr::STALE_INPUT);
   s.detail(why.substr(0, 127));
   status_writer_.write(s);
   last_status_write_ = now;
+}
+
+void RobotNode::write_hold_locked() {
+  twr::VelocityCommand cmd;  // zero, HOLD (it answers no state)
+  cmd.id(config_.id);
+  cmd.seq(commands_sent_++);
+  cmd.mode(twr::HOLD);
+  cmd.stamp_ns(comm::monotonic_ns());
+  cmd_writer_.write(cmd);
+  cmd_writer_.write(cmd);  // best-effort: once more (the same sample is a repeat, not an error)
 }
 
 }  // namespace twr::robot

@@ -151,6 +151,7 @@ class RobotNode {
   unsigned resume_seen_ = 0;
   std::chrono::steady_clock::time_point last_hold_write_;
   void hold_locked(const std::string& why);
+  void write_hold_locked();  // a zero HOLD command, the next seq
   // With mutex_ held (released while the reader is made): track `target` from now on.
   void retarget_locked(std::unique_lock<std::mutex>& lock, std::uint32_t target);
   std::optional<std::uint32_t> retarget_to_;  // set by on_roster, done by run()

@@ -6,7 +6,7 @@ target_link_libraries(twr_world PUBLIC twr_core)
 twr_warnings(twr_world)
 
 # twr_live_world: the same world over DDS (lockstep), and its YAML robots file.
-add_library(twr_live_world live_world.cpp realtime_world.cpp world_file.cpp world_link.cpp)
+add_library(twr_live_world command_slot.cpp live_world.cpp realtime_world.cpp world_file.cpp world_link.cpp)
 target_include_directories(twr_live_world PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(twr_live_world PUBLIC twr_world twr_comm twr_cli twr_guard yaml-cpp)
 twr_warnings(twr_live_world)

@@ -12,6 +12,7 @@
 #include "cli/shutdown.hpp"
 #include "cli/text.hpp"
 #include "core/latency.hpp"
+#include "sim_world/command_slot.hpp"
 #include "sim_world/world_link.hpp"
 
 namespace twr::sim {
@@ -93,7 +94,7 @@ class Stepper {
   void advance_locked() {
     for (std::size_t i = 0; i < n_; ++i) {
       const twr::VelocityCommand& cmd = *answer_[i];
-      applied_[i] = core::Velocity{cmd.u(), cmd.r()};
+      applied_[i] = commanded_velocity(cmd);
       errors_[i].reset();
       if (cmd.has_error()) errors_[i] = core::PostureError{cmd.x_e(), cmd.y_e(), cmd.psi_e()};
       answer_[i].reset();

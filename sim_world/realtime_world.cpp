@@ -10,6 +10,7 @@
 #include "cli/shutdown.hpp"
 #include "comm/clock.hpp"
 #include "core/latency.hpp"
+#include "sim_world/command_slot.hpp"
 #include "sim_world/live_world.hpp"
 #include "sim_world/world_link.hpp"
 
@@ -19,20 +20,18 @@ namespace {
 // The newest command of each robot, filled on the DDS listener thread.
 struct Latest {
   std::mutex mutex;
-  std::vector<std::optional<twr::VelocityCommand>> cmd;  // per robot index
-  std::vector<std::int64_t> received_ns;                 // CLOCK_MONOTONIC
+  std::vector<CommandSlot> slot;   // per robot index
   core::LatencyHistogram loop;     // state stamp -> command received [us]
   core::LatencyHistogram cmd_hop;  // command stamp -> command received [us]
 
   void deliver(std::size_t i, const twr::VelocityCommand& c, std::int64_t t) {
     std::lock_guard lock(mutex);
-    if (cmd[i] && c.state_seq() < cmd[i]->state_seq()) return;  // out of order: keep newest
-    if (!cmd[i] || c.state_seq() != cmd[i]->state_seq()) {
+    const bool first = !slot[i].cmd || slot[i].cmd->state_seq() != c.state_seq();
+    if (!slot[i].offer(c, t)) return;  // out of order: keep newest
+    if (c.mode() != twr::HOLD && first) {  // a first answer to a state
       loop.add(static_cast<double>(t - c.state_stamp_ns()) * 1e-3);
     }
     cmd_hop.add(static_cast<double>(t - c.stamp_ns()) * 1e-3);
-    cmd[i] = c;
-    received_ns[i] = t;
   }
 };
 
@@ -58,8 +57,7 @@ LiveSummary run_realtime_world(const LiveConfig& c) {
   const std::size_t n = c.robots.size();
 
   Latest latest;
-  latest.cmd.resize(n);
-  latest.received_ns.assign(n, 0);
+  latest.slot.resize(n);
   LiveConfig config = c;
   config.dt = dt;
   WorldLink link(config, /*lockstep=*/false,
@@ -109,8 +107,8 @@ LiveSummary run_realtime_world(const LiveConfig& c) {
     {
       std::lock_guard lock(latest.mutex);
       for (std::size_t i = 0; i < n; ++i) {
-        const auto& cmd = latest.cmd[i];
-        received[i] = latest.received_ns[i];
+        const auto& cmd = latest.slot[i].cmd;
+        received[i] = latest.slot[i].received_ns;
         // Late: the answer to state k was not in when step k + 1 was due (not: when this
         // thread woke up, which may be later).
         late[i] = !cmd || cmd->state_seq() != k || received[i] > due;
@@ -127,7 +125,7 @@ LiveSummary run_realtime_world(const LiveConfig& c) {
           applied[i] = core::Velocity{};  // brake at the wheels' acceleration limit
           ++summary.braking_steps;
         } else {
-          applied[i] = core::Velocity{cmd->u(), cmd->r()};
+          applied[i] = commanded_velocity(*cmd);
           if (cmd->has_error()) errors[i] = core::PostureError{cmd->x_e(), cmd->y_e(), cmd->psi_e()};
         }
       }

@@ -89,6 +89,10 @@ twr_integration_test_case(fault.frozen_follower
   Fault.AFollowerFrozenForOneSecondIsBrakedAndRecovers 140 120 realtime)
 twr_integration_test_case(fault.retarget_removed_robot
   Fault.ARobotRemovedFromTheWorldIsReplacedByItsTargetForTheRobotBehind 141 120 realtime)
+twr_integration_test_case(fault.holding_robot_stays
+  Fault.AHoldingRobotStaysInTheWorldAndStandsStill 144 120 realtime)
+twr_integration_test_case(fault.sigterm_writes_hold
+  Fault.ARobotStoppedBySigtermHoldsAtOnce 145 120 realtime)
 # Bad input (issue 9): domains 170-189.
 twr_integration_test_case(bad_input.samples
   BadInput.CraftedSamplesAreDroppedCountedAndMoveNoRobot 170 120)

@@ -300,5 +300,81 @@ TEST_F(Fault, ARobotRemovedFromTheWorldIsReplacedByItsTargetForTheRobotBehind) {
   EXPECT_LT(d, 2.5);
 }
 
+TEST_F(Fault, AHoldingRobotStaysInTheWorldAndStandsStill) {
+  // Leader + 3 followers holding when their target leaves (the default); the world
+  // removes a robot whose commands stopped for 1 s (--remove-after 1). Follower 1 is
+  // SIGKILLed at about t = 3 s: robot 1 leaves, robot 2 holds (zero HOLD commands). The
+  // HOLD is an answer: robots 2 and 3 stay in the world to the end, and stand still.
+  const auto dir = test_dir("fault_hold_stays");
+  const auto record = dir / "live.csv";
+  ProcessGroup g(dir);
+  g.start("world", with_domain({TWR_SIM_BIN, "--start-timeout", "60", "--scenario", "line", "--followers", "3",
+                                "--rate", "100", "--duration", "10", "--line-spacing", "1", "--remove-after", "1",
+                                "--record", record.string()}));
+  g.start("leader", with_domain({TWR_LEADER_BIN, "--profile", "circle", "--radius", "4"}));
+  for (int i = 1; i <= 3; ++i) {
+    g.start("follower-" + std::to_string(i), with_domain({TWR_FOLLOWER_BIN, "--id", std::to_string(i), "--d0", "1"}));
+  }
+  ASSERT_TRUE(wait_for_sim_time(g, 3.0, 60s)) << g.report();
+  g.signal("follower-1", SIGKILL);
+  ASSERT_TRUE(g.wait_all(60s)) << g.report();
+  ASSERT_EQ(g.exit_code("world"), 0) << g.report();
+  const std::string world_log = g.log("world");
+  EXPECT_NE(world_log.find("robot 1 (follower of 0) left the world"), std::string::npos) << world_log;
+  EXPECT_EQ(world_log.find("robot 2 (follower of"), std::string::npos) << world_log;
+  EXPECT_EQ(world_log.find("robot 3 (follower of"), std::string::npos) << world_log;
+  EXPECT_NE(g.log("follower-2").find("target 1 left the world: holding"), std::string::npos) << g.log("follower-2");
+
+  const Record rec = parse_record(read_file(record));
+  const auto& r0 = rec.robots.at(0);
+  ASSERT_LT(rec.robots.at(1).size(), r0.size()) << "robot 1 never left the recording";
+  for (int id : {2, 3}) {
+    SCOPED_TRACE("robot " + std::to_string(id));
+    const auto& r = rec.robots.at(id);
+    EXPECT_EQ(r.size(), r0.size()) << "left the world at t = " << r.back().t;
+    // Standing still by the end: braked to zero, and not moved over the last second.
+    EXPECT_LT(std::abs(r.back().u), 0.01);
+    EXPECT_LT(std::abs(r.back().r), 0.01);
+    const Sample& before = r[r.size() - 101];
+    EXPECT_LT(distance(before, r.back()), 0.01);
+  }
+}
+
+TEST_F(Fault, ARobotStoppedBySigtermHoldsAtOnce) {
+  // Follower 2 is stopped by SIGTERM at about t = 3 s, with a command timeout of 3 s: its
+  // last word is a HOLD, which the world applies at once (no tracking command applied
+  // until the timeout brakes it).
+  const auto dir = test_dir("fault_sigterm_hold");
+  const auto record = dir / "live.csv";
+  ProcessGroup g(dir);
+  start_convoy(g, {"--scenario", "line", "--followers", "2", "--rate", "200", "--duration", "8", "--line-spacing", "1", "--cmd-timeout",
+                   "3", "--record", record.string()},
+               {"--profile", "circle", "--radius", "3"}, {"--d0", "1"}, 2);
+  ASSERT_TRUE(wait_for_sim_time(g, 3.0, 60s)) << g.report();
+  g.signal("follower-2", SIGTERM);
+  ASSERT_TRUE(g.wait_all(60s)) << g.report();
+  ASSERT_EQ(g.exit_code("world"), 0) << g.report();
+  EXPECT_EQ(g.exit_code("follower-2"), 128 + SIGTERM) << g.report();
+
+  const Record rec = parse_record(read_file(record));
+  const auto& r2 = rec.robots.at(2);
+  // The HOLD applied from the exit on: the final run of answers to no state (answered_seq 0;
+  // a world stall under load can make an earlier one, while the robot held for a moment).
+  std::size_t k_hold = r2.size();
+  while (k_hold > 0 && r2[k_hold - 1].answered_seq == 0) --k_hold;
+  ASSERT_LT(k_hold, r2.size()) << "no HOLD from robot 2 was applied after its exit (last answer "
+                               << r2.back().answered_seq << " at t = " << r2.back().t << " s)";
+  ASSERT_GT(k_hold, 0u);
+  const std::size_t k_track = k_hold - 1;  // its last tracking answer
+  ASSERT_GT(r2[k_track].answered_seq, 0);
+  std::printf("robot 2: last tracking answer at t = %.3f s, HOLD applied from t = %.3f s\n", r2[k_track].t,
+              r2[k_hold].t);
+  EXPECT_GT(r2[k_hold].t, 2.5);  // after the SIGTERM (sent at t >= 3 s by the world's clock)
+  // Within 0.2 s of the last state it answered (not at the 3 s timeout).
+  EXPECT_LT(r2[k_hold].t - static_cast<double>(r2[k_track].answered_seq) * kDt, 0.2);
+  EXPECT_EQ(r2[k_hold].braking, 0);  // a command, not the timeout
+  EXPECT_LT(std::abs(r2.back().u), 0.01);
+}
+
 }  // namespace
 }  // namespace twr::test
