@@ -95,6 +95,7 @@ std::optional<twr::DropReason> fault(const twr::RobotState& s, std::uint32_t id,
       (known && wheel > l.max_wheel_speed * (1.0 + l.margin) + 1e-9)) {
     return twr::DROP_OUT_OF_LIMITS;
   }
+  if (s.stamp_ns() < 0) return twr::DROP_OUT_OF_LIMITS;  // before CLOCK_MONOTONIC's zero
   if (future(s.stamp_ns(), now_ns, l.check_stamps, l.future_tolerance_ns))
     return twr::DROP_FUTURE_STAMP;
   return std::nullopt;
@@ -107,8 +108,9 @@ std::optional<twr::DropReason> fault(const twr::VelocityCommand& c, std::uint32_
   }
   if (c.id() != id) return twr::DROP_WRONG_ID;
   if (std::abs(c.u()) > l.max_speed || std::abs(c.r()) > l.max_yaw_rate ||
-      (c.mode() != twr::TRACK && c.mode() != twr::BRAKE && c.mode() != twr::HOLD)) {
-    return twr::DROP_OUT_OF_LIMITS;
+      (c.mode() != twr::TRACK && c.mode() != twr::BRAKE && c.mode() != twr::HOLD) || c.stamp_ns() < 0 ||
+      c.state_stamp_ns() < 0) {
+    return twr::DROP_OUT_OF_LIMITS;  // a stamp before CLOCK_MONOTONIC's zero is forged
   }
   if (future(c.stamp_ns(), now_ns, l.check_stamps, l.future_tolerance_ns) ||
       future(c.state_stamp_ns(), now_ns, l.check_stamps, l.future_tolerance_ns)) {

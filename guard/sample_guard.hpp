@@ -12,7 +12,8 @@
 //     commands to its wheel limits itself), or a mode outside the enum;
 //   - its id is not the id of the robot the topic belongs to;
 //   - its seq equals the last accepted one with other content, or is lower;
-//   - a stamp is later than now + the tolerance (one host shares CLOCK_MONOTONIC).
+//   - a stamp is later than now + the tolerance (one host shares CLOCK_MONOTONIC), or
+//     negative (before CLOCK_MONOTONIC's zero: forged; counted as out of limits).
 // A sample equal to the last accepted one is a repeat, not an error: the lockstep world
 // re-sends state k (with a new stamp) until every answer is in, and a robot re-sends
 // the same command for it.

@@ -33,6 +33,7 @@ constexpr std::array<std::string_view, 2> kRestarts{"never", "on-failure"};
 constexpr std::array<std::string_view, 5> kTransports{"loopback", "shm", "udp-loopback", "lossy-udp:<pct>",
                                                       "udp:<interface>"};
 constexpr int kMaxDomain = 232;  // Fast DDS's largest domain id on the default port mapping
+constexpr int kMaxFollowers = 110;  // as --followers: a domain's UDP port map holds ~120 participants
 
 constexpr std::array<std::string_view, 11> kTopKeys{
     "domain",    "transport", "security", "discovery_server", "world", "leader",
@@ -385,7 +386,7 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
     if (const Value* v = s.get("d0")) c.d0 = r.non_negative(*v);
     if (const Value* v = s.get("impairment")) c.impairment = r.impairment(*v, c.impairment);
     const Value* count = s.get("count");
-    if (count) c.followers = r.integer(*count, 1, std::numeric_limits<int>::max(), ">= 1");
+    if (count) c.followers = r.integer(*count, 1, kMaxFollowers, "in 1..110");
     if (const Value* list = s.get("list")) {
       if (!list->node.IsSequence() || list->node.size() == 0) {
         r.fail(list->mark, "followers.list must be a non-empty list of followers (got " + describe(list->node) + ")");
@@ -524,6 +525,15 @@ void validate(const LaunchConfig& c) {
     }
   }
   positive(c.grace_s, "grace_s");
+  if (c.grace_s > 3600) fail("grace_s must be at most 3600 s (got " + format(c.grace_s) + ")");
+  // The world's step count: at least one (0 would mean forever), and one it can count.
+  const double step = c.lockstep ? c.dt : 1.0 / c.rate_hz;
+  if (c.duration_s < step * (1 - 1e-9)) {
+    fail("world.duration_s must be at least one step of " + format(step) + " s (got " + format(c.duration_s) + ")");
+  }
+  if (c.duration_s / step > 1e12) {
+    fail("world.duration_s must be at most 1e+12 steps of " + format(step) + " s (got " + format(c.duration_s) + ")");
+  }
   if (c.out_dir.empty()) fail("output.dir must not be empty");
 }
 

@@ -4,6 +4,7 @@
 
 #include "comm/clock.hpp"
 #include "comm/topics.hpp"
+#include "guard/message_check.hpp"
 
 namespace twr::monitor {
 
@@ -110,7 +111,13 @@ void Link::sync() {
         }));
     statuses_.push_back(std::make_unique<comm::Reader<twr::TrackerStatus>>(
         participant_, comm::status_topic(id), comm::kStatusProfile, comm::ReaderOptions{},
-        [this](const twr::TrackerStatus& s) { model_.on_status(s); }));
+        [this, id](const twr::TrackerStatus& s) {
+          if (!guard::status_fault(s, id).empty()) {
+            return model_.on_dropped(id, "status", s.id() != id ? twr::DROP_WRONG_ID : twr::DROP_OUT_OF_LIMITS,
+                                     comm::monotonic_ns());
+          }
+          model_.on_status(s);
+        }));
   }
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "guard/message_check.hpp"
 #include "guard/sample_guard.hpp"
 
 namespace twr::monitor {
@@ -65,6 +66,11 @@ void Model::alert(std::int64_t now_ns, std::string text) {
 
 void Model::on_roster(const twr::Roster& roster) {
   std::lock_guard lock(mutex_);
+  if (const std::string fault = guard::roster_fault(roster); !fault.empty()) {
+    ++bad_rosters_;  // dropped: nothing acts on it
+    alert(comm_now(), "roster dropped: " + fault);
+    return;
+  }
   const bool changed = !roster_ || roster_->epoch() != roster.epoch() ||
                        roster_->robots().size() != roster.robots().size();
   const bool new_run = roster_ && roster_->epoch() != roster.epoch();
@@ -236,6 +242,7 @@ Snapshot Model::snapshot(std::int64_t now_ns) const {
   s.now_ns = now_ns;
   s.roster = roster_;
   s.world = world_;
+  s.bad_rosters = bad_rosters_;
   for (std::uint32_t id : order_) {
     RobotView v = robots_.at(id);
     if (const auto it = hist_.find(id); it != hist_.end()) {

@@ -87,6 +87,7 @@ struct Snapshot {
   std::optional<twr::WorldStatus> world;
   std::vector<Alert> alerts;      ///< newest last
   std::int64_t now_ns = 0;
+  std::uint64_t bad_rosters = 0;  ///< rosters dropped by the checks (guard::roster_fault)
 };
 
 class Model {
@@ -126,6 +127,7 @@ class Model {
   };
   std::map<std::uint32_t, Histograms> hist_;
   std::vector<std::uint32_t> order_;
+  std::uint64_t bad_rosters_ = 0;
   std::deque<Alert> alerts_;
   std::map<std::pair<std::uint32_t, std::uint32_t>, bool> close_pairs_;
 };

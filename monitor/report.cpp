@@ -101,7 +101,9 @@ std::string json_report(const Snapshot& s, int domain, double duration_s) {
   nlohmann::json alerts = nlohmann::json::array();
   for (const Alert& a : s.alerts) alerts.push_back(a.text);
   out["alerts"] = alerts;
-  return out.dump(2);
+  out["bad_rosters"] = s.bad_rosters;
+  // Text from the wire (a status detail) may not be UTF-8: replaced, never thrown.
+  return out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace twr::monitor

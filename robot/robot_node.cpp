@@ -14,6 +14,7 @@
 #include "cli/text.hpp"
 #include "comm/clock.hpp"
 #include "comm/topics.hpp"
+#include "guard/message_check.hpp"
 
 namespace twr::robot {
 
@@ -99,6 +100,12 @@ RobotNode::~RobotNode() {
 
 void RobotNode::on_roster(const twr::Roster& roster) {
   std::lock_guard lock(mutex_);
+  if (const std::string fault = guard::roster_fault(roster); !fault.empty()) {  // dropped, counted
+    if (rosters_dropped_++ == 0) {
+      std::fprintf(stderr, "%s: roster dropped: %s\n", config_.process_name.c_str(), fault.c_str());
+    }
+    return;
+  }
   // The world's wheel limits bound the states it sends; a new run starts at seq 0.
   const guard::StateLimits limits =
       state_limits(config_.transport, roster.max_wheel_speed(), roster.track_width());

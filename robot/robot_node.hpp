@@ -180,6 +180,7 @@ class RobotNode {
   // Sample checks of the own and the target's state topic.
   guard::StateGuard own_guard_, target_guard_;
   std::uint64_t roster_epoch_ = 0;
+  std::uint64_t rosters_dropped_ = 0;  // by guard::roster_fault
   std::uint64_t drops_reported_ = 0;
   twr::TrackerStatus last_status_;
   std::chrono::steady_clock::time_point last_status_write_;

@@ -21,6 +21,9 @@
 
 namespace {
 
+// Timeouts are kept in int64 nanoseconds: 1e6 s (11.6 days) is far from overflow (9.2e9 s).
+constexpr double kMaxTimeout_s = 1e6;
+
 struct Flags {
   bool offline = false;
   bool lockstep = false;
@@ -147,7 +150,14 @@ int run_live_command(const Flags& f, const twr::sim::Scenario& scenario) {
   c.limits = scenario.limits;
   c.robot_radius = scenario.robot_radius;
   c.dt = dt;
-  c.steps = f.forever ? 0 : static_cast<std::uint64_t>(std::floor(scenario.duration / dt + 1e-9));
+  // Steps to run: 0 means forever, so a duration must make at least one (and a count).
+  const double steps = std::floor(scenario.duration / dt + 1e-9);
+  if (!f.forever && !(steps >= 1.0 && steps <= 1e12)) {
+    throw twr::cli::BadFlag("--duration " + twr::cli::number_text(scenario.duration) + " s makes " +
+                            twr::cli::number_text(steps) + " steps of " + twr::cli::number_text(dt) +
+                            " s: give 1 to 1e12 steps, or --forever");
+  }
+  c.steps = f.forever ? 0 : static_cast<std::uint64_t>(steps);
   c.record_path = f.record;
   c.start_timeout_s = f.start_timeout;
   c.silence_timeout_s = f.silence_timeout;
@@ -215,11 +225,11 @@ int main(int argc, char** argv) {
   app.add_option("--remove-after", f.remove_after,
                  "real time: a robot whose commands stop for this long leaves the world (the robots "
                  "tracking it are given its target in the roster) [s]; 0: never")
-      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::Range(0.0, kMaxTimeout_s))
       ->capture_default_str();
   app.add_option("--cmd-timeout", f.cmd_timeout,
                  "real time: a robot whose newest command is older than this brakes [s]")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::PositiveNumber & CLI::Range(0.0, kMaxTimeout_s))
       ->capture_default_str();
   app.add_option("--noise-pos", f.noise_pos, "live: std dev of the published x and y [m]")
       ->check(CLI::NonNegativeNumber);

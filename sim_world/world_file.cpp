@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <initializer_list>
+#include <map>
 #include <set>
 #include <stdexcept>
 
@@ -44,6 +45,16 @@ double number(const std::string& path, const YAML::Node& node, const std::string
   if (!std::isfinite(v))
     bad(path, node, field + " must be a finite number (got '" + YAML::Dump(node) + "')");
   return v;
+}
+
+// A robot id: a whole number in 0..kMaxRobotId (a fraction or a huge value is never cast).
+constexpr double kMaxRobotId = 1'000'000;
+int robot_id(const std::string& path, const YAML::Node& node, const std::string& field) {
+  const double v = number(path, node, field);
+  if (v < 0 || v > kMaxRobotId || v != std::floor(v)) {
+    bad(path, node, field + " must be a whole number in 0..1000000 (got " + YAML::Dump(node) + ")");
+  }
+  return static_cast<int>(v);
 }
 
 }  // namespace
@@ -95,11 +106,11 @@ Scenario read_world_file(const std::string& path, Scenario s) {
     known_keys(path, r, where, {"id", "target", "pose"});
     if (!r["id"]) bad(path, r, where + " needs an id");
     ScenarioRobot robot;
-    robot.id = static_cast<int>(number(path, r["id"], where + ".id"));
-    if (robot.id < 0 || !ids.insert(robot.id).second) {
+    robot.id = robot_id(path, r["id"], where + ".id");
+    if (!ids.insert(robot.id).second) {
       bad(path, r["id"], where + ".id " + std::to_string(robot.id) + " is negative or repeated");
     }
-    if (r["target"]) robot.target = static_cast<int>(number(path, r["target"], where + ".target"));
+    if (r["target"]) robot.target = robot_id(path, r["target"], where + ".target");
     const YAML::Node pose = r["pose"];
     if (!pose || !pose.IsSequence() || pose.size() != 3) {
       bad(path, r, where + ".pose must be [x, y, psi]");
@@ -117,7 +128,27 @@ Scenario read_world_file(const std::string& path, Scenario s) {
                                   std::to_string(r.target));
     }
   }
+  if (const std::string cycle = target_cycle(s.robots); !cycle.empty()) throw std::invalid_argument(path + ": " + cycle);
   return s;
+}
+
+std::string target_cycle(const std::vector<ScenarioRobot>& robots) {
+  std::map<int, int> target;
+  for (const ScenarioRobot& r : robots) target[r.id] = r.target;
+  for (const ScenarioRobot& r : robots) {
+    if (r.target == r.id) return "robot " + std::to_string(r.id) + " tracks itself";
+    // Follow the targets from r: a chain reaches a leader (or an unknown id) within n hops.
+    std::string chain = std::to_string(r.id);
+    int at = r.id;
+    for (std::size_t hops = 0; hops <= robots.size(); ++hops) {
+      const auto it = target.find(at);
+      if (it == target.end() || it->second < 0) break;
+      at = it->second;
+      chain += " -> " + std::to_string(at);
+      if (at == r.id) return "robots " + chain + " track each other in a cycle (none reaches the leader)";
+    }
+  }
+  return "";
 }
 
 }  // namespace twr::sim

@@ -8,6 +8,7 @@
 //     - {id: 1, target: 0, pose: [-0.5, 0, 0]}
 
 #include <string>
+#include <vector>
 
 #include "sim_world/offline.hpp"
 
@@ -16,5 +17,9 @@ namespace twr::sim {
 /// Reads `path` into a scenario (robots, limits, radius; the rest keeps `defaults`).
 /// Throws std::invalid_argument naming the file, the field and the bad value.
 Scenario read_world_file(const std::string& path, Scenario defaults);
+
+/// "" when every robot's targets lead to a leader; else what is wrong ("robot 3 tracks
+/// itself", "robots 1 -> 2 -> 1 track each other in a cycle ...").
+std::string target_cycle(const std::vector<ScenarioRobot>& robots);
 
 }  // namespace twr::sim

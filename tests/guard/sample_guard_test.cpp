@@ -1,11 +1,13 @@
 // The sample checks: each reason, the lockstep re-send, and the counts.
 
 #include "guard/sample_guard.hpp"
+#include "guard/message_check.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 namespace twr::guard {
 namespace {
@@ -166,6 +168,80 @@ TEST(DropCounts, MergedSumsAndKeepsTheLaterLastDrop) {
   to_idl(m, "twr/1/state", idl);
   EXPECT_EQ(idl.total(), 3u);
   EXPECT_EQ(idl.last_detail().to_string(), "twr/1/state: seq backwards, seq 3 (last good 9)");
+}
+
+}  // namespace
+}  // namespace twr::guard
+
+namespace twr::guard {
+namespace {
+
+TEST(StateGuard, AStampBeforeTheClocksZeroIsDropped) {
+  // CLOCK_MONOTONIC is never negative: a stamp far in the past is forged, and now - stamp
+  // would overflow in the latency figures.
+  StateGuard g(3);
+  twr::RobotState s = state(3, 1);
+  s.stamp_ns(std::numeric_limits<std::int64_t>::min());
+  EXPECT_EQ(g.check(s, kNow).kind, Verdict::kDrop);
+  EXPECT_EQ(g.drops().by_reason[twr::DROP_OUT_OF_LIMITS], 1u);
+  CommandGuard c(2);
+  twr::VelocityCommand cmd = command(2, 1);
+  cmd.state_stamp_ns(-1);
+  EXPECT_EQ(c.check(cmd, kNow).reason, twr::DROP_OUT_OF_LIMITS);
+  cmd = command(2, 1);
+  cmd.stamp_ns(std::numeric_limits<std::int64_t>::min());
+  EXPECT_EQ(c.check(cmd, kNow).reason, twr::DROP_OUT_OF_LIMITS);
+}
+
+twr::Roster good_roster() {
+  twr::Roster r;
+  twr::RosterEntry e;
+  e.id(0);
+  e.target(-1);
+  r.robots().push_back(e);
+  r.dt(0.01);
+  r.max_wheel_speed(1.5);
+  r.track_width(0.3);
+  return r;
+}
+
+TEST(RosterCheck, AcceptsAWorldsRosterAndNamesWhatIsWrong) {
+  EXPECT_EQ(roster_fault(good_roster()), "");
+  twr::Roster no_limit = good_roster();
+  no_limit.max_wheel_speed(std::numeric_limits<double>::infinity());  // the paper's: none
+  EXPECT_EQ(roster_fault(no_limit), "");
+  struct Case {
+    void (*edit)(twr::Roster&);
+    const char* needle;
+  };
+  const Case cases[] = {
+      {[](twr::Roster& r) { r.max_wheel_speed(0.0); }, "max_wheel_speed"},
+      {[](twr::Roster& r) { r.max_wheel_speed(-1.0); }, "max_wheel_speed"},
+      {[](twr::Roster& r) { r.max_wheel_speed(std::nan("")); }, "max_wheel_speed"},
+      {[](twr::Roster& r) { r.track_width(0.0); }, "track_width"},
+      {[](twr::Roster& r) { r.track_width(std::numeric_limits<double>::infinity()); }, "track_width"},
+      {[](twr::Roster& r) { r.dt(-0.01); }, "dt"},
+      {[](twr::Roster& r) { r.robots()[0].target(-7); }, "target"},
+  };
+  for (const Case& c : cases) {
+    twr::Roster r = good_roster();
+    c.edit(r);
+    EXPECT_NE(roster_fault(r).find(c.needle), std::string::npos) << c.needle << ": " << roster_fault(r);
+  }
+}
+
+TEST(StatusCheck, AcceptsAStatusAndNamesWhatIsWrong) {
+  twr::TrackerStatus s;
+  s.id(2);
+  s.target(1);
+  EXPECT_EQ(status_fault(s, 2), "");
+  EXPECT_NE(status_fault(s, 3).find("id"), std::string::npos);
+  twr::TrackerStatus nan = s;
+  nan.spacing_l2(std::nan(""));
+  EXPECT_NE(status_fault(nan, 2).find("non-finite"), std::string::npos);
+  twr::TrackerStatus target = s;
+  target.target(-9);
+  EXPECT_NE(status_fault(target, 2).find("target"), std::string::npos);
 }
 
 }  // namespace

@@ -61,6 +61,12 @@ TEST(CommandLine, BadConfigurationIsNamedAndExitsWith2) {
   const std::string convoy_ctrl = write(dir, "convoy_ctrl.yaml", "followers: {controller: 7x}\n");
   const std::string convoy_bad =
       write(dir, "convoy_bad.yaml", "world: {mode: lockstep\nleader: [\n");
+  const std::string self_target =
+      write(dir, "self.yaml", "robots:\n  - {id: 0, pose: [0, 0, 0]}\n  - {id: 1, target: 1, pose: [1, 0, 0]}\n");
+  const std::string fraction_id = write(dir, "fraction.yaml", "robots:\n  - {id: 3.7, pose: [0, 0, 0]}\n");
+  const std::string convoy_count = write(dir, "convoy_count.yaml", "followers: {count: 100000}\n");
+  const std::string convoy_short =
+      write(dir, "convoy_short.yaml", "world: {mode: lockstep, dt: 0.01, duration_s: 0.001}\n");
   const std::string out = "--out-dir=" + (dir / "convoy_out").string();
   const std::vector<Case> cases{
       {{TWR_SIM_BIN, "--dt", "0.01"}, "--dt is for --lockstep and --offline"},
@@ -98,6 +104,16 @@ TEST(CommandLine, BadConfigurationIsNamedAndExitsWith2) {
       {{TWR_CONVOY_BIN, "run", convoy_ctrl, out}, "followers.controller must be one of"},
       {{TWR_CONVOY_BIN, "run", convoy_bad, out}, "YAML syntax error"},
       {{TWR_CONVOY_BIN, "run", "--followers", "0", out}, "--followers"},
+      // Numbers that overflow a conversion, or a run that would never end.
+      {{TWR_SIM_BIN, "--cmd-timeout", "1e10"}, "--cmd-timeout: Value 1e10 not in range"},
+      {{TWR_SIM_BIN, "--remove-after", "1e10"}, "--remove-after: Value 1e10 not in range"},
+      {{TWR_SIM_BIN, "--duration", "0"}, "--duration 0 s makes 0 steps of 0.005 s"},
+      {{TWR_SIM_BIN, "--lockstep", "--dt", "0.01", "--duration", "0.001"}, "--duration 0.001 s makes 0 steps"},
+      {{TWR_SIM_BIN, "--robots", self_target}, "robot 1 tracks itself"},
+      {{TWR_SIM_BIN, "--robots", fraction_id}, "robots[0].id must be a whole number in 0..1000000 (got 3.7)"},
+      {{TWR_CONVOY_BIN, "run", "--grace", "1e300", out}, "grace_s must be at most 3600 s (got 1e+300)"},
+      {{TWR_CONVOY_BIN, "run", convoy_count, out}, "followers.count must be an integer in 1..110 (got 100000)"},
+      {{TWR_CONVOY_BIN, "run", convoy_short, out}, "world.duration_s must be at least one step of 0.01 s"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.needle);

@@ -299,9 +299,9 @@ TEST(LaunchFile, NamesFileLineColumnAndAllowedValues) {
       {"world: {duration_s: 0}\n", "1:21: world.duration_s must be a number > 0 (got 0)"},
       // an empty value points at its key
       {"world:\n  rate_hz:\n  dt: 1\n", "2:3: world.rate_hz must be a number > 0 (got nothing)"},
-      {"followers:\n  count: three\n", "2:10: followers.count must be an integer >= 1 (got 'three')"},
-      {"followers:\n  count: 2.5\n", "2:10: followers.count must be an integer >= 1 (got 2.5)"},
-      {"followers:\n  count: 0\n", "2:10: followers.count must be an integer >= 1 (got 0)"},
+      {"followers:\n  count: three\n", "2:10: followers.count must be an integer in 1..110 (got 'three')"},
+      {"followers:\n  count: 2.5\n", "2:10: followers.count must be an integer in 1..110 (got 2.5)"},
+      {"followers:\n  count: 0\n", "2:10: followers.count must be an integer in 1..110 (got 0)"},
       {"followers: {gap_s: -1}\n", "1:20: followers.gap_s must be a number >= 0 (got -1)"},
       {"followers: {controller: 4a}\n",
        "1:25: followers.controller must be one of 1a, 1b, 1c, 2a, 2b, 2c, 3a, 3b, 3c (got '4a')"},
@@ -329,6 +329,8 @@ TEST(LaunchFile, NamesFileLineColumnAndAllowedValues) {
       {"monitor: {dashboard: maybe}\n", "1:22: monitor.dashboard must be true or false (got 'maybe')"},
       {"force: 3\n", "1:8: force must be true or false (got 3)"},
       {"grace_s: 0\n", "1:10: grace_s must be a number > 0 (got 0)"},
+      // A follower count past what a domain holds (the flag's bound, --followers 1..110).
+      {"followers: {count: 100000}\n", "1:20: followers.count must be an integer in 1..110 (got 100000)"},
       {"output: {dir: ''}\n", "1:15: output.dir must be a non-empty string (got '')"},
       {"world: 5\n", "1:8: world must be a map of keys (got 5)"},
       {"- domain\n", "1:1: the launch file must be a map of keys (got a list)"},
@@ -469,6 +471,26 @@ TEST(Validate, NamesTheFieldAndTheValue) {
          c.follower_specs = {spec(1), spec(2, 0)};
        }},
       {"grace_s must be > 0 (got 0)", [](LaunchConfig& c) { c.grace_s = 0; }},
+      // Numbers that would overflow a conversion or never end the run.
+      {"grace_s must be at most 3600 s (got 1e+300)", [](LaunchConfig& c) { c.grace_s = 1e300; }},
+      {"world.duration_s must be at least one step of 0.01 s (got 0.001)",
+       [](LaunchConfig& c) {
+         c.lockstep = true;
+         c.dt = 0.01;
+         c.duration_s = 0.001;
+       }},
+      {"world.duration_s must be at least one step of 0.01 s (got 0.005)",
+       [](LaunchConfig& c) {
+         c.lockstep = false;
+         c.rate_hz = 100;
+         c.duration_s = 0.005;
+       }},
+      {"world.duration_s must be at most 1e+12 steps of 0.01 s (got 1e+300)",
+       [](LaunchConfig& c) {
+         c.lockstep = false;
+         c.rate_hz = 100;
+         c.duration_s = 1e300;
+       }},
   };
   for (const Case& k : cases) {
     SCOPED_TRACE(k.message);

@@ -27,6 +27,8 @@ twr::Roster roster(bool lockstep, twr::RunState state = twr::RUN_ACTIVE) {
   r.lockstep(lockstep);
   r.epoch(1);
   r.state(state);
+  r.max_wheel_speed(1.5);
+  r.track_width(0.3);
   return r;
 }
 
@@ -185,6 +187,40 @@ TEST(MonitorModel, StringRatioIsEachFollowersSpacingL2OverItsTargets) {
   EXPECT_NEAR(j["robots"][2]["string_ratio"].get<double>(), 1.5, 1e-12);
   EXPECT_FALSE(j["robots"][1].contains("string_ratio"));
   EXPECT_NEAR(j["robots"][2]["spacing_l2"].get<double>(), 0.3, 1e-12);
+}
+
+TEST(MonitorModel, ARosterWithBadLimitsIsDroppedAndCounted) {
+  // A roster whose wheel limit is 0 would make every state look out of limits: it is
+  // dropped, counted and shown as an alert; the good roster before it stays.
+  Model m;
+  m.on_roster(roster(false));
+  twr::Roster bad = roster(false);
+  bad.epoch(2);
+  bad.max_wheel_speed(0.0);
+  m.on_roster(bad);
+  const Snapshot s = m.snapshot(0);
+  ASSERT_TRUE(s.roster);
+  EXPECT_EQ(s.roster->epoch(), 1u);
+  EXPECT_EQ(s.bad_rosters, 1u);
+  ASSERT_FALSE(s.alerts.empty());
+  EXPECT_NE(s.alerts.back().text.find("max_wheel_speed"), std::string::npos) << s.alerts.back().text;
+  const nlohmann::json j = nlohmann::json::parse(json_report(s, 1, 1.0));
+  EXPECT_EQ(j["bad_rosters"], 1);
+}
+
+TEST(MonitorModel, InvalidUtf8InAStatusDoesNotBreakTheReport) {
+  Model m;
+  m.on_roster(roster(true));
+  twr::TrackerStatus st;
+  st.id(1);
+  st.target(0);
+  st.detail(std::string("bad \xff\xfe bytes"));
+  st.controller(std::string("\xc3"));
+  m.on_status(st);
+  std::string text;
+  ASSERT_NO_THROW(text = json_report(m.snapshot(0), 1, 1.0));
+  const nlohmann::json j = nlohmann::json::parse(text);
+  EXPECT_NE(j["robots"][1]["status_detail"].get<std::string>().find("bad "), std::string::npos);
 }
 
 }  // namespace

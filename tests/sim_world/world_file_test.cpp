@@ -66,6 +66,18 @@ TEST(WorldFile, NamesTheLineAndFieldOfBadInput) {
        "max_wheel_accel must be > 0 (got -2)"},
       {"robots: []\n", "needs a non-empty 'robots' list"},
       {"robots:\n  - {id: 1, target: 0, pose: [0, 0, 0]}\n", "robots[0] must be the leader"},
+      // Ids are whole numbers in 0..1000000, never cast from a fraction or a huge value.
+      {"robots:\n  - {id: 3.7, pose: [0, 0, 0]}\n", ":2:10: robots[0].id must be a whole number in 0..1000000 (got 3.7)"},
+      {"robots:\n  - {id: 3000000000, pose: [0, 0, 0]}\n",
+       "robots[0].id must be a whole number in 0..1000000 (got 3000000000)"},
+      {"robots:\n  - {id: 0, pose: [0, 0, 0]}\n  - {id: 1, target: 0.5, pose: [1, 0, 0]}\n",
+       "robots[1].target must be a whole number in 0..1000000 (got 0.5)"},
+      // A robot cannot track itself, nor a cycle of robots (none of them would reach the leader).
+      {"robots:\n  - {id: 0, pose: [0, 0, 0]}\n  - {id: 1, target: 1, pose: [1, 0, 0]}\n",
+       "robot 1 tracks itself"},
+      {"robots:\n  - {id: 0, pose: [0, 0, 0]}\n  - {id: 1, target: 2, pose: [1, 0, 0]}\n"
+       "  - {id: 2, target: 1, pose: [2, 0, 0]}\n",
+       "robots 1 -> 2 -> 1 track each other in a cycle"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.needle);
