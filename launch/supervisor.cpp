@@ -3,7 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -61,29 +61,57 @@ void Supervisor::spawn(Child& c) {
   if (!c.spec.terminal && pipe2(fds, O_CLOEXEC) != 0) {
     throw std::runtime_error("pipe: " + std::string(strerror(errno)));
   }
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  if (!c.spec.terminal) {
-    posix_spawn_file_actions_adddup2(&actions, fds[1], 1);
-    posix_spawn_file_actions_adddup2(&actions, fds[1], 2);
-    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-    // Its own process group: Ctrl-C reaches the launcher only, which then stops them all.
-    posix_spawnattr_setpgroup(&attr, 0);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  int status_pipe[2] = {-1, -1};  // the child's exec error, if any (closed by a good exec)
+  if (pipe2(status_pipe, O_CLOEXEC) != 0) {
+    const int e = errno;
+    for (int fd : fds) {
+      if (fd >= 0) close(fd);
+    }
+    throw std::runtime_error("pipe: " + std::string(strerror(e)));
   }
   std::vector<char*> args;
   for (const std::string& a : c.spec.argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
-  const int rc = posix_spawn(&c.pid, args[0], &actions, &attr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  posix_spawnattr_destroy(&attr);
-  if (fds[1] >= 0) close(fds[1]);
-  if (rc != 0) {
-    if (fds[0] >= 0) close(fds[0]);
-    throw std::runtime_error("cannot start " + c.spec.name + " (" + c.spec.argv[0] + "): " + strerror(rc));
+  const pid_t parent = getpid();
+  const bool capture = !c.spec.terminal;
+  const int out_fd = fds[1];
+  const pid_t pid = fork();
+  if (pid == 0) {
+    // The child: async-signal-safe calls only until exec.
+    // Ends with the launcher, even a SIGKILLed one (then no one else would stop it); if
+    // the launcher died before this line, the death signal would never come: leave.
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(127);
+    if (capture) {
+      // Its own process group: Ctrl-C reaches the launcher only, which then stops them all.
+      setpgid(0, 0);
+      dup2(out_fd, 1);
+      dup2(out_fd, 2);
+      const int null = open("/dev/null", O_RDONLY);
+      if (null >= 0) dup2(null, 0);
+    }
+    execve(args[0], args.data(), environ);
+    const int e = errno;
+    [[maybe_unused]] const ssize_t n = write(status_pipe[1], &e, sizeof e);
+    _exit(127);
   }
+  const int fork_errno = errno;
+  close(status_pipe[1]);
+  if (fds[1] >= 0) close(fds[1]);
+  int exec_errno = pid < 0 ? fork_errno : 0;
+  if (pid > 0) {
+    ssize_t n;
+    while ((n = read(status_pipe[0], &exec_errno, sizeof exec_errno)) < 0 && errno == EINTR) {
+    }
+    if (n != static_cast<ssize_t>(sizeof exec_errno)) exec_errno = 0;  // closed by exec: started
+    if (exec_errno != 0) waitpid(pid, nullptr, 0);
+  }
+  close(status_pipe[0]);
+  if (exec_errno != 0) {
+    if (fds[0] >= 0) close(fds[0]);
+    throw std::runtime_error("cannot start " + c.spec.name + " (" + c.spec.argv[0] + "): " + strerror(exec_errno));
+  }
+  c.pid = pid;
   c.out = fds[0];
   if (c.out >= 0) fcntl(c.out, F_SETFL, O_NONBLOCK);
   c.exit = Exit{};
@@ -97,6 +125,7 @@ void Supervisor::pump(Child& c, bool flush) {
     const ssize_t n = read(c.out, buf, sizeof buf);
     if (n > 0) {
       c.partial.append(buf, static_cast<std::size_t>(n));
+      if (c.partial.size() >= kMaxLine) break;  // written out below, then read on
       continue;
     }
     if (n == 0) {  // the child closed its output
@@ -113,6 +142,11 @@ void Supervisor::pump(Child& c, bool flush) {
     if (echo_) std::printf("[%s] %s\n", c.spec.name.c_str(), line.c_str());
   }
   c.partial.erase(0, start);
+  // A line that does not end: out in pieces of kMaxLine, so the buffer stays bounded.
+  for (; c.partial.size() >= kMaxLine; c.partial.erase(0, kMaxLine)) {
+    std::fprintf(c.log.get(), "%.*s\n", static_cast<int>(kMaxLine), c.partial.c_str());
+    if (echo_) std::printf("[%s] %.*s\n", c.spec.name.c_str(), static_cast<int>(kMaxLine), c.partial.c_str());
+  }
   if (flush && !c.partial.empty()) {
     std::fprintf(c.log.get(), "%s\n", c.partial.c_str());
     if (echo_) std::printf("[%s] %s\n", c.spec.name.c_str(), c.partial.c_str());

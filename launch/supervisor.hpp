@@ -2,7 +2,8 @@
 // Child processes of a launch: started with their output captured line by line (each
 // line prefixed with the child's name on our stdout, and kept in a log file per child),
 // restarted on failure when asked, stopped with SIGTERM then SIGKILL after a grace
-// period, and always reaped.
+// period, and always reaped. A child gets SIGTERM from the kernel when the launcher dies
+// (PR_SET_PDEATHSIG), so none outlives a SIGKILLed launcher.
 
 #include <sys/types.h>
 
@@ -65,6 +66,8 @@ class Supervisor {
   std::vector<std::string> crashed_while_stopping() const;
 
   static constexpr int kMaxRestarts = 5;
+  /// A child's line longer than this is written out in pieces of this size [bytes].
+  static constexpr std::size_t kMaxLine = 64 * 1024;
 
  private:
   struct Child;

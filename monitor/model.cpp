@@ -84,11 +84,14 @@ void Model::on_roster(const twr::Roster& roster) {
   roster_ = roster;
   order_.clear();
   for (const twr::RosterEntry& e : roster.robots()) {
+    // Followed (a view, readers) up to kMaxRobots ids over every roster.
+    if (named_.size() >= kMaxRobots && !named_.count(e.id())) continue;
     RobotView& v = robots_[e.id()];
     v.id = e.id();
     v.leader = e.role() == twr::LEADER;
     v.target = e.target();
     order_.push_back(e.id());
+    named_.insert(e.id());
   }
   const std::int64_t now = comm_now();
   if (changed) alert(now, "roster: " + std::to_string(order_.size()) + " robots");
@@ -265,6 +268,11 @@ Snapshot Model::snapshot(std::int64_t now_ns) const {
 std::vector<std::uint32_t> Model::roster_ids() const {
   std::lock_guard lock(mutex_);
   return order_;
+}
+
+std::size_t Model::ever_named() const {
+  std::lock_guard lock(mutex_);
+  return named_.size();
 }
 
 int Model::run_state() const {

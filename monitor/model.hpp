@@ -10,6 +10,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -110,6 +111,11 @@ class Model {
   Snapshot snapshot(std::int64_t now_ns) const;
   /// Ids in the newest roster (to subscribe to); empty before one arrives.
   std::vector<std::uint32_t> roster_ids() const;
+  /// Robots the monitor follows at most (readers are made for at most this many ids,
+  /// over every roster it ever sees).
+  static constexpr std::size_t kMaxRobots = 256;
+  /// Distinct ids the rosters have named so far.
+  std::size_t ever_named() const;
   /// The roster's epoch and run state (-1 before one arrives).
   int run_state() const;
 
@@ -127,6 +133,7 @@ class Model {
   };
   std::map<std::uint32_t, Histograms> hist_;
   std::vector<std::uint32_t> order_;
+  std::set<std::uint32_t> named_;  // every id a roster named
   std::uint64_t bad_rosters_ = 0;
   std::deque<Alert> alerts_;
   std::map<std::pair<std::uint32_t, std::uint32_t>, bool> close_pairs_;

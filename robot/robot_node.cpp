@@ -1,6 +1,5 @@
 #include "robot/robot_node.hpp"
 
-#include <time.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -272,11 +271,10 @@ void RobotNode::timer_loop() {
   std::int64_t due = comm::monotonic_ns() + period;
   std::unique_lock lock(mutex_);
   while (!stop_) {
-    lock.unlock();
-    timespec ts{static_cast<time_t>(due / 1'000'000'000), static_cast<long>(due % 1'000'000'000)};
-    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+    // steady_clock is CLOCK_MONOTONIC; the wait ends early when the node stops.
+    const Clock::time_point wake{std::chrono::nanoseconds(due)};
+    if (work_cv_.wait_until(lock, wake, [this] { return stop_; })) return;
     due += period;
-    lock.lock();
     // The newest states, whatever their steps; only when the world has moved on.
     if (own_ && (!config_.target || target_) && (!answered_ || own_->seq() > *answered_) &&
         (!config_.wait_for_roster || lockstep_)) {

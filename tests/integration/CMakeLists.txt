@@ -62,10 +62,12 @@ twr_integration_test_case(launcher.failing_child
   Launcher.AFailingChildFailsTheLaunchAndIsNamed 130 120)
 twr_integration_test_case(launcher.restart_killed_child
   Launcher.AKilledChildIsRestartedAndItsSegmentsRemoved 133 180 realtime)
-twr_integration_test_case(monitor.stop_while_samples_arrive
-  Monitor.StoppingWhileSamplesArriveNeverCrashes 142 150 realtime)
 twr_integration_test_case(launcher.world_killed_summary
   Launcher.AWorldKilledMidRunStillGetsItsSummary 143 150 realtime)
+twr_integration_test_case(monitor.stop_while_samples_arrive
+  Monitor.StoppingWhileSamplesArriveNeverCrashes 142 150 realtime)
+twr_integration_test_case(launcher.children_die_with_launcher
+  Launcher.ChildrenDoNotOutliveAKilledLauncher 147 120 realtime)
 twr_integration_test_case(launcher.bad_yaml Launcher.BadYamlNamesFileLineAndColumn 131 60)
 twr_integration_test_case(launcher.busy_domain Launcher.RefusesABusyDomainUnlessForced 132 90)
 
@@ -93,6 +95,8 @@ twr_integration_test_case(fault.holding_robot_stays
   Fault.AHoldingRobotStaysInTheWorldAndStandsStill 144 120 realtime)
 twr_integration_test_case(fault.sigterm_writes_hold
   Fault.ARobotStoppedBySigtermHoldsAtOnce 145 120 realtime)
+twr_integration_test_case(fault.slow_follower_stops
+  Fault.AFollowerAtATenthOfAHertzStopsAtOnce 146 120 realtime)
 # Bad input (issue 9): domains 170-189.
 twr_integration_test_case(bad_input.samples
   BadInput.CraftedSamplesAreDroppedCountedAndMoveNoRobot 170 120)

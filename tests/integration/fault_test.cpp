@@ -376,5 +376,24 @@ TEST_F(Fault, ARobotStoppedBySigtermHoldsAtOnce) {
   EXPECT_LT(std::abs(r2.back().u), 0.01);
 }
 
+TEST_F(Fault, AFollowerAtATenthOfAHertzStopsAtOnce) {
+  // A follower whose controller runs at 0.1 Hz: its timer waits 10 s between calls. SIGTERM
+  // must end it well within the launcher's 3 s grace, not at the end of the period.
+  const auto dir = test_dir("fault_slow_stop");
+  ProcessGroup g(dir);
+  start_convoy(g, {"--scenario", "line", "--followers", "1", "--rate", "100", "--duration", "60"},
+               {"--profile", "circle", "--radius", "3"}, {"--rate", "0.1"}, 1);
+  ASSERT_TRUE(wait_for_sim_time(g, 2.0, 60s)) << g.report();
+  const auto t0 = std::chrono::steady_clock::now();
+  g.signal("follower-1", SIGTERM);
+  ASSERT_TRUE(g.wait_for("follower-1", 10s)) << g.report();
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("follower at 0.1 Hz exited %.2f s after SIGTERM\n", took);
+  EXPECT_LT(took, 1.5);
+  EXPECT_EQ(g.exit_code("follower-1"), 128 + SIGTERM) << g.report();
+  g.signal("world", SIGINT);
+  ASSERT_TRUE(g.wait_all(30s)) << g.report();
+}
+
 }  // namespace
 }  // namespace twr::test

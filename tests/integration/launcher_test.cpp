@@ -172,6 +172,30 @@ TEST_F(Launcher, AWorldKilledMidRunStillGetsItsSummary) {
   EXPECT_EQ(live_children(), 0);
 }
 
+TEST_F(Launcher, ChildrenDoNotOutliveAKilledLauncher) {
+  // SIGKILL the launcher (it cannot stop anything): its children are told by the kernel
+  // (the parent-death signal) and end on their own.
+  const auto dir = test_dir("launch_killed");
+  ProcessGroup g(dir / "proc");
+  g.start("convoy", {TWR_CONVOY_BIN, "run", "--followers", "2", "--rate", "100", "--duration", "600", "--domain",
+                     test_domain(), "--out-dir", (dir / "out").string()});
+  const auto end = std::chrono::steady_clock::now() + 60s;
+  while (std::chrono::steady_clock::now() < end &&
+         read_file(dir / "out" / "logs" / "world.log").find("real time at") == std::string::npos) {
+    std::this_thread::sleep_for(100ms);
+  }
+  ASSERT_EQ(live_children(), 1) << g.report();
+  g.signal("convoy", SIGKILL);
+  ASSERT_TRUE(g.wait_all(10s)) << g.report();
+  const auto gone = std::chrono::steady_clock::now() + 10s;
+  while (std::chrono::steady_clock::now() < gone && live_children() != 0) std::this_thread::sleep_for(100ms);
+  const bool left = live_children() != 0;
+  if (left) {  // leave none behind, whatever the outcome
+    std::system(("pkill -KILL -f -- 'twr-[a-z]+ .*--domain " + test_domain() + "( |$)'").c_str());
+  }
+  EXPECT_FALSE(left) << "children of the SIGKILLed launcher still run";
+}
+
 TEST_F(Launcher, BadYamlNamesFileLineAndColumn) {
   const auto dir = test_dir("launch_bad");
   const auto yaml = write(dir, "world:\n  mode: lockstep\n  rat_hz: 100\n");

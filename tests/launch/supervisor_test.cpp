@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -70,6 +71,25 @@ TEST(Supervisor, AChildKilledAfterTheGraceIsNotACrash) {
   EXPECT_TRUE(sup.stop_all(200ms));
   EXPECT_EQ(sup.exit_of("stubborn").signal, SIGKILL);
   EXPECT_TRUE(sup.crashed_while_stopping().empty());
+}
+
+TEST(Supervisor, AnUnterminatedLineIsWrittenInBoundedPieces) {
+  // 200 000 bytes without an end of line, then the child waits: the supervisor keeps at
+  // most kMaxLine of it and writes it out in pieces while the child still runs.
+  const fs::path dir = fresh_dir("long_line");
+  Supervisor sup(dir.string(), false);
+  sup.start({"chatty", {"/bin/sh", "-c", "head -c 200000 /dev/zero | tr '\\0' x; exec sleep 30"}});
+  const auto end = std::chrono::steady_clock::now() + 20s;
+  std::error_code ec;
+  while (std::chrono::steady_clock::now() < end && fs::file_size(dir / "chatty.log", ec) < 3 * Supervisor::kMaxLine) {
+    sup.poll(20);
+  }
+  EXPECT_TRUE(sup.running("chatty"));
+  EXPECT_GE(fs::file_size(dir / "chatty.log", ec), 3 * Supervisor::kMaxLine);
+  sup.stop_all(2000ms);
+  const std::string log = read_all(dir / "chatty.log");
+  EXPECT_EQ(std::count(log.begin(), log.end(), 'x'), 200000);  // nothing lost
+  EXPECT_LE(log.find('\n'), Supervisor::kMaxLine);             // in pieces
 }
 
 const char* kHeader = "t,robot,target,x,y,psi,u,r,x_e,y_e,psi_e";

@@ -223,5 +223,24 @@ TEST(MonitorModel, InvalidUtf8InAStatusDoesNotBreakTheReport) {
   EXPECT_NE(j["robots"][1]["status_detail"].get<std::string>().find("bad "), std::string::npos);
 }
 
+TEST(MonitorModel, ReadersAreBoundedWhateverTheRostersName) {
+  // Rosters that name ever new ids (a forged roster, or many runs): the monitor follows
+  // at most kMaxRobots of them.
+  Model m;
+  for (std::uint32_t base = 0; base < 4 * Model::kMaxRobots; base += 100) {
+    twr::Roster r = roster(false);
+    r.epoch(base + 1);
+    r.robots().clear();
+    for (std::uint32_t i = 0; i < 100; ++i) {
+      twr::RosterEntry e;
+      e.id(base + i);
+      e.target(-1);
+      r.robots().push_back(e);
+    }
+    m.on_roster(r);
+  }
+  EXPECT_LE(m.ever_named(), Model::kMaxRobots);
+}
+
 }  // namespace
 }  // namespace twr::monitor
