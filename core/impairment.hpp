@@ -53,14 +53,18 @@ class DelayLine {
   DelayLine(const Impairment& impairment, std::uint64_t stream)
       : impairment_(impairment), rng_(impairment.seed * 0x9E3779B97F4A7C15ULL + stream) {}
 
-  /// A sample that reached the link at time `arrived`. Returns false if the link drops it.
+  /// Samples held at most: a longer delay refuses (drops, counts) what comes beyond.
+  static constexpr std::size_t kMaxPending = 1u << 16;
+
+  /// A sample that reached the link at time `arrived`. Returns false if the link drops it
+  /// (lost at random, or kMaxPending already held).
   bool offer(const T& sample, double arrived) {
     ++offered_;
     // Two draws per sample whatever the settings, so that changing one setting does not
     // shift the random sequence of the other.
     const double drop = rng_.uniform();
     const double extra = rng_.uniform() * impairment_.jitter_s;
-    if (drop < impairment_.loss) {
+    if (drop < impairment_.loss || pending_.size() >= kMaxPending) {
       ++dropped_;
       return false;
     }

@@ -84,6 +84,18 @@ TEST(Impairment, JitterStaysInItsIntervalAndCanReorder) {
   EXPECT_TRUE(reordered);
 }
 
+TEST(Impairment, AHugeDelayKeepsAtMostTheBoundAndCountsTheRest) {
+  // --delay 1e6 s at 200 Hz would hold every sample for 11 days: the line keeps at most
+  // kMaxPending and refuses (drops, counted) what comes beyond.
+  DelayLine<int> line({1e6, 0.0, 0.0, 1}, 0);
+  const std::size_t n = DelayLine<int>::kMaxPending + 1000;
+  std::size_t refused = 0;
+  for (std::size_t i = 0; i < n; ++i) refused += !line.offer(static_cast<int>(i), 0.005 * static_cast<double>(i));
+  EXPECT_EQ(line.pending(), DelayLine<int>::kMaxPending);
+  EXPECT_EQ(refused, 1000u);
+  EXPECT_EQ(line.dropped(), 1000u);
+}
+
 TEST(Impairment, PredictFollowsTheArc) {
   const Posture p = predict({0.0, 0.0, 0.0}, {1.0, 1.0}, kPi / 2.0);  // quarter circle, radius 1
   EXPECT_NEAR(p.x, 1.0, 1e-12);
