@@ -4,6 +4,7 @@
 #include <signal.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -187,9 +188,11 @@ TEST_F(Launcher, ChildrenDoNotOutliveAKilledLauncher) {
   ASSERT_EQ(live_children(), 1) << g.report();
   g.signal("convoy", SIGKILL);
   ASSERT_TRUE(g.wait_all(10s)) << g.report();
-  const auto gone = std::chrono::steady_clock::now() + 10s;
-  while (std::chrono::steady_clock::now() < gone && live_children() != 0) std::this_thread::sleep_for(100ms);
+  const auto killed = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() < killed + 10s && live_children() != 0) std::this_thread::sleep_for(100ms);
   const bool left = live_children() != 0;
+  std::printf("children gone %.1f s after the launcher's SIGKILL\n",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count());
   if (left) {  // leave none behind, whatever the outcome
     std::system(("pkill -KILL -f -- 'twr-[a-z]+ .*--domain " + test_domain() + "( |$)'").c_str());
   }
