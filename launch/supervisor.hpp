@@ -2,7 +2,8 @@
 // Child processes of a launch: started with their output captured line by line (each
 // line prefixed with the child's name on our stdout, and kept in a log file per child),
 // restarted on failure when asked, stopped with SIGTERM then SIGKILL after a grace
-// period, and always reaped.
+// period, and always reaped. A child gets SIGTERM from the kernel when the launcher dies
+// (PR_SET_PDEATHSIG), so none outlives a SIGKILLed launcher.
 
 #include <sys/types.h>
 
@@ -30,7 +31,7 @@ struct Exit {
   bool running = true;
   int status = 0;  ///< exit status, when it exited
   int signal = 0;  ///< the signal that ended it, when one did
-  std::string describe() const;
+  std::string describe() const;  ///< "was killed by signal 11 (SIGSEGV: Segmentation fault)"
   bool failed() const { return !running && (signal != 0 || status != 0); }
 };
 
@@ -60,8 +61,13 @@ class Supervisor {
   std::vector<std::string> names() const;
   /// True once any child (or any earlier run of a restarted one) ended by a signal.
   bool any_signalled() const { return signalled_; }
+  /// Children that a signal other than SIGTERM, SIGINT or SIGKILL ended after they were told
+  /// to stop (a crash on the way out), in start order.
+  std::vector<std::string> crashed_while_stopping() const;
 
   static constexpr int kMaxRestarts = 5;
+  /// A child's line longer than this is written out in pieces of this size [bytes].
+  static constexpr std::size_t kMaxLine = 64 * 1024;
 
  private:
   struct Child;

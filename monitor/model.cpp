@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "guard/message_check.hpp"
 #include "guard/sample_guard.hpp"
 
 namespace twr::monitor {
@@ -65,6 +66,11 @@ void Model::alert(std::int64_t now_ns, std::string text) {
 
 void Model::on_roster(const twr::Roster& roster) {
   std::lock_guard lock(mutex_);
+  if (const std::string fault = guard::roster_fault(roster); !fault.empty()) {
+    ++bad_rosters_;  // dropped: nothing acts on it
+    alert(comm_now(), "roster dropped: " + fault);
+    return;
+  }
   const bool changed = !roster_ || roster_->epoch() != roster.epoch() ||
                        roster_->robots().size() != roster.robots().size();
   const bool new_run = roster_ && roster_->epoch() != roster.epoch();
@@ -78,11 +84,14 @@ void Model::on_roster(const twr::Roster& roster) {
   roster_ = roster;
   order_.clear();
   for (const twr::RosterEntry& e : roster.robots()) {
+    // Followed (a view, readers) up to kMaxRobots ids over every roster.
+    if (named_.size() >= kMaxRobots && !named_.count(e.id())) continue;
     RobotView& v = robots_[e.id()];
     v.id = e.id();
     v.leader = e.role() == twr::LEADER;
     v.target = e.target();
     order_.push_back(e.id());
+    named_.insert(e.id());
   }
   const std::int64_t now = comm_now();
   if (changed) alert(now, "roster: " + std::to_string(order_.size()) + " robots");
@@ -247,6 +256,7 @@ Snapshot Model::snapshot(std::int64_t now_ns) const {
   s.now_ns = now_ns;
   s.roster = roster_;
   s.world = world_;
+  s.bad_rosters = bad_rosters_;
   for (std::uint32_t id : order_) {
     RobotView v = robots_.at(id);
     if (const auto it = hist_.find(id); it != hist_.end()) {
@@ -269,6 +279,11 @@ Snapshot Model::snapshot(std::int64_t now_ns) const {
 std::vector<std::uint32_t> Model::roster_ids() const {
   std::lock_guard lock(mutex_);
   return order_;
+}
+
+std::size_t Model::ever_named() const {
+  std::lock_guard lock(mutex_);
+  return named_.size();
 }
 
 int Model::run_state() const {

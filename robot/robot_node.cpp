@@ -1,6 +1,5 @@
 #include "robot/robot_node.hpp"
 
-#include <time.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -14,6 +13,7 @@
 #include "cli/text.hpp"
 #include "comm/clock.hpp"
 #include "comm/topics.hpp"
+#include "guard/message_check.hpp"
 
 namespace twr::robot {
 
@@ -99,6 +99,12 @@ RobotNode::~RobotNode() {
 
 void RobotNode::on_roster(const twr::Roster& roster) {
   std::lock_guard lock(mutex_);
+  if (const std::string fault = guard::roster_fault(roster); !fault.empty()) {  // dropped, counted
+    if (rosters_dropped_++ == 0) {
+      std::fprintf(stderr, "%s: roster dropped: %s\n", config_.process_name.c_str(), fault.c_str());
+    }
+    return;
+  }
   // The world's wheel limits bound the states it sends; a new run starts at seq 0.
   const guard::StateLimits limits =
       state_limits(config_.transport, roster.max_wheel_speed(), roster.track_width());
@@ -265,101 +271,16 @@ void RobotNode::timer_loop() {
   std::int64_t due = comm::monotonic_ns() + period;
   std::unique_lock lock(mutex_);
   while (!stop_) {
-    lock.unlock();
-    timespec ts{static_cast<time_t>(due / 1'000'000'000), static_cast<long>(due % 1'000'000'000)};
-    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+    // steady_clock is CLOCK_MONOTONIC; the wait ends early when the node stops.
+    const Clock::time_point wake{std::chrono::nanoseconds(due)};
+    if (work_cv_.wait_until(lock, wake, [this] { return stop_; })) return;
     due += period;
-    lock.lock();
     // The newest states, whatever their steps; only when the world has moved on.
     if (own_ && (!config_.target || target_) && (!answered_ || own_->seq() > *answered_) &&
         (!config_.wait_for_roster || lockstep_)) {
       compute_locked();
     }
   }
-}
-
-void RobotNode::publish_status(const twr::RobotState& own, const Decision& d) {
-  // 10 Hz of simulation time.
-  const auto tick = static_cast<std::int64_t>(std::floor(own.sim_time() * 10.0 + 1e-9));
-  if (tick == last_status_tick_) return;
-  last_status_tick_ = tick;
-  twr::TrackerStatus& s = last_status_;
-  fill_status_locked(s);
-  s.state_seq(own.seq());
-  s.sim_time(own.sim_time());
-  s.x_e(d.command.x_e());
-  s.y_e(d.command.y_e());
-  s.psi_e(d.command.psi_e());
-  s.gap(d.gap);
-  s.spacing_l2(d.spacing_l2);
-  s.inputs_dropped(d.inputs_dropped);
-  s.held_steps(d.held_steps);
-  s.safety_binds(d.safety_binds);
-  s.safety_bound(d.safety_bound);
-  s.input_age_ms(d.input_age_s * 1e3);
-  s.health(d.command.mode() == twr::TRACK ? twr::OK : twr::NO_COMMAND);
-  s.detail("");
-  if (stopped_) {
-    s.health(twr::WAITING);
-    s.detail("stopped: the world restarted; SIGUSR1 resumes");
-  }
-  status_writer_.write(s);
-  last_status_write_ = Clock::now();
-}
-
-void RobotNode::fill_status_locked(twr::TrackerStatus& s) const {
-  s.id(config_.id);
-  s.target(config_.target ? static_cast<std::int32_t>(*config_.target) : -1);
-  s.controller(config_.controller.substr(0, 31));
-  s.commands_sent(commands_sent_);
-  s.loop_mean_us(commands_sent_ ? loop_sum_us_ / static_cast<double>(commands_sent_) : 0.0);
-  s.loop_max_us(loop_max_us_);
-  s.hop_p50_us(hop_.percentile(0.5));
-  s.hop_p99_us(hop_.percentile(0.99));
-  s.hop_max_us(hop_.max());
-  s.jitter_us(interarrival_.stddev());
-  s.jitter_p99_p50_us(interarrival_.percentile(0.99) - interarrival_.percentile(0.5));
-  const guard::DropCounts drops =
-      guard::DropCounts::merged(target_guard_.drops(), own_guard_.drops());
-  // merged() keeps the own topic's last drop when it has any.
-  const bool own_last = own_guard_.drops().total > 0 || target_guard_.drops().total == 0;
-  const std::string topic = own_last || !config_.target ? comm::state_topic(config_.id)
-                                                        : comm::state_topic(*config_.target);
-  guard::to_idl(drops, topic.c_str(), s.state_drops());
-  s.claim_ns(claim_ns_);
-  s.pid(pid_);
-}
-
-void RobotNode::refresh_status_locked() {
-  const guard::DropCounts& a = own_guard_.drops();
-  const guard::DropCounts& b = target_guard_.drops();
-  const std::uint64_t drops = a.total + b.total;
-  twr::TrackerStatus& s = last_status_;
-  if (commands_sent_ == 0) {
-    // Waiting: what for, every half second and on each drop.
-    if (drops == drops_reported_ &&
-        Clock::now() - last_status_write_ < std::chrono::milliseconds(500) &&
-        s.health() == twr::WAITING) {
-      return;
-    }
-    fill_status_locked(s);
-    s.health(twr::WAITING);
-    if (!got_state_ && roster_epoch_ == 0) {
-      s.detail("waiting for the world");
-    } else if (config_.target && !target_) {
-      s.detail("waiting for target " + std::to_string(*config_.target));
-    } else if (!own_) {
-      s.detail("waiting for its own state");
-    } else {
-      s.detail("waiting for the world to step");
-    }
-  } else {
-    if (drops == drops_reported_) return;
-    fill_status_locked(s);
-  }
-  drops_reported_ = drops;
-  status_writer_.write(s);
-  last_status_write_ = Clock::now();
 }
 
 int RobotNode::run() {
@@ -381,7 +302,10 @@ int RobotNode::run() {
       status_writer_.wait_for_acknowledgments(std::chrono::milliseconds(500));
       return run_end_;
     }
-    if (cli::shutdown_requested()) return 128 + cli::shutdown_signal();
+    if (cli::shutdown_requested()) {
+      write_hold_locked();  // the last word: the world stops the robot now, not at its timeout
+      return 128 + cli::shutdown_signal();
+    }
     const auto now = Clock::now();
     if (!got_state_ && now - started > std::chrono::duration<double>(config_.start_timeout_s)) {
       throw std::runtime_error("no state from the world on domain " +
@@ -432,18 +356,23 @@ void RobotNode::hold_locked(const std::string& why) {
   const auto now = Clock::now();
   if (now - last_hold_write_ < std::chrono::milliseconds(500)) return;
   last_hold_write_ = now;
-  twr::VelocityCommand cmd;  // zero, HOLD: what a world that comes back first applies
-  cmd.id(config_.id);
-  cmd.seq(commands_sent_++);
-  cmd.mode(twr::HOLD);
-  cmd.stamp_ns(comm::monotonic_ns());
-  cmd_writer_.write(cmd);
+  write_hold_locked();  // what a world that comes back first applies
   twr::TrackerStatus& s = last_status_;
   fill_status_locked(s);
   s.health(twr::STALE_INPUT);
   s.detail(why.substr(0, 127));
   status_writer_.write(s);
   last_status_write_ = now;
+}
+
+void RobotNode::write_hold_locked() {
+  twr::VelocityCommand cmd;  // zero, HOLD (it answers no state)
+  cmd.id(config_.id);
+  cmd.seq(commands_sent_++);
+  cmd.mode(twr::HOLD);
+  cmd.stamp_ns(comm::monotonic_ns());
+  cmd_writer_.write(cmd);
+  cmd_writer_.write(cmd);  // best-effort: once more (the same sample is a repeat, not an error)
 }
 
 }  // namespace twr::robot

@@ -153,6 +153,7 @@ class RobotNode {
   unsigned resume_seen_ = 0;
   std::chrono::steady_clock::time_point last_hold_write_;
   void hold_locked(const std::string& why);
+  void write_hold_locked();  // a zero HOLD command, the next seq
   // With mutex_ held (released while the reader is made): track `target` from now on.
   void retarget_locked(std::unique_lock<std::mutex>& lock, std::uint32_t target);
   std::optional<std::uint32_t> retarget_to_;  // set by on_roster, done by run()
@@ -181,6 +182,7 @@ class RobotNode {
   // Sample checks of the own and the target's state topic.
   guard::StateGuard own_guard_, target_guard_;
   std::uint64_t roster_epoch_ = 0;
+  std::uint64_t rosters_dropped_ = 0;  // by guard::roster_fault
   std::uint64_t drops_reported_ = 0;
   twr::TrackerStatus last_status_;
   std::chrono::steady_clock::time_point last_status_write_;

@@ -70,6 +70,12 @@ twr_integration_test_case(launch_files.figure8 LaunchFiles.FigureEight 111 300)
 twr_integration_test_case(launch_files.demo LaunchFiles.Demo 112 300)
 twr_integration_test_case(launch_files.chain20 LaunchFiles.ChainOfTwenty 113 300)
 twr_integration_test_case(launch_files.paper LaunchFiles.Paper 114 300)
+twr_integration_test_case(launcher.world_killed_summary
+  Launcher.AWorldKilledMidRunStillGetsItsSummary 143 150 realtime)
+twr_integration_test_case(monitor.stop_while_samples_arrive
+  Monitor.StoppingWhileSamplesArriveNeverCrashes 142 150 realtime)
+twr_integration_test_case(launcher.children_die_with_launcher
+  Launcher.ChildrenDoNotOutliveAKilledLauncher 147 120 realtime)
 twr_integration_test_case(launcher.bad_yaml Launcher.BadYamlNamesFileLineAndColumn 131 60)
 twr_integration_test_case(launcher.busy_domain Launcher.RefusesABusyDomainUnlessForced 132 90)
 
@@ -93,6 +99,12 @@ twr_integration_test_case(fault.frozen_follower
   Fault.AFollowerFrozenForOneSecondIsBrakedAndRecovers 140 120 realtime)
 twr_integration_test_case(fault.retarget_removed_robot
   Fault.ARobotRemovedFromTheWorldIsReplacedByItsTargetForTheRobotBehind 141 120 realtime)
+twr_integration_test_case(fault.holding_robot_stays
+  Fault.AHoldingRobotStaysInTheWorldAndStandsStill 144 120 realtime)
+twr_integration_test_case(fault.sigterm_writes_hold
+  Fault.ARobotStoppedBySigtermHoldsAtOnce 145 120 realtime)
+twr_integration_test_case(fault.slow_follower_stops
+  Fault.AFollowerAtATenthOfAHertzStopsAtOnce 146 120 realtime)
 # Bad input (issue 9): domains 170-189.
 twr_integration_test_case(bad_input.samples
   BadInput.CraftedSamplesAreDroppedCountedAndMoveNoRobot 170 120)

@@ -27,6 +27,8 @@ twr::Roster roster(bool lockstep, twr::RunState state = twr::RUN_ACTIVE) {
   r.lockstep(lockstep);
   r.epoch(1);
   r.state(state);
+  r.max_wheel_speed(1.5);
+  r.track_width(0.3);
   return r;
 }
 
@@ -236,6 +238,59 @@ TEST(MonitorModel, SafetyFilterBindsAreAlertedOnceAndReported) {
   EXPECT_EQ(alerts, 1);
   const nlohmann::json j = nlohmann::json::parse(json_report(s, 1, 1.0));
   EXPECT_EQ(j["robots"][2]["safety_binds"], 6);
+}
+
+TEST(MonitorModel, ARosterWithBadLimitsIsDroppedAndCounted) {
+  // A roster whose wheel limit is 0 would make every state look out of limits: it is
+  // dropped, counted and shown as an alert; the good roster before it stays.
+  Model m;
+  m.on_roster(roster(false));
+  twr::Roster bad = roster(false);
+  bad.epoch(2);
+  bad.max_wheel_speed(0.0);
+  m.on_roster(bad);
+  const Snapshot s = m.snapshot(0);
+  ASSERT_TRUE(s.roster);
+  EXPECT_EQ(s.roster->epoch(), 1u);
+  EXPECT_EQ(s.bad_rosters, 1u);
+  ASSERT_FALSE(s.alerts.empty());
+  EXPECT_NE(s.alerts.back().text.find("max_wheel_speed"), std::string::npos) << s.alerts.back().text;
+  const nlohmann::json j = nlohmann::json::parse(json_report(s, 1, 1.0));
+  EXPECT_EQ(j["bad_rosters"], 1);
+}
+
+TEST(MonitorModel, InvalidUtf8InAStatusDoesNotBreakTheReport) {
+  Model m;
+  m.on_roster(roster(true));
+  twr::TrackerStatus st;
+  st.id(1);
+  st.target(0);
+  st.detail(std::string("bad \xff\xfe bytes"));
+  st.controller(std::string("\xc3"));
+  m.on_status(1, st);
+  std::string text;
+  ASSERT_NO_THROW(text = json_report(m.snapshot(0), 1, 1.0));
+  const nlohmann::json j = nlohmann::json::parse(text);
+  EXPECT_NE(j["robots"][1]["status_detail"].get<std::string>().find("bad "), std::string::npos);
+}
+
+TEST(MonitorModel, ReadersAreBoundedWhateverTheRostersName) {
+  // Rosters that name ever new ids (a forged roster, or many runs): the monitor follows
+  // at most kMaxRobots of them.
+  Model m;
+  for (std::uint32_t base = 0; base < 4 * Model::kMaxRobots; base += 100) {
+    twr::Roster r = roster(false);
+    r.epoch(base + 1);
+    r.robots().clear();
+    for (std::uint32_t i = 0; i < 100; ++i) {
+      twr::RosterEntry e;
+      e.id(base + i);
+      e.target(-1);
+      r.robots().push_back(e);
+    }
+    m.on_roster(r);
+  }
+  EXPECT_LE(m.ever_named(), Model::kMaxRobots);
 }
 
 }  // namespace
