@@ -1,3 +1,11 @@
+# Why tests skipped: a test that skips writes its reason to $TWR_SKIP_NOTE
+# (TWR_SKIP_NOTES/<ctest name>.txt); ctest clears the notes before a run and prints them
+# after it (CTestCustom.cmake is read from the top of the build tree).
+set(TWR_SKIP_NOTES ${CMAKE_BINARY_DIR}/Testing/skip-notes)
+file(WRITE ${CMAKE_BINARY_DIR}/CTestCustom.cmake
+  "set(CTEST_CUSTOM_PRE_TEST \"\\\"${CMAKE_COMMAND}\\\" -E rm -rf \\\"${TWR_SKIP_NOTES}\\\"\")\n"
+  "set(CTEST_CUSTOM_POST_TEST \"\\\"${CMAKE_COMMAND}\\\" -DNOTES=${TWR_SKIP_NOTES} -P \\\"${CMAKE_CURRENT_SOURCE_DIR}/print_skip_notes.cmake\\\"\")\n")
+
 add_subdirectory(core)
 add_subdirectory(guard)
 add_subdirectory(sim_world)
@@ -8,3 +16,8 @@ add_subdirectory(design)
 add_subdirectory(monitor)
 add_subdirectory(launch)
 add_subdirectory(fuzz)
+
+# scripts/install-deps installs what every build step and test runs (a fresh machine).
+add_test(NAME deps.install_deps COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deps/install_deps_test.sh
+  ${PROJECT_SOURCE_DIR})
+set_tests_properties(deps.install_deps PROPERTIES TIMEOUT 240 LABELS "unit")

@@ -31,7 +31,7 @@ add_dependencies(twr_integration_test twr_test_cmd_writer)
 function(twr_integration_test_case name filter domain timeout)
   add_test(NAME ${name} COMMAND twr_integration_test --gtest_filter=${filter})
   set_tests_properties(${name} PROPERTIES
-    ENVIRONMENT "TWR_TEST_DOMAIN=${domain}"
+    ENVIRONMENT "TWR_TEST_DOMAIN=${domain};TWR_SKIP_NOTE=${TWR_SKIP_NOTES}/${name}.txt"
     TIMEOUT ${timeout}
     RESOURCE_LOCK "dds;${ARGN}"
     LABELS "integration")
@@ -110,11 +110,19 @@ twr_integration_test_case(secure.other_ca
 set_tests_properties(secure.launched_convoy_converges secure.no_credentials secure.impostor_identity
   secure.other_ca PROPERTIES FIXTURES_REQUIRED twr_pki)
 
-# Across hosts: network namespaces (root only; exit code 77 = skipped, the reason
-# printed). Domains 154-155.
+# Across hosts: network namespaces (root only; GTEST_SKIP with the reason, which ctest
+# prints at the end of its run). Domains 154-156. hosts.cleanup removes the tests'
+# namespaces after them, also when ctest killed one at its timeout.
 twr_integration_test_case(hosts.multicast AcrossHosts.ConvoyConvergesWithMulticastDiscovery 154 90 realtime)
 twr_integration_test_case(hosts.discovery_server AcrossHosts.ConvoyConvergesThroughADiscoveryServer 155 90 realtime)
-set_tests_properties(hosts.multicast hosts.discovery_server PROPERTIES SKIP_RETURN_CODE 77)
+twr_integration_test_case(hosts.failed_setup_leaves_nothing
+  AcrossHosts.AFailedSetupRemovesWhatItMadeAndSkips 156 60)
+set(twr_hosts_tests hosts.multicast hosts.discovery_server hosts.failed_setup_leaves_nothing)
+set_tests_properties(${twr_hosts_tests} PROPERTIES
+  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" FIXTURES_REQUIRED twr_netns)
+add_test(NAME hosts.cleanup COMMAND sh -c
+  "for d in 154 155 156; do for h in a b c sw; do /usr/sbin/ip netns del twr$d-$h 2>/dev/null; done; done; true")
+set_tests_properties(hosts.cleanup PROPERTIES FIXTURES_CLEANUP twr_netns TIMEOUT 30 LABELS "integration")
 
 add_test(NAME cli.command_lines COMMAND twr_integration_test --gtest_filter=CommandLine.*)
 set_tests_properties(cli.command_lines PROPERTIES TIMEOUT 120 LABELS "integration")

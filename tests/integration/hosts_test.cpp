@@ -3,8 +3,11 @@
 // namespace is never touched. The world runs on host a (10.77.0.1), the leader on b
 // (10.77.0.2), the followers on c (10.77.0.3), over UDP on their own interface: once with
 // multicast discovery, once through a Fast DDS Discovery Server on host a
-// (scripts/discovery-server). Root only:
-// without it the test prints why and exits with kSkipCode (SKIP_RETURN_CODE in CMake).
+// (scripts/discovery-server). Root only: without it, or when the namespaces cannot be
+// made, the test skips with the reason (GTEST_SKIP; ctest prints it after its run).
+// The namespaces are removed on every path: a failed setup removes what it made, the
+// destructor removes them when a test ends or fails, and the ctest fixture
+// hosts.cleanup removes them after a run that was killed (a timeout).
 
 #include <unistd.h>
 
@@ -12,8 +15,10 @@
 #include <cstdlib>
 #include <memory>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "convoy_fixture.hpp"
 
@@ -22,7 +27,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-constexpr int kSkipCode = 77;
 constexpr const char* kIp = "/usr/sbin/ip";
 
 // Runs a shell command; its stdout.
@@ -41,21 +45,18 @@ class Hosts {
  public:
   static constexpr const char* kNames[3] = {"a", "b", "c"};
 
-  Hosts() : prefix_("twr" + test_domain() + "-") {
+  // `bridge_kind`: the switch's link type (an unknown one makes the setup fail, for the
+  // test of that path).
+  explicit Hosts(std::string bridge_kind = "bridge")
+      : prefix_("twr" + test_domain() + "-"), bridge_kind_(std::move(bridge_kind)) {
     remove();  // left over by a killed run of this test
-    ok_ = run("netns add " + ns("sw"));
-    ok_ = ok_ && run("-n " + ns("sw") + " link add br0 type bridge mcast_snooping 0") &&
-          run("-n " + ns("sw") + " link set br0 up");
-    for (int i = 0; ok_ && i < 3; ++i) {
-      const std::string h = ns(kNames[i]), port = std::string("p") + kNames[i];
-      ok_ = run("netns add " + h) &&
-            run("-n " + h + " link add eth0 type veth peer name " + port + " netns " + ns("sw")) &&
-            run("-n " + ns("sw") + " link set " + port + " master br0") &&
-            run("-n " + ns("sw") + " link set " + port + " up") &&
-            run("-n " + h + " addr add " + address(i) + "/24 dev eth0") &&
-            run("-n " + h + " link set eth0 up") && run("-n " + h + " link set lo up") &&
-            run("-n " + h + " route add 224.0.0.0/4 dev eth0");
+    try {
+      make();
+    } catch (...) {
+      ok_ = false;
+      error_ = "an exception while making the namespaces";
     }
+    if (!ok_) remove();  // a half-made set is removed at once
   }
   ~Hosts() { remove(); }
   Hosts(const Hosts&) = delete;
@@ -110,6 +111,23 @@ class Hosts {
   }
 
  private:
+  // The switch with its bridge, then each host with its veth on the bridge.
+  void make() {
+    ok_ = run("netns add " + ns("sw"));
+    ok_ = ok_ &&
+          run("-n " + ns("sw") + " link add br0 type " + bridge_kind_ + " mcast_snooping 0") &&
+          run("-n " + ns("sw") + " link set br0 up");
+    for (int i = 0; ok_ && i < 3; ++i) {
+      const std::string h = ns(kNames[i]), port = std::string("p") + kNames[i];
+      ok_ = run("netns add " + h) &&
+            run("-n " + h + " link add eth0 type veth peer name " + port + " netns " + ns("sw")) &&
+            run("-n " + ns("sw") + " link set " + port + " master br0") &&
+            run("-n " + ns("sw") + " link set " + port + " up") &&
+            run("-n " + h + " addr add " + address(i) + "/24 dev eth0") &&
+            run("-n " + h + " link set eth0 up") && run("-n " + h + " link set lo up") &&
+            run("-n " + h + " route add 224.0.0.0/4 dev eth0");
+    }
+  }
   bool run(const std::string& args) {
     const std::string command = std::string(kIp) + " " + args + " 2>&1";
     const std::string out = capture(command + "; echo \"rc=$?\"");
@@ -124,6 +142,7 @@ class Hosts {
   }
 
   std::string prefix_;
+  std::string bridge_kind_;
   bool ok_ = false;
   std::string error_;
 };
@@ -134,9 +153,8 @@ class AcrossHosts : public ::testing::Test {
  protected:
   void SetUp() override {
     if (geteuid() != 0) {
-      std::printf("SKIPPED: network namespaces need root (euid %d)\n", static_cast<int>(geteuid()));
-      std::fflush(stdout);
-      std::_Exit(kSkipCode);
+      GTEST_SKIP() << skip_note("network namespaces need root (euid " + std::to_string(geteuid()) +
+                                ")");
     }
   }
 
@@ -144,9 +162,7 @@ class AcrossHosts : public ::testing::Test {
   void run_convoy(const std::string& name, const std::vector<std::string>& dds, bool server) {
     Hosts hosts;
     if (!hosts.ok()) {
-      std::printf("SKIPPED: cannot create network namespaces: %s\n", hosts.error().c_str());
-      std::fflush(stdout);
-      std::_Exit(kSkipCode);
+      GTEST_SKIP() << skip_note("cannot create network namespaces: " + hosts.error());
     }
     const auto dir = test_dir(name);
     const auto record = dir / "live.csv";
@@ -215,6 +231,33 @@ class AcrossHosts : public ::testing::Test {
     std::printf("round trip across hosts (%s): %s\n", name.c_str(), m.str().c_str());
   }
 };
+
+// The namespaces of this test's domain that exist ("twr156-sw", ...).
+std::vector<std::string> own_namespaces() {
+  std::vector<std::string> out;
+  std::istringstream names(capture(std::string(kIp) + " netns list"));
+  std::string name, rest;
+  while (names >> name && std::getline(names, rest)) {
+    if (name.rfind("twr" + test_domain() + "-", 0) == 0) out.push_back(name);
+  }
+  return out;
+}
+
+// A setup that fails half-way (after the switch namespace exists) removes what it made
+// at once, and the test skips normally (its destructors run: nothing is left mounted).
+TEST_F(AcrossHosts, AFailedSetupRemovesWhatItMadeAndSkips) {
+  {
+    const Hosts hosts;
+    if (!hosts.ok())
+      GTEST_SKIP() << skip_note("cannot create network namespaces: " + hosts.error());
+    EXPECT_EQ(own_namespaces().size(), 4u);
+  }
+  EXPECT_TRUE(own_namespaces().empty()) << "left: " << own_namespaces().front();
+  const Hosts broken("twr-no-such-link-kind");
+  ASSERT_FALSE(broken.ok());
+  EXPECT_NE(broken.error().find("twr-no-such-link-kind"), std::string::npos) << broken.error();
+  EXPECT_TRUE(own_namespaces().empty()) << "left: " << own_namespaces().front();
+}
 
 TEST_F(AcrossHosts, ConvoyConvergesWithMulticastDiscovery) {
   run_convoy("hosts_multicast", {"--multicast"}, false);

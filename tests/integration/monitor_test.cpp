@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -75,15 +76,22 @@ TEST_F(Monitor, HeadlessJsonMatchesTheWorldsRecording) {
   EXPECT_GE(std::count(csv.begin(), csv.end(), '\n'), 3 * 2850 + 2 * 1000);
 }
 
-// tmux on a socket of this test's own.
+// A tmux server on a socket of its own (per object: a second session never meets the
+// first one's server, which may still be exiting). Its destructor kills the server and
+// waits until the server process has gone.
 struct Tmux {
-  std::string socket = "twr-test-" + test_domain();
+  std::string socket = [] {
+    static int made = 0;
+    return "twr-test-" + test_domain() + "-" + std::to_string(getpid()) + "-" +
+           std::to_string(++made);
+  }();
   int run(const std::string& args) const {
     return std::system(("tmux -L " + socket + " " + args + " >/dev/null 2>&1").c_str());
   }
   std::string capture() const {
     const std::string file = (test_dir("monitor_tmux_capture") / "pane.txt").string();
-    std::system(("tmux -L " + socket + " capture-pane -p -t mon > " + file + " 2>/dev/null").c_str());
+    std::system(
+        ("tmux -L " + socket + " capture-pane -p -t mon > " + file + " 2>/dev/null").c_str());
     return read_file(file);
   }
   // Polls the pane until `needle` shows (bounded).
@@ -95,11 +103,36 @@ struct Tmux {
     }
     return false;
   }
-  ~Tmux() { run("kill-server"); }
+  // Starts the server with its one session "mon"; remembers the server's pid.
+  int new_session(const std::string& args) {
+    const int rc = run("new-session -d -s mon " + args);
+    const std::string file = (test_dir("monitor_tmux_pid") / "pid.txt").string();
+    std::system(
+        ("tmux -L " + socket + " display-message -p '#{pid}' > " + file + " 2>/dev/null").c_str());
+    server = std::atoi(read_file(file).c_str());
+    return rc;
+  }
+  // True while the server process exists and is not a zombie.
+  bool server_alive() const {
+    if (server <= 0) return false;
+    const std::string stat = read_file("/proc/" + std::to_string(server) + "/stat");
+    const auto paren = stat.rfind(')');
+    return paren != std::string::npos && paren + 2 < stat.size() && stat[paren + 2] != 'Z';
+  }
+  ~Tmux() {
+    run("kill-server");
+    const auto end = std::chrono::steady_clock::now() + 10s;
+    while (server_alive() && std::chrono::steady_clock::now() < end) {
+      std::this_thread::sleep_for(20ms);
+    }
+  }
+  int server = -1;
 };
 
 TEST_F(Monitor, DashboardInTmuxShowsRobotsAndMapAndQuitsCleanly) {
-  if (std::system("command -v tmux >/dev/null") != 0) GTEST_SKIP() << "tmux is not installed";
+  if (std::system("command -v tmux >/dev/null") != 0) {
+    GTEST_SKIP() << skip_note("tmux is not installed (scripts/install-deps installs it)");
+  }
   const auto dir = test_dir("monitor_tmux");
   ProcessGroup g(dir);
   start_convoy(g, {"--scenario", "line", "--followers", "2", "--rate", "100", "--duration", "25"},
@@ -107,8 +140,9 @@ TEST_F(Monitor, DashboardInTmuxShowsRobotsAndMapAndQuitsCleanly) {
   for (const char* term : {"xterm-256color", "vt100"}) {  // with and without colour
     SCOPED_TRACE(term);
     Tmux t;
-    ASSERT_EQ(t.run(std::string("new-session -d -s mon -x 100 -y 30 'env TERM=") + term +
-                    " bash --norc --noprofile'"), 0);
+    ASSERT_EQ(
+        t.new_session(std::string("-x 100 -y 30 'env TERM=") + term + " bash --norc --noprofile'"),
+        0);
     t.run("send-keys -t mon '" + std::string(TWR_MONITOR_BIN) + " --domain " + test_domain() +
           "; echo MONITOR-EXIT=$?' Enter");
     ASSERT_TRUE(t.wait_for("health", 20s)) << t.capture();

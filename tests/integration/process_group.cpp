@@ -123,7 +123,8 @@ std::string ProcessGroup::report() const {
 
 std::string test_domain() {
   const char* d = std::getenv("TWR_TEST_DOMAIN");
-  if (d == nullptr || *d == '\0') throw std::runtime_error("TWR_TEST_DOMAIN is not set (ctest sets it)");
+  if (d == nullptr || *d == '\0')
+    throw std::runtime_error("TWR_TEST_DOMAIN is not set (ctest sets it)");
   return d;
 }
 
@@ -132,6 +133,16 @@ std::filesystem::path test_dir(const std::string& name) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+std::string skip_note(const std::string& reason) {
+  const char* file = std::getenv("TWR_SKIP_NOTE");
+  if (file != nullptr && *file != '\0') {
+    const std::filesystem::path path{file};
+    std::filesystem::create_directories(path.parent_path());
+    std::ofstream(path) << reason << "\n";
+  }
+  return reason;
 }
 
 std::string read_file(const std::filesystem::path& path) {

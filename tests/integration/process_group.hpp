@@ -54,6 +54,10 @@ std::string test_domain();
 /// A fresh directory for this test's files under the build tree's temp area.
 std::filesystem::path test_dir(const std::string& name);
 
+/// `reason`, also written to the file TWR_SKIP_NOTE names (ctest sets it; the run prints
+/// every such note at its end, tests/CMakeLists.txt): GTEST_SKIP() << skip_note("why").
+std::string skip_note(const std::string& reason);
+
 /// Whole file as a string.
 std::string read_file(const std::filesystem::path& path);
 
