@@ -300,8 +300,9 @@ std::vector<std::string> write_plots(const PlotRequest& request) {
   return pngs;
 }
 
-void run_gnuplot(const std::string& out_dir, const std::string& gnuplot) {
-  const std::string script = (fs::path(out_dir) / kScriptName).string();
+void run_gnuplot(const std::string& out_dir, const std::string& gnuplot,
+                 const std::string& script_name) {
+  const std::string script = (fs::path(out_dir) / script_name).string();
   const std::string exe = find_program(gnuplot);
   if (exe.empty()) {
     throw std::runtime_error(
@@ -315,7 +316,7 @@ void run_gnuplot(const std::string& out_dir, const std::string& gnuplot) {
   if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
   if (pid == 0) {
     if (::chdir(out_dir.c_str()) != 0) ::_exit(126);
-    ::execl(exe.c_str(), exe.c_str(), kScriptName, static_cast<char*>(nullptr));
+    ::execl(exe.c_str(), exe.c_str(), script_name.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
   int status = 0;

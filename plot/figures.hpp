@@ -29,9 +29,11 @@ inline constexpr const char* kScriptName = "plots.gp";
 /// std::runtime_error when a file cannot be written.
 std::vector<std::string> write_plots(const PlotRequest& request);
 
-/// Runs `gnuplot` (a program name looked up in PATH, or a path) on plots.gp with `out_dir`
-/// as working directory. Throws std::runtime_error when it is not found (naming
-/// scripts/install-deps) or exits non-zero (with its status).
-void run_gnuplot(const std::string& out_dir, const std::string& gnuplot = "gnuplot");
+/// Runs `gnuplot` (a program name looked up in PATH, or a path) on `script` (a file name
+/// inside `out_dir`; plots.gp by default) with `out_dir` as working directory, without a
+/// shell (fork and exec: any character in `out_dir` is safe). Throws std::runtime_error
+/// when it is not found (naming scripts/install-deps) or exits non-zero (with its status).
+void run_gnuplot(const std::string& out_dir, const std::string& gnuplot = "gnuplot",
+                 const std::string& script = kScriptName);
 
 }  // namespace twr::plot

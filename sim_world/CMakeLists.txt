@@ -17,7 +17,8 @@ twr_warnings(twr-sim)
 
 add_library(twr_paper paper.cpp plots.cpp)
 target_include_directories(twr_paper PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(twr_paper PUBLIC twr_world)
+# twr_plot runs gnuplot (without a shell).
+target_link_libraries(twr_paper PUBLIC twr_world PRIVATE twr_plot)
 twr_warnings(twr_paper)
 
 add_executable(twr-paper paper_main.cpp)

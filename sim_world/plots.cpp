@@ -1,8 +1,9 @@
 #include "sim_world/plots.hpp"
 
-#include <cstdlib>
 #include <fstream>
 #include <stdexcept>
+
+#include "plot/figures.hpp"
 
 namespace twr::sim {
 namespace {
@@ -36,8 +37,8 @@ void write_errors(std::ofstream& gp, const FigureSpec& f) {
      << "set lmargin 12\nset rmargin 14\nset xrange [0:*]\n";
   const char* names[] = {"x_e [m]", "y_e [m]", "{/Symbol y}_e [rad]"};
   for (int c = 0; c < 3; ++c) {
-    gp << "set ylabel '" << names[c] << "'\n" << (c == 2 ? "set xlabel 't [s]'\n" : "unset xlabel\n")
-       << "plot ";
+    gp << "set ylabel '" << names[c] << "'\n"
+       << (c == 2 ? "set xlabel 't [s]'\n" : "unset xlabel\n") << "plot ";
     for (std::size_t i = 0; i < f.runs.size(); ++i) {
       gp << (i ? ", \\\n  " : "") << "'paper_" << f.runs[i] << ".csv' " << only_robot(1, 1, 9 + c)
          << " with lines lw 2 title '" << f.runs[i] << "'";
@@ -54,7 +55,10 @@ void draw_figures(const std::string& dir, const std::vector<FigureSpec>& figures
   {
     std::ofstream gp(script);
     if (!gp) throw std::runtime_error("cannot write " + script);
-    gp << "# Drawn by twr-paper; rerun with: cd " << dir << " && gnuplot figures.gp\n";
+    // The directory goes into a comment only when it cannot end the comment line.
+    gp << "# Drawn by twr-paper; rerun with: cd "
+       << (dir.find_first_of("\r\n") == std::string::npos ? dir : "<this directory>")
+       << " && gnuplot figures.gp\n";
     for (const FigureSpec& f : figures) {
       if (f.paths) {
         write_paths(gp, f);
@@ -63,12 +67,7 @@ void draw_figures(const std::string& dir, const std::vector<FigureSpec>& figures
       }
     }
   }
-  const std::string command = "cd '" + dir + "' && gnuplot figures.gp";
-  const int status = std::system(command.c_str());
-  if (status != 0) {
-    throw std::runtime_error("gnuplot failed (status " + std::to_string(status) + ") on " +
-                             script + "; is gnuplot installed? scripts/install-deps adds it");
-  }
+  plot::run_gnuplot(dir, "gnuplot", "figures.gp");  // no shell: `dir` may hold any character
 }
 
 }  // namespace twr::sim
