@@ -27,6 +27,23 @@ std::uint64_t SplitMix64::next() noexcept {
   return z ^ (z >> 31);
 }
 
+double NormalDeviates::next() noexcept {
+  if (has_spare_) {
+    has_spare_ = false;
+    return spare_;
+  }
+  double u = 0.0, v = 0.0, s = 0.0;
+  do {
+    u = 2.0 * rng_.uniform() - 1.0;
+    v = 2.0 * rng_.uniform() - 1.0;
+    s = u * u + v * v;
+  } while (!(s > 0.0 && s < 1.0));
+  const double m = std::sqrt(-2.0 * std::log(s) / s);
+  spare_ = v * m;
+  has_spare_ = true;
+  return u * m;
+}
+
 Posture predict(const Posture& pose, const Velocity& velocity, double age) {
   if (!(age > 0.0)) return pose;
   return integrate_exact(pose, velocity, age);

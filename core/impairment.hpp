@@ -44,6 +44,22 @@ class SplitMix64 {
   std::uint64_t state_;
 };
 
+/// Standard normal deviates N(0, 1) from a SplitMix64, the same on every platform (unlike
+/// std::normal_distribution, whose algorithm each standard library chooses). Marsaglia's
+/// polar method: draw u = 2 U1 - 1 and v = 2 U2 - 1 from uniform() until
+/// 0 < s = u^2 + v^2 < 1; then u m and v m with m = sqrt(-2 ln(s) / s) are two independent
+/// deviates. next() returns u m and keeps v m for the call after it.
+class NormalDeviates {
+ public:
+  explicit NormalDeviates(std::uint64_t seed) noexcept : rng_(seed) {}
+  double next() noexcept;
+
+ private:
+  SplitMix64 rng_;
+  double spare_ = 0.0;
+  bool has_spare_ = false;
+};
+
 /// One delayed, lossy link. offer() a sample when it would have arrived; release() hands
 /// over, in arrival order, the ones whose delayed arrival time has come.
 template <typename T>

@@ -17,7 +17,7 @@ namespace twr::sim {
 WorldLink::WorldLink(const LiveConfig& c, bool lockstep, CommandSink sink)
     : config_(c),
       lockstep_(lockstep),
-      rng_(c.seed),
+      noise_(c.seed),
       epoch_(static_cast<std::uint64_t>(comm::monotonic_ns())),
       participant_(c.domain, "twr-sim", c.transport),
       roster_(participant_, comm::roster_topic(), comm::kRosterProfile),
@@ -139,7 +139,6 @@ bool WorldLink::wait_for_discovery() {
 }
 
 void WorldLink::publish_states(const World& world, std::uint64_t k) {
-  std::normal_distribution<double> noise(0.0, 1.0);
   const bool noisy = config_.noise_pos_m > 0.0 || config_.noise_psi_rad > 0.0;
   const auto s = world.states();
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -150,9 +149,9 @@ void WorldLink::publish_states(const World& world, std::uint64_t k) {
     msg.sim_time(world.time());
     core::Posture p = s[i].pose;
     if (noisy) {
-      p.x += config_.noise_pos_m * noise(rng_);
-      p.y += config_.noise_pos_m * noise(rng_);
-      p.psi = core::wrap_angle(p.psi + config_.noise_psi_rad * noise(rng_));
+      p.x += config_.noise_pos_m * noise_.next();
+      p.y += config_.noise_pos_m * noise_.next();
+      p.psi = core::wrap_angle(p.psi + config_.noise_psi_rad * noise_.next());
     }
     msg.x(p.x);
     msg.y(p.y);

@@ -9,13 +9,13 @@
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "comm/participant.hpp"
 #include "comm/reader.hpp"
 #include "comm/writer.hpp"
+#include "core/impairment.hpp"
 #include "guard/sample_guard.hpp"
 #include "sim_world/live_world.hpp"
 
@@ -68,8 +68,8 @@ class WorldLink {
   bool lockstep_;
   std::vector<int> state_readers_;  // expected readers per state topic
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> record_{nullptr, &std::fclose};
-  std::mt19937_64 rng_;
-  std::uint64_t epoch_;  // this world's run, in the roster
+  core::NormalDeviates noise_;  // the published states' noise (SplitMix64, Marsaglia polar)
+  std::uint64_t epoch_;         // this world's run, in the roster
   comm::Participant participant_;
   comm::Writer<twr::Roster> roster_;
   comm::Writer<twr::WorldStatus> status_;

@@ -24,8 +24,10 @@ std::string error_of(const Impairment& i) {
 }
 
 TEST(Impairment, BadSettingsNameTheFieldAndValue) {
-  EXPECT_THAT(error_of({-0.1, 0.0, 0.0, 1}), HasSubstr("delay must be finite and >= 0 s (got -0.1)"));
-  EXPECT_THAT(error_of({0.0, NAN, 0.0, 1}), HasSubstr("jitter must be finite and >= 0 s (got nan)"));
+  EXPECT_THAT(error_of({-0.1, 0.0, 0.0, 1}),
+              HasSubstr("delay must be finite and >= 0 s (got -0.1)"));
+  EXPECT_THAT(error_of({0.0, NAN, 0.0, 1}),
+              HasSubstr("jitter must be finite and >= 0 s (got nan)"));
   EXPECT_THAT(error_of({0.0, 0.0, 1.0, 1}), HasSubstr("loss must be in [0, 1) (got 1)"));
   EXPECT_EQ(error_of({0.1, 0.01, 0.5, 1}), "");
   EXPECT_FALSE(Impairment{}.active());
@@ -36,6 +38,33 @@ TEST(Impairment, SplitMix64IsTheReferenceSequence) {
   SplitMix64 g(0);
   EXPECT_EQ(g.next(), 0xE220A8397B1DCDAFULL);
   EXPECT_EQ(g.next(), 0x6E789E6AA1B965F4ULL);
+}
+
+TEST(Impairment, NormalDeviatesFromSeedOneAreFixed) {
+  // Marsaglia's polar method on SplitMix64(1), computed independently (Python, the same
+  // steps): the same numbers with every standard library. Within 1e-15 for a libm whose
+  // log may differ in the last bit.
+  NormalDeviates n(1);
+  const double expected[] = {0.42945220538400686,  1.5857725335739927,  0.4564552075888475,
+                             -0.05392224341748633, -0.3268385200683801, 1.541644438276406};
+  for (const double e : expected) EXPECT_NEAR(n.next(), e, 1e-15);
+}
+
+TEST(Impairment, NormalDeviatesHaveMeanZeroAndUnitVariance) {
+  NormalDeviates n(42);
+  constexpr int kN = 200000;
+  double sum = 0.0, sq = 0.0;
+  int beyond_two = 0;
+  for (int i = 0; i < kN; ++i) {
+    const double x = n.next();
+    sum += x;
+    sq += x * x;
+    beyond_two += std::abs(x) > 2.0;
+  }
+  const double mean = sum / kN, var = sq / kN - mean * mean;
+  EXPECT_NEAR(mean, 0.0, 0.01);  // standard error 1/sqrt(kN) = 0.0022
+  EXPECT_NEAR(var, 1.0, 0.015);
+  EXPECT_NEAR(static_cast<double>(beyond_two) / kN, 0.0455, 0.003);  // P(|x| > 2)
 }
 
 TEST(Impairment, DelayHoldsASampleUntilItIsDue) {
