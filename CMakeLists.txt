@@ -32,6 +32,13 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 
+# twr_version: the generated twr/version.hpp (kVersion = PROJECT_VERSION) and
+# cli/version.hpp's --version flag, for every program.
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/twr/version.hpp @ONLY)
+add_library(twr_version INTERFACE)
+target_include_directories(twr_version INTERFACE ${PROJECT_BINARY_DIR}/generated ${PROJECT_SOURCE_DIR})
+target_link_libraries(twr_version INTERFACE CLI11::CLI11)
+
 enable_testing()
 include(GoogleTest)
 include(cmake/TwrTesting.cmake)
@@ -51,4 +58,5 @@ add_subdirectory(monitor)
 add_subdirectory(launch)
 add_subdirectory(bench/core)
 add_subdirectory(bench/twr_bench)
+include(cmake/TwrManPages.cmake)
 add_subdirectory(tests)

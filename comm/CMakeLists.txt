@@ -7,6 +7,7 @@ add_library(twr_comm
   topics.cpp
   transport.cpp
   type_support.cpp
+  version.cpp
   writer.cpp
 )
 add_library(twr::comm ALIAS twr_comm)

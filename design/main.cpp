@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "cli/version.hpp"
+#include "comm/version.hpp"
 #include "design/commands.hpp"
 
 namespace {
@@ -18,6 +20,7 @@ constexpr int kBadInput = 2;
 
 int main(int argc, char** argv) {
   CLI::App app{"twr-design: region of attraction and controller design for the TWR trackers"};
+  twr::cli::add_version_flag(app, "twr-design", twr::comm::fastdds_version());
   app.require_subcommand(1);
   twr::design::RoaFlags roa;
   twr::design::GainsFlags gains;

@@ -10,6 +10,8 @@
 #include "cli/convoy_flags.hpp"
 #include "cli/exit_codes.hpp"
 #include "cli/shutdown.hpp"
+#include "cli/version.hpp"
+#include "comm/version.hpp"
 #include "core/delayed_follower.hpp"
 #include "robot/node_flags.hpp"
 
@@ -80,6 +82,7 @@ class FollowerProcess {
 
 int main(int argc, char** argv) {
   CLI::App app{"twr-follower: one follower of the convoy, tracking the robot ahead of it"};
+  twr::cli::add_version_flag(app, "twr-follower", twr::comm::fastdds_version());
   twr::robot::NodeFlags node_flags;
   twr::cli::ControllerFlags controller;
   twr::cli::SpacingFlags spacing;

@@ -13,8 +13,10 @@
 
 #include "cli/exit_codes.hpp"
 #include "cli/shutdown.hpp"
+#include "cli/version.hpp"
 #include "comm/participant.hpp"
 #include "comm/transport.hpp"
+#include "comm/version.hpp"
 #include "launch/launch_config.hpp"
 #include "launch/shm_cleanup.hpp"
 #include "launch/summary.hpp"
@@ -208,6 +210,7 @@ int run(const LaunchConfig& c) {
 
 int main(int argc, char** argv) {
   CLI::App app{"twr-convoy: launch a multi-process convoy from one YAML file or flags"};
+  twr::cli::add_version_flag(app, "twr-convoy", twr::comm::fastdds_version());
   app.require_subcommand(1);
   CLI::App* run_cmd = app.add_subcommand("run", "start the convoy, supervise it, print a summary");
   std::string file;

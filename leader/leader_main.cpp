@@ -7,11 +7,14 @@
 #include "cli/convoy_flags.hpp"
 #include "cli/exit_codes.hpp"
 #include "cli/shutdown.hpp"
+#include "cli/version.hpp"
+#include "comm/version.hpp"
 #include "core/profile.hpp"
 #include "robot/node_flags.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"twr-leader: drives the convoy's leader along a velocity profile"};
+  twr::cli::add_version_flag(app, "twr-leader", twr::comm::fastdds_version());
   twr::robot::NodeFlags node_flags;
   twr::cli::ProfileFlags profile;
   unsigned id = 0;

@@ -13,8 +13,10 @@
 #include "cli/dds_flags.hpp"
 #include "cli/exit_codes.hpp"
 #include "cli/shutdown.hpp"
+#include "cli/version.hpp"
 #include "comm/clock.hpp"
 #include "comm/transport.hpp"
+#include "comm/version.hpp"
 #include "monitor/dashboard.hpp"
 #include "monitor/link.hpp"
 #include "monitor/model.hpp"
@@ -36,6 +38,7 @@ bool utf8_terminal() {
 
 int main(int argc, char** argv) {
   CLI::App app{"twr-monitor: watch a convoy (every robot on the domain); writes nothing to it"};
+  twr::cli::add_version_flag(app, "twr-monitor", twr::comm::fastdds_version());
   twr::cli::DdsFlags dds;
   bool headless = false, until_finished = false, ascii = false;
   std::optional<double> duration;

@@ -7,5 +7,5 @@ target_link_libraries(twr_plot PUBLIC twr_world)
 twr_warnings(twr_plot)
 
 add_executable(twr-plot plot_main.cpp)
-target_link_libraries(twr-plot PRIVATE twr_plot CLI11::CLI11)
+target_link_libraries(twr-plot PRIVATE twr_plot twr_version CLI11::CLI11)
 twr_warnings(twr-plot)

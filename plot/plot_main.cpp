@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "cli/version.hpp"
 #include "plot/figures.hpp"
 #include "plot/latency.hpp"
 #include "plot/recording.hpp"
@@ -56,6 +57,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "twr-plot: PNG figures of a world recording (twr-sim --offline --csv, or --record of a "
       "lockstep or real-time run) and of a DDS monitor's latency CSV, drawn by gnuplot"};
+  twr::cli::add_version_flag(app, "twr-plot");
   app.footer(
       "Writes into the output directory:\n"
       "  paths.png     every robot's path (equal axis scales; leader black; start and end "

@@ -22,5 +22,5 @@ target_link_libraries(twr_paper PUBLIC twr_world PRIVATE twr_plot)
 twr_warnings(twr_paper)
 
 add_executable(twr-paper paper_main.cpp)
-target_link_libraries(twr-paper PRIVATE twr_paper CLI11::CLI11)
+target_link_libraries(twr-paper PRIVATE twr_paper twr_version CLI11::CLI11)
 twr_warnings(twr-paper)

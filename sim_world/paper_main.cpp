@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/version.hpp"
 #include "core/controllers.hpp"
 #include "sim_world/paper.hpp"
 #include "sim_world/plots.hpp"
@@ -65,6 +66,7 @@ void write_csv(const std::string& path, const twr::sim::PaperRun& run) {
 int main(int argc, char** argv) {
   CLI::App app{
       "twr-paper: reproduce section IV of the paper (nine controllers, table, Figures 2-7)"};
+  twr::cli::add_version_flag(app, "twr-paper");
   std::string out_dir = "out/paper";
   double dt = 0.001;
   double band = 0.01;

@@ -12,9 +12,11 @@
 #include "cli/convoy_flags.hpp"
 #include "cli/dds_flags.hpp"
 #include "cli/exit_codes.hpp"
-#include "cli/text.hpp"
 #include "cli/shutdown.hpp"
+#include "cli/text.hpp"
+#include "cli/version.hpp"
 #include "comm/transport.hpp"
+#include "comm/version.hpp"
 #include "sim_world/live_world.hpp"
 #include "sim_world/offline.hpp"
 #include "sim_world/world_file.hpp"
@@ -201,6 +203,7 @@ int run_live_command(const Flags& f, const twr::sim::Scenario& scenario) {
 
 int main(int argc, char** argv) {
   CLI::App app{"twr-sim: the convoy's world (physics of every robot, eq. (1))"};
+  twr::cli::add_version_flag(app, "twr-sim", twr::comm::fastdds_version());
   Flags f;
   auto* offline = app.add_flag("--offline", f.offline,
                                "run the scenario in this process (leader, followers and world), "

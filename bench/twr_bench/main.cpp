@@ -12,14 +12,13 @@
 // Global: --json FILE, --quick, --logs DIR, --domains A-B (default 80-99).
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <thread>
-
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "bench/twr_bench/common.hpp"
 #include "bench/twr_bench/convoy.hpp"
@@ -27,6 +26,8 @@
 #include "bench/twr_bench/soak.hpp"
 #include "bench/twr_bench/sweep.hpp"
 #include "cli/shutdown.hpp"
+#include "cli/version.hpp"
+#include "comm/version.hpp"
 
 namespace {
 
@@ -50,6 +51,7 @@ std::pair<int, int> parse_domains(const std::string& text) {
 int main(int argc, char** argv) {
   CLI::App app{"twr-bench: latency floor, own state hop, scaling and lockstep benchmarks of the convoy "
                "(every process on this machine; only the processes it starts are signalled)"};
+  twr::cli::add_version_flag(app, "twr-bench", twr::comm::fastdds_version());
   app.require_subcommand(1);
   std::string json_path, logs, domains = "80-99";
   bool quick = false;

@@ -8,11 +8,15 @@ twr_warnings(twr-injector)
 
 add_executable(twr_integration_test bad_input_test.cpp cli_test.cpp fault_test.cpp hosts_test.cpp impairment_test.cpp
   launcher_test.cpp lockstep_test.cpp monitor_test.cpp process_group.cpp realtime_test.cpp secure_test.cpp)
-target_link_libraries(twr_integration_test PRIVATE twr_launch twr_plot nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(twr_integration_test PRIVATE twr_launch twr_plot twr_version nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(twr_integration_test PRIVATE
   TWR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
 )
-twr_program_paths(twr_integration_test twr-sim twr-leader twr-follower twr-monitor twr-convoy twr-injector)
+if(TWR_MAN_PAGES)
+  target_compile_definitions(twr_integration_test PRIVATE TWR_MAN_DIR="${PROJECT_BINARY_DIR}/man")
+endif()
+twr_program_paths(twr_integration_test twr-sim twr-leader twr-follower twr-monitor twr-convoy twr-injector
+  twr-plot twr-bench twr-design twr-paper)
 twr_warnings(twr_integration_test)
 
 # The security tests' intruder: writes one robot's commands with any DDS flags.

@@ -4,11 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
 #include "process_group.hpp"
+#include "twr/version.hpp"
 
 namespace twr::test {
 namespace {
@@ -34,6 +37,50 @@ TEST(CommandLine, EveryProgramHasHelp) {
     EXPECT_EQ(r.code, 0) << bin;
     EXPECT_NE(r.output.find("--domain"), std::string::npos) << r.output;
   }
+}
+
+TEST(CommandLine, EveryProgramPrintsItsVersionAndTheFastDdsItRunsOn) {
+  struct Program {
+    const char* name;
+    const char* bin;
+    bool dds;
+  };
+  const Program programs[] = {
+      {"twr-sim", TWR_SIM_BIN, true},           {"twr-leader", TWR_LEADER_BIN, true},
+      {"twr-follower", TWR_FOLLOWER_BIN, true}, {"twr-monitor", TWR_MONITOR_BIN, true},
+      {"twr-convoy", TWR_CONVOY_BIN, true},     {"twr-bench", TWR_BENCH_BIN, true},
+      {"twr-design", TWR_DESIGN_BIN, true},     {"twr-plot", TWR_PLOT_BIN, false},
+      {"twr-paper", TWR_PAPER_BIN, false}};
+  for (const Program& p : programs) {
+    const Outcome r = run_program("version", {p.bin, "--version"});
+    EXPECT_EQ(r.code, 0) << p.name << ": " << r.output;
+    // First line "<program> <project version>" (what help2man reads).
+    EXPECT_EQ(r.output.substr(0, r.output.find('\n')), std::string(p.name) + " " + kVersion)
+        << r.output;
+    // The Fast DDS loaded at run time (the library's own file), and the headers' version.
+    const bool names_fastdds = r.output.find("\nFast DDS 2.") != std::string::npos &&
+                               r.output.find("libfastrtps.so.2.") != std::string::npos &&
+                               r.output.find("built with 2.") != std::string::npos;
+    EXPECT_EQ(names_fastdds, p.dds) << p.name << ": " << r.output;
+  }
+}
+
+TEST(CommandLine, EveryProgramHasAManPageMadeFromItsHelp) {
+#ifndef TWR_MAN_DIR
+  GTEST_SKIP() << skip_note("configured with TWR_MAN_PAGES=OFF (help2man not found)");
+#else
+  for (const char* name : {"twr-sim", "twr-leader", "twr-follower", "twr-monitor", "twr-convoy",
+                           "twr-plot", "twr-bench", "twr-design", "twr-paper"}) {
+    const std::string page =
+        read_file(std::filesystem::path(TWR_MAN_DIR) / (name + std::string(".1")));
+    ASSERT_FALSE(page.empty()) << name << ".1 was not made (help2man)";
+    std::string upper = name;
+    for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    EXPECT_NE(page.find(".TH " + upper + " \"1\""), std::string::npos) << page.substr(0, 300);
+    EXPECT_NE(page.find(std::string(name) + " " + kVersion), std::string::npos) << name;
+    EXPECT_NE(page.find("\\-\\-help"), std::string::npos) << name;  // the options, from --help
+  }
+#endif
 }
 
 // A file of this test's with `text`, for the programs that read YAML.
