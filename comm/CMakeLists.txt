@@ -13,9 +13,11 @@ add_library(twr_comm
 add_library(twr::comm ALIAS twr_comm)
 target_include_directories(twr_comm PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(twr_comm PUBLIC twr_idl fastrtps fastcdr)
-# Where profiles.cpp looks for qos_profiles.xml when TWR_QOS_PROFILES is not set.
+# Where profiles.cpp looks for qos_profiles.xml when TWR_QOS_PROFILES is not set: next to
+# the executable's installed share/ (relative to it, so the prefix may move), and the
+# source tree's file only for a program that runs from this build tree.
 target_compile_definitions(twr_comm PRIVATE
   TWR_QOS_PROFILES_SOURCE="${PROJECT_SOURCE_DIR}/idl/qos_profiles.xml"
-  TWR_QOS_PROFILES_INSTALLED="${CMAKE_INSTALL_PREFIX}/share/twr/qos_profiles.xml"
+  TWR_BUILD_DIR="${PROJECT_BINARY_DIR}"
 )
 twr_warnings(twr_comm)

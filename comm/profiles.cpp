@@ -14,15 +14,20 @@ namespace fdds = eprosima::fastdds::dds;
 using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 
 std::filesystem::path profiles_path() {
+  namespace fs = std::filesystem;
   if (const char* env = std::getenv(kProfilesEnvVar); env != nullptr && env[0] != '\0') {
     return env;
   }
   std::error_code ec;
-  const std::filesystem::path source{TWR_QOS_PROFILES_SOURCE};
-  if (std::filesystem::exists(source, ec)) {
-    return source;
-  }
-  return TWR_QOS_PROFILES_INSTALLED;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return kInstalledProfiles;
+  const fs::path installed = self.parent_path().parent_path() / kInstalledProfiles;
+  if (fs::exists(installed, ec)) return installed;
+  // A program of the build tree: the source tree's file.
+  const fs::path build = fs::weakly_canonical(TWR_BUILD_DIR, ec);
+  const fs::path rel = self.lexically_relative(build);
+  if (!ec && !rel.empty() && *rel.begin() != "..") return TWR_QOS_PROFILES_SOURCE;
+  return installed;
 }
 
 void load_profiles(const std::filesystem::path& path) {

@@ -1,13 +1,18 @@
 // profiles.hpp: locating and loading the one Fast DDS XML QoS profiles file.
 //
-// Search order: the environment variable TWR_QOS_PROFILES (if set and non-empty),
-// else the source tree's idl/qos_profiles.xml (compiled in), else the installed
-// share/twr/qos_profiles.xml (compiled in). Profile names: see the file's header.
+// Search order: the environment variable TWR_QOS_PROFILES (if set and non-empty), else
+// <prefix>/share/twr-convoy/qos_profiles.xml where <prefix> is the directory above the
+// one holding this process's executable (/proc/self/exe: <prefix>/bin/twr-sim), else,
+// for a program that runs from the build tree it was built in, the source tree's
+// idl/qos_profiles.xml. Profile names: see the file's header.
 #pragma once
 
 #include <filesystem>
 
 namespace twr::comm {
+
+// The installed file, relative to the install prefix.
+inline constexpr const char* kInstalledProfiles = "share/twr-convoy/qos_profiles.xml";
 
 // The environment variable that overrides the profiles file path.
 inline constexpr const char* kProfilesEnvVar = "TWR_QOS_PROFILES";

@@ -29,5 +29,5 @@ target_include_directories(twr_idl SYSTEM PUBLIC ${TWR_IDL_GEN_DIR})
 target_link_libraries(twr_idl PUBLIC fastrtps fastcdr)
 set_target_properties(twr_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# The QoS profiles file (one file for every process); comm/ loads it explicitly.
-install(FILES qos_profiles.xml DESTINATION share/twr)
+# The QoS profiles file (one file for every process); comm/ loads it explicitly. Installed
+# by cmake/TwrInstall.cmake.

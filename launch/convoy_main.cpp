@@ -18,6 +18,7 @@
 #include "comm/transport.hpp"
 #include "comm/version.hpp"
 #include "launch/launch_config.hpp"
+#include "launch/programs.hpp"
 #include "launch/shm_cleanup.hpp"
 #include "launch/summary.hpp"
 #include "launch/supervisor.hpp"
@@ -71,6 +72,11 @@ std::string write_world_file(const LaunchConfig& c, const fs::path& dir) {
 
 std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::path& dir) {
   using twr::launch::ChildSpec;
+  // Next to this executable, else (from the build tree) the build's, else in PATH.
+  const std::string sim = twr::launch::find_program("twr-sim", TWR_SIM_BIN);
+  const std::string leader_bin = twr::launch::find_program("twr-leader", TWR_LEADER_BIN);
+  const std::string follower_bin = twr::launch::find_program("twr-follower", TWR_FOLLOWER_BIN);
+  const std::string monitor_bin = twr::launch::find_program("twr-monitor", TWR_MONITOR_BIN);
   const auto followers = twr::launch::followers_of(c);
   // UDP discovery probes this many participant ids per host: every process, + a margin.
   const std::size_t peers = std::min<std::size_t>(120, std::max<std::size_t>(32, followers.size() + 6));
@@ -81,7 +87,7 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
     dds.insert(dds.end(), {"--discovery-server", c.discovery_server});
   std::vector<ChildSpec> out;
 
-  ChildSpec world{"world", {TWR_SIM_BIN}, c.world_restart, false};
+  ChildSpec world{"world", {sim}, c.world_restart, false};
   if (c.lockstep) {
     world.argv.insert(world.argv.end(), {"--lockstep", "--dt", num(c.dt)});
   } else {
@@ -98,8 +104,11 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
   world.argv.insert(world.argv.end(), c.world_args.begin(), c.world_args.end());
   out.push_back(world);
 
-  ChildSpec leader{"leader", {TWR_LEADER_BIN, "--profile", c.profile, "--speed", num(c.speed),
-                              "--radius", num(c.radius)}, c.leader_restart, false};
+  ChildSpec leader{
+      "leader",
+      {leader_bin, "--profile", c.profile, "--speed", num(c.speed), "--radius", num(c.radius)},
+      c.leader_restart,
+      false};
   if (!c.waypoints_file.empty()) leader.argv.insert(leader.argv.end(), {"--waypoints", c.waypoints_file});
   leader.argv.insert(leader.argv.end(), dds.begin(), dds.end());
   leader.argv.insert(leader.argv.end(), c.leader_args.begin(), c.leader_args.end());
@@ -107,11 +116,12 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
 
   for (const auto& f : followers) {
     ChildSpec child{"follower-" + std::to_string(f.id),
-                    {TWR_FOLLOWER_BIN, "--id", std::to_string(f.id), "--target",
+                    {follower_bin, "--id", std::to_string(f.id), "--target",
                      std::to_string(f.target.value_or(f.id - 1)), "--controller",
                      f.controller.value_or(c.controller), "--gap-s", num(f.gap_s.value_or(c.gap_s)),
                      "--d0", num(f.d0.value_or(c.d0))},
-                    f.restart, false};
+                    f.restart,
+                    false};
     if (f.rate_hz) child.argv.insert(child.argv.end(), {"--rate", num(*f.rate_hz)});
     const twr::launch::ImpairmentSpec& imp = f.impairment.value_or(c.impairment);
     if (imp.delay_s > 0 || imp.jitter_s > 0 || imp.loss_pct > 0 || imp.compensate) {
@@ -124,8 +134,10 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
     out.push_back(child);
   }
 
-  ChildSpec monitor{"monitor", {TWR_MONITOR_BIN, "--json", (dir / "monitor.json").string()},
-                    twr::launch::Restart::kNever, c.dashboard};
+  ChildSpec monitor{"monitor",
+                    {monitor_bin, "--json", (dir / "monitor.json").string()},
+                    twr::launch::Restart::kNever,
+                    c.dashboard};
   if (!c.dashboard) {
     monitor.argv.insert(monitor.argv.end(), {"--headless", "--until-finished", "--csv", (dir / "samples.csv").string()});
   }

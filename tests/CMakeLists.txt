@@ -21,3 +21,11 @@ add_subdirectory(fuzz)
 add_test(NAME deps.install_deps COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deps/install_deps_test.sh
   ${PROJECT_SOURCE_DIR})
 set_tests_properties(deps.install_deps PROPERTIES TIMEOUT 240 LABELS "unit")
+
+# An installed prefix runs a lockstep convoy with the source and build trees hidden (a
+# mount namespace; root only, else skipped with the reason). Domain 157.
+add_test(NAME install.lockstep_convoy COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh
+  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} 157)
+set_tests_properties(install.lockstep_convoy PROPERTIES TIMEOUT 180 LABELS "integration"
+  RESOURCE_LOCK dds SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
+  ENVIRONMENT "TWR_SKIP_NOTE=${TWR_SKIP_NOTES}/install.lockstep_convoy.txt")

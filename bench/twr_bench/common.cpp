@@ -7,8 +7,16 @@
 #include <sstream>
 
 #include "cli/shutdown.hpp"
+#include "launch/programs.hpp"
 
 namespace twr::bench {
+
+void Binaries::find() {
+  sim = launch::find_program("twr-sim", TWR_SIM_BIN);
+  leader = launch::find_program("twr-leader", TWR_LEADER_BIN);
+  follower = launch::find_program("twr-follower", TWR_FOLLOWER_BIN);
+  monitor = launch::find_program("twr-monitor", TWR_MONITOR_BIN);
+}
 
 void check_interrupt() {
   if (cli::shutdown_requested()) throw Interrupted();

@@ -15,12 +15,11 @@
 
 namespace twr::bench {
 
-// Paths of the convoy's programs (compile definitions from CMake).
+// Paths of the convoy's programs: next to twr-bench, else (from the build tree) the
+// build's, else in PATH (launch/programs.hpp). Empty until find() fills them.
 struct Binaries {
-  std::string sim = TWR_SIM_BIN;
-  std::string leader = TWR_LEADER_BIN;
-  std::string follower = TWR_FOLLOWER_BIN;
-  std::string monitor = TWR_MONITOR_BIN;
+  std::string sim, leader, follower, monitor;
+  void find();  // throws std::runtime_error naming a program found nowhere
 };
 
 // Thrown when SIGINT/SIGTERM arrived: unwinding stops every child.

@@ -194,6 +194,7 @@ int main(int argc, char** argv) {
   nlohmann::json out;
   try {
     std::tie(ctx.domain_first, ctx.domain_last) = parse_domains(domains);
+    ctx.bin.find();
     if (logs.empty()) {
       std::string tmpl = (fs::temp_directory_path() / "twr-bench.XXXXXX").string();
       if (!mkdtemp(tmpl.data())) throw std::runtime_error("cannot create a temporary directory");

@@ -6,6 +6,7 @@
 
 #include "bench/twr_bench/convoy.hpp"
 #include "convoy_run.hpp"
+#include "launch/programs.hpp"
 
 namespace twr::bench {
 using namespace detail;
@@ -20,8 +21,10 @@ struct Mode {
 // Makes a PKI for one follower in the logs directory; its path.
 std::string make_pki(const Context& ctx) {
   const std::string dir = ctx.logs + "/pki";
+  // Installed as twr-make-pki beside twr-bench; the source tree's script from the build tree.
+  const std::string script = launch::find_program("twr-make-pki", TWR_MAKE_PKI);
   const std::string command =
-      std::string("'") + TWR_MAKE_PKI + "' '" + dir + "' 1 'twr-bench CA' >/dev/null";
+      std::string("'") + script + "' '" + dir + "' 1 'twr-bench CA' >/dev/null";
   if (std::system(command.c_str()) != 0)
     throw std::runtime_error("scripts/make-pki failed: " + command);
   return dir;
