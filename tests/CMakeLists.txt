@@ -29,3 +29,7 @@ add_test(NAME install.lockstep_convoy COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/instal
 set_tests_properties(install.lockstep_convoy PROPERTIES TIMEOUT 180 LABELS "integration"
   RESOURCE_LOCK dds SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
   ENVIRONMENT "TWR_SKIP_NOTE=${TWR_SKIP_NOTES}/install.lockstep_convoy.txt")
+
+# The .deb (cpack -G DEB) and what dpkg-deb -I / -c show of it. Label "package".
+add_test(NAME package.deb COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/deb_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(package.deb PROPERTIES TIMEOUT 300 LABELS "package")
