@@ -7,6 +7,9 @@ file(WRITE ${CMAKE_BINARY_DIR}/CTestCustom.cmake
   "set(CTEST_CUSTOM_POST_TEST \"\\\"${CMAKE_COMMAND}\\\" -DNOTES=${TWR_SKIP_NOTES} -P \\\"${CMAKE_CURRENT_SOURCE_DIR}/print_skip_notes.cmake\\\"\")\n")
 
 add_subdirectory(core)
+if(NOT TWR_BUILD_DDS)
+  return()  # the core alone
+endif()
 add_subdirectory(guard)
 add_subdirectory(sim_world)
 add_subdirectory(comm)
@@ -33,3 +36,9 @@ set_tests_properties(install.lockstep_convoy PROPERTIES TIMEOUT 180 LABELS "inte
 # The .deb (cpack -G DEB) and what dpkg-deb -I / -c show of it. Label "package".
 add_test(NAME package.deb COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/deb_test.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(package.deb PROPERTIES TIMEOUT 300 LABELS "package")
+
+# twr_core's CMake package: a core-only build (no DDS libraries findable), installed, and a
+# consumer project built against it. Label "package".
+add_test(NAME package.core_consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/core_package_test.sh
+  ${PROJECT_SOURCE_DIR})
+set_tests_properties(package.core_consumer PROPERTIES TIMEOUT 600 LABELS "package")
