@@ -148,11 +148,22 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
 
 int run(const LaunchConfig& c) {
   twr::launch::validate(c);
+  // A run never overwrites an earlier one unless forced (a configuration error: exit 2).
+  if (const std::string earlier = twr::launch::earlier_run_in(c.out_dir);
+      !earlier.empty() && !c.force) {
+    throw std::invalid_argument("output directory '" + c.out_dir + "' holds an earlier run (" +
+                                earlier +
+                                "); choose another --out-dir, or --force to overwrite it");
+  }
+  if (const std::string warning = twr::launch::domain_warning(c.domain); !warning.empty()) {
+    std::fprintf(stderr, "twr-convoy: warning: %s\n", warning.c_str());
+  }
   if (!c.force) check_domain_free(c);
   const fs::path dir = c.out_dir;
   fs::create_directories(dir);
-  fs::remove(dir / "world.csv");
-  fs::remove(dir / "monitor.json");
+  for (const char* stale : {"world.csv", "monitor.json", "summary.json", "samples.csv"}) {
+    fs::remove(dir / stale);  // an earlier run's, with --force
+  }
   twr::cli::install_shutdown_handlers();
   const auto specs = children(c, dir);
   const auto shm_before = twr::launch::fastdds_shm_entries();
@@ -243,7 +254,12 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--dashboard", flags.dashboard, "show the live dashboard (q ends the run)");
   bool no_dashboard = false;
   run_cmd->add_flag("--no-dashboard", no_dashboard, "no dashboard even if the file asks for one");
-  run_cmd->add_option("--domain", flags.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  run_cmd
+      ->add_option("--domain", flags.domain,
+                   "DDS domain id (default: $TWR_DOMAIN, else the file's domain, else 0); above "
+                   "101 its ports reach Linux's ephemeral range (a warning)")
+      ->envname("TWR_DOMAIN")
+      ->check(CLI::Range(0, 232));
   run_cmd->add_option("--transport", flags.transport, "loopback shm udp-loopback lossy-udp:<pct> udp:<interface>");
   run_cmd->add_option("--delay", flags.impairment.delay_s, "every follower: delay added to its inputs [s]")
       ->check(CLI::NonNegativeNumber);
@@ -259,7 +275,9 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   run_cmd->add_option("--discovery-server", flags.discovery_server,
                       "IPv4:PORT of a Fast DDS Discovery Server every process discovers through");
-  run_cmd->add_flag("--force", flags.force, "start even if the domain is in use");
+  run_cmd->add_flag("--force", flags.force,
+                    "start even if the domain is in use, or OUT_DIR holds an earlier run "
+                    "(overwritten)");
   run_cmd->add_option("--out-dir", flags.out_dir, "recordings, logs and summary");
   run_cmd->add_option("--summary", flags.summary_path, "summary JSON (default: OUT_DIR/summary.json)");
   run_cmd->add_option("--grace", flags.grace_s, "SIGTERM to SIGKILL [s]")->check(CLI::PositiveNumber);

@@ -527,4 +527,25 @@ void validate(const LaunchConfig& c) {
   if (c.out_dir.empty()) fail("output.dir must not be empty");
 }
 
+std::string domain_warning(int domain) {
+  if (domain <= kHighestQuietDomain) return "";
+  return "domain " + std::to_string(domain) + " uses UDP ports from " +
+         std::to_string(7400 + 250 * domain) +
+         " up, inside Linux's ephemeral port range (net.ipv4.ip_local_port_range, 32768-60999 "
+         "by default): a port held by any program's outgoing connection stops a participant "
+         "from starting. Domains 0-" +
+         std::to_string(kHighestQuietDomain) + " stay below it.";
+}
+
+std::string earlier_run_in(const std::string& dir) {
+  std::string found;
+  std::error_code ec;
+  for (const char* name : {"world.csv", "monitor.json", "summary.json", "logs"}) {
+    if (std::filesystem::exists(std::filesystem::path(dir) / name, ec)) {
+      found += (found.empty() ? "" : ", ") + std::string(name);
+    }
+  }
+  return found;
+}
+
 }  // namespace twr::launch

@@ -60,7 +60,8 @@ struct LaunchConfig {
   std::vector<FollowerSpec> follower_specs;  ///< empty: followers 1..N with the defaults
   // Monitor and output
   bool dashboard = false;
-  bool force = false;              ///< start even if another convoy is live on the domain
+  bool force = false;  ///< start even if another convoy is live on the domain or out_dir
+                       ///< holds an earlier run (which is then overwritten)
   std::string out_dir = "out/convoy";
   std::string summary_path;        ///< JSON summary; empty: <out_dir>/summary.json
   double grace_s = 3.0;            ///< SIGTERM -> SIGKILL [s]
@@ -77,5 +78,18 @@ std::vector<FollowerSpec> followers_of(const LaunchConfig& c);
 /// Checks cross-field rules (targets exist, ids unique and > 0, paper scenario with one
 /// chain, ...). Throws std::invalid_argument naming the field and value.
 void validate(const LaunchConfig& c);
+
+/// The highest domain whose default UDP ports (7400 + 250 * domain + offsets, Fast DDS's
+/// port mapping) stay below Linux's ephemeral port range (32768-60999 by default).
+inline constexpr int kHighestQuietDomain = 101;
+
+/// A warning for a domain above kHighestQuietDomain (its ports lie in the ephemeral range,
+/// where any program's outgoing connection may hold one and stop a participant from
+/// starting); empty for the others.
+std::string domain_warning(int domain);
+
+/// The files in `dir` that show an earlier run (world.csv, monitor.json, summary.json,
+/// logs/), joined with ", "; empty when there are none (or `dir` does not exist).
+std::string earlier_run_in(const std::string& dir);
 
 }  // namespace twr::launch

@@ -68,6 +68,9 @@ twr_integration_test_case(launcher.restart_killed_child
   Launcher.AKilledChildIsRestartedAndItsSegmentsRemoved 133 180 realtime)
 twr_integration_test_case(launcher.bad_yaml Launcher.BadYamlNamesFileLineAndColumn 131 60)
 twr_integration_test_case(launcher.busy_domain Launcher.RefusesABusyDomainUnlessForced 132 90)
+twr_integration_test_case(launcher.twr_domain
+  Launcher.TwrDomainPicksTheDomainAndAHighOneIsWarnedAbout 158 120)
+twr_integration_test_case(launcher.no_overwrite Launcher.AnEarlierRunIsNotOverwrittenUnlessForced 159 180)
 
 twr_integration_test_case(impairment.lockstep_equals_offline
   Impairment.LockstepWithDelayJitterAndLossEqualsOfflineByteForByte 134 180)

@@ -1,10 +1,11 @@
 // twr-convoy end to end: a YAML run with its summary, Ctrl-C, a failing child, bad YAML,
-// and a busy domain.
+// a busy domain, TWR_DOMAIN, and an earlier run's directory.
 
 #include <signal.h>
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -163,6 +164,64 @@ TEST_F(Launcher, RefusesABusyDomainUnlessForced) {
       << g.log("convoy");
   g.signal("other", SIGTERM);
   ASSERT_TRUE(g.wait_all(30s));
+}
+
+// TWR_DOMAIN picks the convoy's domain as it does for the other programs (no --domain
+// given); a domain above 101 is warned about (its ports reach the ephemeral range).
+TEST_F(Launcher, TwrDomainPicksTheDomainAndAHighOneIsWarnedAbout) {
+  const auto dir = test_dir("launch_twr_domain");
+  ASSERT_GT(std::stoi(test_domain()), 101);
+  ASSERT_EQ(::setenv("TWR_DOMAIN", test_domain().c_str(), 1), 0);
+  ProcessGroup g(dir / "proc");
+  g.start("convoy", {TWR_CONVOY_BIN, "run", "--lockstep", "--followers", "1", "--duration", "0.5",
+                     "--out-dir", (dir / "out").string()});
+  ::unsetenv("TWR_DOMAIN");
+  ASSERT_TRUE(g.wait_all(90s)) << g.report();
+  ASSERT_EQ(g.exit_code("convoy"), 0) << g.report();
+  const std::string out = g.log("convoy");
+  EXPECT_NE(out.find("processes on domain " + test_domain() + " "), std::string::npos) << out;
+  const std::string port = std::to_string(7400 + 250 * std::stoi(test_domain()));
+  EXPECT_NE(out.find("warning: domain " + test_domain() + " uses UDP ports from " + port),
+            std::string::npos)
+      << out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "summary.json"));
+  EXPECT_EQ(live_children(), 0);
+}
+
+// A second run into the directory of an earlier one is refused (exit 2, the directory
+// named, nothing touched); --force overwrites it.
+TEST_F(Launcher, AnEarlierRunIsNotOverwrittenUnlessForced) {
+  const auto dir = test_dir("launch_no_overwrite");
+  const std::string out_dir = (dir / "out").string();
+  const std::vector<std::string> argv{
+      TWR_CONVOY_BIN, "run",      "--lockstep",  "--followers", "1",    "--duration",
+      "0.5",          "--domain", test_domain(), "--out-dir",   out_dir};
+  ProcessGroup g(dir / "proc");
+  g.start("first", argv);
+  ASSERT_TRUE(g.wait_for("first", 90s)) << g.report();
+  ASSERT_EQ(g.exit_code("first"), 0) << g.report();
+  const std::string summary = read_file(dir / "out" / "summary.json");
+  const std::string world = read_file(dir / "out" / "world.csv");
+  ASSERT_FALSE(summary.empty());
+
+  g.start("again", argv);
+  ASSERT_TRUE(g.wait_for("again", 30s)) << g.report();
+  EXPECT_EQ(g.exit_code("again"), 2) << g.report();
+  EXPECT_NE(g.log("again").find("output directory '" + out_dir +
+                                "' holds an earlier run (world.csv, monitor.json, summary.json, "
+                                "logs)"),
+            std::string::npos)
+      << g.log("again");
+  EXPECT_EQ(read_file(dir / "out" / "summary.json"), summary);
+  EXPECT_EQ(read_file(dir / "out" / "world.csv"), world);
+
+  std::vector<std::string> forced = argv;
+  forced.push_back("--force");
+  g.start("forced", forced);
+  ASSERT_TRUE(g.wait_for("forced", 90s)) << g.report();
+  EXPECT_EQ(g.exit_code("forced"), 0) << g.report();
+  EXPECT_FALSE(read_file(dir / "out" / "summary.json").empty());
+  EXPECT_EQ(live_children(), 0);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -483,6 +484,26 @@ TEST(Validate, NamesTheLaunchFile) {
   const LaunchConfig c = read_launch_file(path);
   EXPECT_THAT([&] { validate(c); },
               ThrowsMessage<std::invalid_argument>(HasSubstr(path + ": world.scenario 'paper' requires leader.profile")));
+}
+
+TEST(LaunchDomain, AboveOneHundredAndOneIsWarnedAbout) {
+  EXPECT_EQ(domain_warning(0), "");
+  EXPECT_EQ(domain_warning(101), "");  // ports from 32650: below 32768
+  EXPECT_THAT(domain_warning(102), HasSubstr("domain 102 uses UDP ports from 32900 up"));
+  EXPECT_THAT(domain_warning(232), HasSubstr("ephemeral port range"));
+}
+
+TEST(LaunchOutput, AnEarlierRunIsFoundByItsFiles) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("twr_earlier_run_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  EXPECT_EQ(earlier_run_in(dir.string()), "");  // missing
+  fs::create_directories(dir);
+  EXPECT_EQ(earlier_run_in(dir.string()), "");  // empty
+  std::ofstream(dir / "summary.json") << "{}\n";
+  fs::create_directories(dir / "logs");
+  EXPECT_EQ(earlier_run_in(dir.string()), "summary.json, logs");
+  fs::remove_all(dir);
 }
 
 }  // namespace
