@@ -1,4 +1,5 @@
 # twr_core: the control maths. Eigen only; no DDS, no I/O.
+include(GNUInstallDirs)
 add_library(twr_core
   controllers.cpp
   delayed_follower.cpp
@@ -22,7 +23,6 @@ twr_warnings(twr_core)
 
 # The CMake package twr_core: find_package(twr_core) gives twr::core (static library,
 # headers as #include "core/<name>.hpp" from include/twr, Eigen 3.4 as its one dependency).
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set_target_properties(twr_core PROPERTIES EXPORT_NAME core)
 file(GLOB twr_core_headers ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp)
