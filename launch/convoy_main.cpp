@@ -73,7 +73,7 @@ std::string write_world_file(const LaunchConfig& c, const fs::path& dir) {
 std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::path& dir) {
   using twr::launch::ChildSpec;
   // Next to this executable, else (from the build tree) the build's, else in PATH.
-  const std::string sim = twr::launch::find_program("twr-sim", TWR_SIM_BIN);
+  const std::string sim_bin = twr::launch::find_program("twr-sim", TWR_SIM_BIN);
   const std::string leader_bin = twr::launch::find_program("twr-leader", TWR_LEADER_BIN);
   const std::string follower_bin = twr::launch::find_program("twr-follower", TWR_FOLLOWER_BIN);
   const std::string monitor_bin = twr::launch::find_program("twr-monitor", TWR_MONITOR_BIN);
@@ -87,7 +87,7 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
     dds.insert(dds.end(), {"--discovery-server", c.discovery_server});
   std::vector<ChildSpec> out;
 
-  ChildSpec world{"world", {sim}, c.world_restart, false};
+  ChildSpec world{"world", {sim_bin}, c.world_restart, false};
   if (c.lockstep) {
     world.argv.insert(world.argv.end(), {"--lockstep", "--dt", num(c.dt)});
   } else {
