@@ -13,6 +13,7 @@ followers track the robot ahead with the pole-domination tracker or its GAS law.
 Includes the launcher twr-convoy, the dashboard twr-monitor, plots, benchmarks and design tools.")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_STRIP_FILES ON)  # the programs without their debug information
 set(CPACK_DEBIAN_PACKAGE_MAINTAINER "twr-convoy project")
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)

@@ -15,7 +15,7 @@ debs=("$work"/out/twr-convoy_*.deb)
 deb=${debs[0]}
 echo "made $(basename "$deb") ($(stat -c %s "$deb") bytes)"
 info=$(dpkg-deb -I "$deb")
-echo "$info" | sed -n '/Package:/,$p'
+echo "$info" | grep "^ [A-Z][A-Za-z-]*:"
 depends=$(echo "$info" | sed -n 's/^ Depends: //p')
 grep -q 'libfastrtps2\.9' <<<"$depends" || fail "Depends lacks libfastrtps2.9: $depends"
 grep -q 'libyaml-cpp' <<<"$depends" || fail "Depends lacks libyaml-cpp: $depends"
