@@ -29,15 +29,29 @@ if(TWR_MAN_PAGES)
   if(NOT TWR_HELP2MAN)
     message(FATAL_ERROR "TWR_MAN_PAGES is ON but help2man is not found (scripts/install-deps installs it)")
   endif()
+  # Programs with subcommands: their pages also show each subcommand's --help.
+  set(TWR_SUBCOMMANDS_twr-convoy run)
+  set(TWR_SUBCOMMANDS_twr-design roa gains tune)
   set(pages)
   foreach(program ${TWR_PROGRAMS})
     set(page ${PROJECT_BINARY_DIR}/man/${program}.1)
+    set(include_cmd)
+    set(include_args)
+    if(TWR_SUBCOMMANDS_${program})
+      set(extra ${PROJECT_BINARY_DIR}/man/${program}.subcommands)
+      string(REPLACE ";" "," subs "${TWR_SUBCOMMANDS_${program}}")
+      set(include_cmd COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:${program}> -DNAME=${program}
+        -DSUBCOMMANDS=${subs} -DOUT=${extra} -P ${PROJECT_SOURCE_DIR}/cmake/man_subcommands.cmake)
+      set(include_args --include ${extra})
+    endif()
     add_custom_command(
       OUTPUT ${page}
       COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/man
+      ${include_cmd}
       COMMAND ${TWR_HELP2MAN} --no-info --no-discard-stderr --section 1
-              --name "${TWR_SUMMARY_${program}}" --output ${page} $<TARGET_FILE:${program}>
-      DEPENDS ${program}
+              --name "${TWR_SUMMARY_${program}}" ${include_args} --output ${page}
+              $<TARGET_FILE:${program}>
+      DEPENDS ${program} ${PROJECT_SOURCE_DIR}/cmake/man_subcommands.cmake
       COMMENT "help2man: ${program}.1"
       VERBATIM)
     list(APPEND pages ${page})

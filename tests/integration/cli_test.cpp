@@ -80,6 +80,12 @@ TEST(CommandLine, EveryProgramHasAManPageMadeFromItsHelp) {
     EXPECT_NE(page.find(std::string(name) + " " + kVersion), std::string::npos) << name;
     EXPECT_NE(page.find("\\-\\-help"), std::string::npos) << name;  // the options, from --help
   }
+  // A program with subcommands shows each one's options too.
+  const std::string convoy = read_file(std::filesystem::path(TWR_MAN_DIR) / "twr-convoy.1");
+  EXPECT_NE(convoy.find(".SS \"twr-convoy run\""), std::string::npos) << convoy;
+  EXPECT_NE(convoy.find("--out-dir"), std::string::npos) << convoy;
+  const std::string design = read_file(std::filesystem::path(TWR_MAN_DIR) / "twr-design.1");
+  EXPECT_NE(design.find(".SS \"twr-design tune\""), std::string::npos) << design;
 #endif
 }
 
