@@ -2,12 +2,12 @@
 // recording, and the dashboard driven in tmux like a person would.
 
 #include <gtest/gtest.h>
-
 #include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
@@ -77,8 +77,8 @@ TEST_F(Monitor, HeadlessJsonMatchesTheWorldsRecording) {
 }
 
 // A tmux server on a socket of its own (per object: a second session never meets the
-// first one's server, which may still be exiting). Its destructor kills the server and
-// waits until the server process has gone.
+// first one's server, which may still be exiting). Its destructor kills the server,
+// waits until the server process has gone and removes the socket file.
 struct Tmux {
   std::string socket = [] {
     static int made = 0;
@@ -110,6 +110,11 @@ struct Tmux {
     std::system(
         ("tmux -L " + socket + " display-message -p '#{pid}' > " + file + " 2>/dev/null").c_str());
     server = std::atoi(read_file(file).c_str());
+    std::system(
+        ("tmux -L " + socket + " display-message -p '#{socket_path}' > " + file + " 2>/dev/null")
+            .c_str());
+    socket_path = read_file(file);
+    if (!socket_path.empty() && socket_path.back() == '\n') socket_path.pop_back();
     return rc;
   }
   // True while the server process exists and is not a zombie.
@@ -125,8 +130,10 @@ struct Tmux {
     while (server_alive() && std::chrono::steady_clock::now() < end) {
       std::this_thread::sleep_for(20ms);
     }
+    if (!socket_path.empty()) std::filesystem::remove(socket_path);  // tmux leaves it
   }
   int server = -1;
+  std::string socket_path;
 };
 
 TEST_F(Monitor, DashboardInTmuxShowsRobotsAndMapAndQuitsCleanly) {
