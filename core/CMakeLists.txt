@@ -3,6 +3,7 @@ include(GNUInstallDirs)
 add_library(twr_core
   controllers.cpp
   delayed_follower.cpp
+  headway.cpp
   envelope.cpp
   follower.cpp
   impairment.cpp
@@ -11,6 +12,7 @@ add_library(twr_core
   pole_design.cpp
   posture.cpp
   profile.cpp
+  safety.cpp
   spacing.cpp
   trackers.cpp
   unicycle.cpp
