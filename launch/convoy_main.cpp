@@ -13,10 +13,13 @@
 
 #include "cli/exit_codes.hpp"
 #include "cli/shutdown.hpp"
+#include "cli/version.hpp"
 #include "comm/participant.hpp"
 #include "comm/transport.hpp"
 #include "launch/grants.hpp"
+#include "comm/version.hpp"
 #include "launch/launch_config.hpp"
+#include "launch/programs.hpp"
 #include "launch/shm_cleanup.hpp"
 #include "launch/summary.hpp"
 #include "launch/supervisor.hpp"
@@ -78,6 +81,11 @@ std::vector<std::string> dds_of(const LaunchConfig& c, const std::vector<std::st
 
 std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::path& dir) {
   using twr::launch::ChildSpec;
+  // Next to this executable, else (from the build tree) the build's, else in PATH.
+  const std::string sim_bin = twr::launch::find_program("twr-sim", TWR_SIM_BIN);
+  const std::string leader_bin = twr::launch::find_program("twr-leader", TWR_LEADER_BIN);
+  const std::string follower_bin = twr::launch::find_program("twr-follower", TWR_FOLLOWER_BIN);
+  const std::string monitor_bin = twr::launch::find_program("twr-monitor", TWR_MONITOR_BIN);
   const auto followers = twr::launch::followers_of(c);
   // UDP discovery probes this many participant ids per host: every process, + a margin.
   const std::size_t peers = std::min<std::size_t>(120, std::max<std::size_t>(32, followers.size() + 6));
@@ -87,7 +95,7 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
     dds.insert(dds.end(), {"--discovery-server", c.discovery_server});
   std::vector<ChildSpec> out;
 
-  ChildSpec world{"world", {TWR_SIM_BIN}, c.world_restart, false};
+  ChildSpec world{"world", {sim_bin}, c.world_restart, false};
   if (c.lockstep) {
     world.argv.insert(world.argv.end(), {"--lockstep", "--dt", num(c.dt)});
   } else {
@@ -105,8 +113,11 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
   world.argv.insert(world.argv.end(), c.world_args.begin(), c.world_args.end());
   out.push_back(world);
 
-  ChildSpec leader{"leader", {TWR_LEADER_BIN, "--profile", c.profile, "--speed", num(c.speed),
-                              "--radius", num(c.radius)}, c.leader_restart, false};
+  ChildSpec leader{
+      "leader",
+      {leader_bin, "--profile", c.profile, "--speed", num(c.speed), "--radius", num(c.radius)},
+      c.leader_restart,
+      false};
   if (!c.waypoints_file.empty()) leader.argv.insert(leader.argv.end(), {"--waypoints", c.waypoints_file});
   const auto leader_dds = dds_of(c, dds, "leader");
   leader.argv.insert(leader.argv.end(), leader_dds.begin(), leader_dds.end());
@@ -115,11 +126,12 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
 
   for (const auto& f : followers) {
     ChildSpec child{"follower-" + std::to_string(f.id),
-                    {TWR_FOLLOWER_BIN, "--id", std::to_string(f.id), "--target",
+                    {follower_bin, "--id", std::to_string(f.id), "--target",
                      std::to_string(f.target.value_or(f.id - 1)), "--controller",
                      f.controller.value_or(c.controller), "--gap-s", num(f.gap_s.value_or(c.gap_s)),
                      "--d0", num(f.d0.value_or(c.d0))},
-                    f.restart, false};
+                    f.restart,
+                    false};
     if (f.rate_hz) child.argv.insert(child.argv.end(), {"--rate", num(*f.rate_hz)});
     const twr::launch::ImpairmentSpec& imp = f.impairment.value_or(c.impairment);
     if (imp.delay_s > 0 || imp.jitter_s > 0 || imp.loss_pct > 0 || imp.compensate) {
@@ -133,8 +145,10 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
     out.push_back(child);
   }
 
-  ChildSpec monitor{"monitor", {TWR_MONITOR_BIN, "--json", (dir / "monitor.json").string()},
-                    twr::launch::Restart::kNever, c.dashboard};
+  ChildSpec monitor{"monitor",
+                    {monitor_bin, "--json", (dir / "monitor.json").string()},
+                    twr::launch::Restart::kNever,
+                    c.dashboard};
   if (!c.dashboard) {
     monitor.argv.insert(monitor.argv.end(), {"--headless", "--until-finished", "--csv", (dir / "samples.csv").string()});
   }
@@ -158,11 +172,22 @@ void check_grants(const LaunchConfig& c) {
 int run(const LaunchConfig& c) {
   twr::launch::validate(c);
   check_grants(c);
+  // A run never overwrites an earlier one unless forced (a configuration error: exit 2).
+  if (const std::string earlier = twr::launch::earlier_run_in(c.out_dir);
+      !earlier.empty() && !c.force) {
+    throw std::invalid_argument("output directory '" + c.out_dir + "' holds an earlier run (" +
+                                earlier +
+                                "); choose another --out-dir, or --force to overwrite it");
+  }
+  if (const std::string warning = twr::launch::domain_warning(c.domain); !warning.empty()) {
+    std::fprintf(stderr, "twr-convoy: warning: %s\n", warning.c_str());
+  }
   if (!c.force) check_domain_free(c);
   const fs::path dir = c.out_dir;
   fs::create_directories(dir);
-  fs::remove(dir / "world.csv");
-  fs::remove(dir / "monitor.json");
+  for (const char* stale : {"world.csv", "monitor.json", "summary.json", "samples.csv"}) {
+    fs::remove(dir / stale);  // an earlier run's, with --force
+  }
   twr::cli::install_shutdown_handlers();
   const auto specs = children(c, dir);
   const auto shm_before = twr::launch::fastdds_shm_entries();
@@ -238,6 +263,7 @@ int run(const LaunchConfig& c) {
 
 int main(int argc, char** argv) {
   CLI::App app{"twr-convoy: launch a multi-process convoy from one YAML file or flags"};
+  twr::cli::add_version_flag(app, "twr-convoy", twr::comm::fastdds_version());
   app.require_subcommand(1);
   CLI::App* run_cmd = app.add_subcommand("run", "start the convoy, supervise it, print a summary");
   std::string file;
@@ -258,7 +284,12 @@ int main(int argc, char** argv) {
   run_cmd->add_flag("--dashboard", flags.dashboard, "show the live dashboard (q ends the run)");
   bool no_dashboard = false;
   run_cmd->add_flag("--no-dashboard", no_dashboard, "no dashboard even if the file asks for one");
-  run_cmd->add_option("--domain", flags.domain, "DDS domain id")->check(CLI::Range(0, 232));
+  run_cmd
+      ->add_option("--domain", flags.domain,
+                   "DDS domain id (default: $TWR_DOMAIN, else the file's domain, else 0); above "
+                   "101 its ports reach Linux's ephemeral range (a warning)")
+      ->envname("TWR_DOMAIN")
+      ->check(CLI::Range(0, 232));
   run_cmd->add_option("--transport", flags.transport, "loopback shm udp-loopback lossy-udp:<pct> udp:<interface>");
   run_cmd->add_option("--delay", flags.impairment.delay_s, "every follower: delay added to its inputs [s]")
       ->check(CLI::NonNegativeNumber);
@@ -275,7 +306,9 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   run_cmd->add_option("--discovery-server", flags.discovery_server,
                       "IPv4:PORT of a Fast DDS Discovery Server every process discovers through");
-  run_cmd->add_flag("--force", flags.force, "start even if the domain is in use");
+  run_cmd->add_flag("--force", flags.force,
+                    "start even if the domain is in use, or OUT_DIR holds an earlier run "
+                    "(overwritten)");
   run_cmd->add_option("--out-dir", flags.out_dir, "recordings, logs and summary");
   run_cmd->add_option("--summary", flags.summary_path, "summary JSON (default: OUT_DIR/summary.json)");
   run_cmd->add_option("--grace", flags.grace_s, "SIGTERM to SIGKILL [s]")->check(CLI::PositiveNumber);

@@ -1,4 +1,15 @@
+# Why tests skipped: a test that skips writes its reason to $TWR_SKIP_NOTE
+# (TWR_SKIP_NOTES/<ctest name>.txt); ctest clears the notes before a run and prints them
+# after it (CTestCustom.cmake is read from the top of the build tree).
+set(TWR_SKIP_NOTES ${CMAKE_BINARY_DIR}/Testing/skip-notes)
+file(WRITE ${CMAKE_BINARY_DIR}/CTestCustom.cmake
+  "set(CTEST_CUSTOM_PRE_TEST \"\\\"${CMAKE_COMMAND}\\\" -E rm -rf \\\"${TWR_SKIP_NOTES}\\\"\")\n"
+  "set(CTEST_CUSTOM_POST_TEST \"\\\"${CMAKE_COMMAND}\\\" -DNOTES=${TWR_SKIP_NOTES} -P \\\"${CMAKE_CURRENT_SOURCE_DIR}/print_skip_notes.cmake\\\"\")\n")
+
 add_subdirectory(core)
+if(NOT TWR_BUILD_DDS)
+  return()  # the core alone
+endif()
 add_subdirectory(guard)
 add_subdirectory(sim_world)
 add_subdirectory(comm)
@@ -8,3 +19,26 @@ add_subdirectory(design)
 add_subdirectory(monitor)
 add_subdirectory(launch)
 add_subdirectory(fuzz)
+
+# scripts/install-deps installs what every build step and test runs (a fresh machine).
+add_test(NAME deps.install_deps COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deps/install_deps_test.sh
+  ${PROJECT_SOURCE_DIR})
+set_tests_properties(deps.install_deps PROPERTIES TIMEOUT 240 LABELS "unit")
+
+# An installed prefix runs a lockstep convoy with the source and build trees hidden (a
+# mount namespace; root only, else skipped with the reason). Domain 157.
+add_test(NAME install.lockstep_convoy COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh
+  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} 157)
+set_tests_properties(install.lockstep_convoy PROPERTIES TIMEOUT 180 LABELS "integration"
+  RESOURCE_LOCK dds SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
+  ENVIRONMENT "TWR_SKIP_NOTE=${TWR_SKIP_NOTES}/install.lockstep_convoy.txt")
+
+# The .deb (cpack -G DEB) and what dpkg-deb -I / -c show of it. Label "package".
+add_test(NAME package.deb COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/deb_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(package.deb PROPERTIES TIMEOUT 300 LABELS "package")
+
+# twr_core's CMake package: a core-only build (no DDS libraries findable), installed, and a
+# consumer project built against it. Label "package".
+add_test(NAME package.core_consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/core_package_test.sh
+  ${PROJECT_SOURCE_DIR})
+set_tests_properties(package.core_consumer PROPERTIES TIMEOUT 600 LABELS "package")

@@ -13,14 +13,13 @@
 // Global: --json FILE, --quick, --logs DIR, --domains A-B (default 80-99).
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <thread>
-
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "bench/twr_bench/common.hpp"
 #include "bench/twr_bench/convoy.hpp"
@@ -30,6 +29,8 @@
 #include "bench/twr_bench/soak.hpp"
 #include "bench/twr_bench/sweep.hpp"
 #include "cli/shutdown.hpp"
+#include "cli/version.hpp"
+#include "comm/version.hpp"
 
 namespace {
 
@@ -53,6 +54,7 @@ std::pair<int, int> parse_domains(const std::string& text) {
 int main(int argc, char** argv) {
   CLI::App app{"twr-bench: latency floor, own state hop, scaling and lockstep benchmarks of the convoy "
                "(every process on this machine; only the processes it starts are signalled)"};
+  twr::cli::add_version_flag(app, "twr-bench", twr::comm::fastdds_version());
   app.require_subcommand(1);
   std::string json_path, logs, domains = "80-99";
   bool quick = false;
@@ -223,6 +225,7 @@ int main(int argc, char** argv) {
   nlohmann::json out;
   try {
     std::tie(ctx.domain_first, ctx.domain_last) = parse_domains(domains);
+    ctx.bin.find();
     if (logs.empty()) {
       std::string tmpl = (fs::temp_directory_path() / "twr-bench.XXXXXX").string();
       if (!mkdtemp(tmpl.data())) throw std::runtime_error("cannot create a temporary directory");

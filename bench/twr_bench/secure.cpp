@@ -6,6 +6,7 @@
 
 #include "bench/twr_bench/convoy.hpp"
 #include "convoy_run.hpp"
+#include "launch/programs.hpp"
 
 namespace twr::bench {
 using namespace detail;
@@ -21,9 +22,10 @@ struct Mode {
 // --origin-auth on or off); its path.
 std::string make_pki(const Context& ctx, bool origin_auth) {
   const std::string dir = ctx.logs + (origin_auth ? "/pki" : "/pki-no-origin-auth");
-  const std::string command = std::string("'") + TWR_MAKE_PKI + "' --origin-auth " +
-                              (origin_auth ? "on" : "off") + " '" + dir +
-                              "' 1 'twr-bench CA' >/dev/null";
+  // Installed as twr-make-pki beside twr-bench; the source tree's script from the build tree.
+  const std::string script = launch::find_program("twr-make-pki", TWR_MAKE_PKI);
+  const std::string command = std::string("'") + script + "' --origin-auth " + (origin_auth ? "on" : "off") +
+                              " '" + dir + "' 1 'twr-bench CA' >/dev/null";
   if (std::system(command.c_str()) != 0)
     throw std::runtime_error("scripts/make-pki failed: " + command);
   return dir;

@@ -9,12 +9,16 @@ twr_warnings(twr-injector)
 add_executable(twr_integration_test bad_input_test.cpp cli_test.cpp fault_test.cpp hosts_test.cpp impairment_test.cpp
   launch_files_test.cpp launcher_test.cpp lockstep_test.cpp monitor_test.cpp process_group.cpp realtime_test.cpp
   secure_test.cpp capture_test.cpp)
-target_link_libraries(twr_integration_test PRIVATE twr_launch twr_plot nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(twr_integration_test PRIVATE twr_launch twr_plot twr_version nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(twr_integration_test PRIVATE
   TWR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
   TWR_LAUNCH_DIR="${PROJECT_SOURCE_DIR}/launch"
 )
-twr_program_paths(twr_integration_test twr-sim twr-leader twr-follower twr-monitor twr-convoy twr-injector)
+if(TWR_MAN_PAGES)
+  target_compile_definitions(twr_integration_test PRIVATE TWR_MAN_DIR="${PROJECT_BINARY_DIR}/man")
+endif()
+twr_program_paths(twr_integration_test twr-sim twr-leader twr-follower twr-monitor twr-convoy twr-injector
+  twr-plot twr-bench twr-design twr-paper)
 twr_warnings(twr_integration_test)
 
 # The security tests' intruder: writes one robot's commands with any DDS flags.
@@ -34,7 +38,7 @@ add_dependencies(twr_integration_test twr_test_cmd_writer)
 function(twr_integration_test_case name filter domain timeout)
   add_test(NAME ${name} COMMAND twr_integration_test --gtest_filter=${filter})
   set_tests_properties(${name} PROPERTIES
-    ENVIRONMENT "TWR_TEST_DOMAIN=${domain}"
+    ENVIRONMENT "TWR_TEST_DOMAIN=${domain};TWR_SKIP_NOTE=${TWR_SKIP_NOTES}/${name}.txt"
     TIMEOUT ${timeout}
     RESOURCE_LOCK "dds;${ARGN}"
     LABELS "integration")
@@ -78,6 +82,9 @@ twr_integration_test_case(launcher.children_die_with_launcher
   Launcher.ChildrenDoNotOutliveAKilledLauncher 147 120 realtime)
 twr_integration_test_case(launcher.bad_yaml Launcher.BadYamlNamesFileLineAndColumn 131 60)
 twr_integration_test_case(launcher.busy_domain Launcher.RefusesABusyDomainUnlessForced 132 90)
+twr_integration_test_case(launcher.twr_domain
+  Launcher.TwrDomainPicksTheDomainAndAHighOneIsWarnedAbout 158 120)
+twr_integration_test_case(launcher.no_overwrite Launcher.AnEarlierRunIsNotOverwrittenUnlessForced 159 180)
 
 twr_integration_test_case(impairment.lockstep_equals_offline
   Impairment.LockstepWithDelayJitterAndLossEqualsOfflineByteForByte 134 180)
@@ -157,11 +164,19 @@ set_tests_properties(secure.launched_convoy_converges secure.no_credentials secu
   secure.ungranted_target secure.launch_ungranted secure.retarget_denied secure.retarget_granted
   PROPERTIES FIXTURES_REQUIRED twr_pki)
 
-# Across hosts: network namespaces (root only; exit code 77 = skipped, the reason
-# printed). Domains 154-155.
+# Across hosts: network namespaces (root only; GTEST_SKIP with the reason, which ctest
+# prints at the end of its run). Domains 154-156. hosts.cleanup removes the tests'
+# namespaces after them, also when ctest killed one at its timeout.
 twr_integration_test_case(hosts.multicast AcrossHosts.ConvoyConvergesWithMulticastDiscovery 154 90 realtime)
 twr_integration_test_case(hosts.discovery_server AcrossHosts.ConvoyConvergesThroughADiscoveryServer 155 90 realtime)
-set_tests_properties(hosts.multicast hosts.discovery_server PROPERTIES SKIP_RETURN_CODE 77)
+twr_integration_test_case(hosts.failed_setup_leaves_nothing
+  AcrossHosts.AFailedSetupRemovesWhatItMadeAndSkips 156 60)
+set(twr_hosts_tests hosts.multicast hosts.discovery_server hosts.failed_setup_leaves_nothing)
+set_tests_properties(${twr_hosts_tests} PROPERTIES
+  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" FIXTURES_REQUIRED twr_netns)
+add_test(NAME hosts.cleanup COMMAND sh -c
+  "for d in 154 155 156; do for h in a b c sw; do /usr/sbin/ip netns del twr$d-$h 2>/dev/null; done; done; true")
+set_tests_properties(hosts.cleanup PROPERTIES FIXTURES_CLEANUP twr_netns TIMEOUT 30 LABELS "integration")
 
 add_test(NAME cli.command_lines COMMAND twr_integration_test --gtest_filter=CommandLine.*)
 set_tests_properties(cli.command_lines PROPERTIES TIMEOUT 120 LABELS "integration")

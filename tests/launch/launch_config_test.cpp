@@ -3,6 +3,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -578,6 +579,26 @@ TEST(Grants, MissingGrantsNameEachFollowerAndTopic) {
                                     " not found)"}));
   c.security.clear();
   EXPECT_TRUE(missing_grants(c).empty());  // no security: nothing to grant
+}
+
+TEST(LaunchDomain, AboveOneHundredAndOneIsWarnedAbout) {
+  EXPECT_EQ(domain_warning(0), "");
+  EXPECT_EQ(domain_warning(101), "");  // ports from 32650: below 32768
+  EXPECT_THAT(domain_warning(102), HasSubstr("domain 102 uses UDP ports from 32900 up"));
+  EXPECT_THAT(domain_warning(232), HasSubstr("ephemeral port range"));
+}
+
+TEST(LaunchOutput, AnEarlierRunIsFoundByItsFiles) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("twr_earlier_run_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  EXPECT_EQ(earlier_run_in(dir.string()), "");  // missing
+  fs::create_directories(dir);
+  EXPECT_EQ(earlier_run_in(dir.string()), "");  // empty
+  std::ofstream(dir / "summary.json") << "{}\n";
+  fs::create_directories(dir / "logs");
+  EXPECT_EQ(earlier_run_in(dir.string()), "summary.json, logs");
+  fs::remove_all(dir);
 }
 
 }  // namespace
