@@ -176,11 +176,13 @@ TEST_F(Launcher, AWorldKilledMidRunStillGetsItsSummary) {
 
 TEST_F(Launcher, ChildrenDoNotOutliveAKilledLauncher) {
   // SIGKILL the launcher (it cannot stop anything): its children are told by the kernel
-  // (the parent-death signal) and end on their own.
+  // (the parent-death signal) and end on their own. Over UDP: a SIGKILLed launcher cannot
+  // remove the shared-memory files its children leave when they all end at once
+  // (docs/faults.md), and this test must leave none.
   const auto dir = test_dir("launch_killed");
   ProcessGroup g(dir / "proc");
   g.start("convoy", {TWR_CONVOY_BIN, "run", "--followers", "2", "--rate", "100", "--duration", "600", "--domain",
-                     test_domain(), "--out-dir", (dir / "out").string()});
+                     test_domain(), "--transport", "udp-loopback", "--out-dir", (dir / "out").string()});
   const auto end = std::chrono::steady_clock::now() + 60s;
   while (std::chrono::steady_clock::now() < end &&
          read_file(dir / "out" / "logs" / "world.log").find("real time at") == std::string::npos) {

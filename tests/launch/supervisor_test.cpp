@@ -87,7 +87,10 @@ TEST(Supervisor, AnUnterminatedLineIsWrittenInBoundedPieces) {
   EXPECT_TRUE(sup.running("chatty"));
   EXPECT_GE(fs::file_size(dir / "chatty.log", ec), 3 * Supervisor::kMaxLine);
   sup.stop_all(2000ms);
-  const std::string log = read_all(dir / "chatty.log");
+  std::string log = read_all(dir / "chatty.log");
+  // The first line names the command started; the child's output follows.
+  ASSERT_EQ(log.rfind("twr-convoy: command: ", 0), 0u) << log.substr(0, 200);
+  log.erase(0, log.find('\n') + 1);
   EXPECT_EQ(std::count(log.begin(), log.end(), 'x'), 200000);  // nothing lost
   EXPECT_LE(log.find('\n'), Supervisor::kMaxLine);             // in pieces
 }
