@@ -37,6 +37,17 @@ namespace {
 namespace fs = std::filesystem;
 using namespace twr::bench;
 
+// "a,b,,c" -> {"a", "b", "c"}.
+std::vector<std::string> split_list(const std::string& text) {
+  std::vector<std::string> out;
+  for (std::size_t a = 0; a <= text.size();) {
+    const std::size_t b = std::min(text.find(',', a), text.size());
+    if (b > a) out.push_back(text.substr(a, b - a));
+    a = b + 1;
+  }
+  return out;
+}
+
 std::pair<int, int> parse_domains(const std::string& text) {
   const auto dash = text.find('-');
   try {
@@ -153,11 +164,8 @@ int main(int argc, char** argv) {
   std::string string_policies = "headway,path-delay";
   sweep_cmd->add_option("--string-policies", string_policies, "spacing policies of the string-stability runs")
       ->check([](const std::string& v) {
-        for (std::size_t a = 0; a <= v.size();) {
-          const std::size_t b = std::min(v.find(',', a), v.size());
-          const std::string p = v.substr(a, b - a);
+        for (const std::string& p : split_list(v)) {
           if (p != "headway" && p != "path-delay") return "unknown policy '" + p + "' (valid: headway, path-delay)";
-          a = b + 1;
         }
         return std::string();
       })
@@ -283,12 +291,7 @@ int main(int argc, char** argv) {
     if (headway_cmd->parsed()) {
       if (headway_delays) headway_o.delays_ms = parse_number_list("--delays", *headway_delays, 0, 1000);
       if (headway_controllers) {
-        headway_o.controllers.clear();
-        for (std::size_t a = 0; a <= headway_controllers->size();) {
-          const std::size_t b = std::min(headway_controllers->find(',', a), headway_controllers->size());
-          if (b > a) headway_o.controllers.push_back(headway_controllers->substr(a, b - a));
-          a = b + 1;
-        }
+        headway_o.controllers = split_list(*headway_controllers);
         for (const std::string& c : headway_o.controllers) twr::core::paper_controller(c);  // names the bad one
       }
       out["headway"] = run_headway(headway_o);
@@ -298,19 +301,10 @@ int main(int argc, char** argv) {
       else if (quick) sweep_o.delays_ms = {0, 100, 200};
       if (sweep_losses) sweep_o.losses_pct = parse_number_list("--losses", *sweep_losses, 0, 100);
       else if (quick) sweep_o.losses_pct = {0, 25, 50};
-      sweep_o.controllers.clear();
-      for (std::size_t a = 0; a <= sweep_controllers.size();) {
-        const std::size_t b = std::min(sweep_controllers.find(',', a), sweep_controllers.size());
-        if (b > a) sweep_o.controllers.push_back(sweep_controllers.substr(a, b - a));
-        a = b + 1;
-      }
+      sweep_o.controllers = split_list(sweep_controllers);
       if (sweep_o.controllers.empty()) throw std::invalid_argument("--controllers: none given");
-      sweep_o.string_policies.clear();
-      for (std::size_t a = 0; a <= string_policies.size();) {
-        const std::size_t b = std::min(string_policies.find(',', a), string_policies.size());
-        if (b > a) sweep_o.string_policies.push_back(string_policies.substr(a, b - a));
-        a = b + 1;
-      }
+      sweep_o.string_policies = split_list(string_policies);
+      if (sweep_o.string_policies.empty()) throw std::invalid_argument("--string-policies: none given");
       sweep_o.duration_s = sweep_duration.value_or(quick ? 20.0 : 30.0);
       sweep_o.settle_s = sweep_settle.value_or(quick ? 8.0 : 12.0);
       if (sweep_o.settle_s >= sweep_o.duration_s) {
