@@ -90,6 +90,9 @@ HopRun run_hop_once(Context& ctx, double rate, double duration, int rep,
     Convoy convoy(ctx, s);
     r.error = convoy.run();
     r.world = parse_world_log(read_text(convoy.world().log()));
+    double cpu = 0;
+    for (Child& c : convoy.children()) cpu += c.cpu_s().value_or(kUnset);
+    r.cpu_s = cpu;
   }
   if (!r.world.complete && r.error.empty()) r.error = "the world printed no summary";
   nlohmann::json report;

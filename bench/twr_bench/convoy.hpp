@@ -37,6 +37,7 @@ struct HopRun {
   double mon_n = kUnset, mon_p50 = kUnset, mon_p90 = kUnset, mon_p99 = kUnset, mon_p999 = kUnset,
          mon_max = kUnset;
   double load = 0;
+  double cpu_s = kUnset;  // user + system CPU of every process of the convoy [s]
 };
 // `extra` DDS flags go to every process; `mode` names the run in its log files.
 HopRun run_hop_once(Context& ctx, double rate, double duration, int rep,
@@ -81,6 +82,8 @@ struct SecureOptions {
   int reps = 3;
   double duration_s = 8.0;
   std::string pki;  // made by scripts/make-pki in the logs directory when empty
+  // Which of loopback, shm, secure, secure-udp, secure-no-origin-auth to run (empty: all).
+  std::vector<std::string> modes;
 };
 nlohmann::json run_secure(Context& ctx, const SecureOptions& o);
 

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -23,14 +24,14 @@
 
 #include "bench/twr_bench/common.hpp"
 #include "bench/twr_bench/convoy.hpp"
-#include "bench/twr_bench/headway.hpp"
-#include "core/controllers.hpp"
 #include "bench/twr_bench/floor.hpp"
+#include "bench/twr_bench/headway.hpp"
 #include "bench/twr_bench/soak.hpp"
 #include "bench/twr_bench/sweep.hpp"
 #include "cli/shutdown.hpp"
 #include "cli/version.hpp"
 #include "comm/version.hpp"
+#include "core/controllers.hpp"
 
 namespace {
 
@@ -116,6 +117,7 @@ int main(int argc, char** argv) {
   std::string secure_rates = "100,1000";
   std::optional<int> secure_reps;
   std::optional<double> secure_duration;
+  std::string secure_modes;
   auto* secure_cmd =
       app.add_subcommand("secure",
                          "the hop convoy with the default transport, with shm and with "
@@ -132,6 +134,9 @@ int main(int argc, char** argv) {
                    "a directory made by scripts/make-pki for 1+ followers "
                    "(default: one made in the logs directory)")
       ->check(CLI::ExistingDirectory);
+  secure_cmd->add_option("--modes", secure_modes,
+                         "comma list of loopback, shm, secure, secure-udp (--secure over UDP "
+                         "on 127.0.0.1), secure-no-origin-auth (default: all; secure always)");
 
   auto* all_cmd = app.add_subcommand("all", "floor, hop, scale and lockstep with their defaults");
 
@@ -217,6 +222,26 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
 
+  if (secure_cmd->parsed() && !secure_modes.empty()) {
+    const std::vector<std::string> modes = split_list(secure_modes);
+    for (const std::string& m : modes) {
+      if (m != "loopback" && m != "shm" && m != "secure" && m != "secure-udp" &&
+          m != "secure-no-origin-auth") {
+        std::fprintf(stderr,
+                     "twr-bench: secure --modes: unknown mode '%s' in '%s' (expected loopback, "
+                     "shm, secure, secure-udp, secure-no-origin-auth)\n",
+                     m.c_str(), secure_modes.c_str());
+        return 2;
+      }
+    }
+    if (std::find(modes.begin(), modes.end(), "secure") == modes.end()) {
+      std::fprintf(stderr,
+                   "twr-bench: secure --modes '%s' must include secure (the ratios' numerator)\n",
+                   secure_modes.c_str());
+      return 2;
+    }
+  }
+
   if (peer_cmd->parsed()) {
     try {
       return floor_peer_main(peer_domain, peer_rate, peer_samples, peer_warmup);
@@ -273,6 +298,7 @@ int main(int argc, char** argv) {
     }
     if (secure_cmd->parsed()) {
       secure_o.rates = parse_int_list(secure_rates);
+      if (!secure_modes.empty()) secure_o.modes = split_list(secure_modes);
       secure_o.reps = secure_reps.value_or(quick ? 1 : 3);
       secure_o.duration_s = secure_duration.value_or(quick ? 3.0 : 8.0);
       if (!secure_o.pki.empty()) secure_o.pki = fs::absolute(secure_o.pki).string();

@@ -1,10 +1,9 @@
 #include "bench/twr_bench/process.hpp"
 
-#include "launch/shm_cleanup.hpp"
-
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,6 +15,8 @@
 #include <stdexcept>
 #include <system_error>
 #include <thread>
+
+#include "launch/shm_cleanup.hpp"
 
 extern char** environ;
 
@@ -59,7 +60,8 @@ Child::Child(Child&& o) noexcept
       log_(std::move(o.log_)),
       pid_(o.pid_),
       status_(o.status_),
-      signalled_(o.signalled_) {
+      signalled_(o.signalled_),
+      cpu_s_(o.cpu_s_) {
   o.pid_ = -1;
 }
 
@@ -67,7 +69,9 @@ Child::~Child() {
   if (pid_ > 0 && !status_) stop();
 }
 
-void Child::reap_status(int wstatus) {
+void Child::reap_status(int wstatus, const struct rusage& u) {
+  cpu_s_ = static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+           static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-6;
   if (WIFEXITED(wstatus)) {
     status_ = WEXITSTATUS(wstatus);
   } else if (WIFSIGNALED(wstatus)) {
@@ -81,9 +85,10 @@ void Child::reap_status(int wstatus) {
 bool Child::running() {
   if (pid_ <= 0 || status_) return false;
   int ws = 0;
-  const pid_t r = waitpid(pid_, &ws, WNOHANG);
+  struct rusage usage {};
+  const pid_t r = wait4(pid_, &ws, WNOHANG, &usage);
   if (r == pid_) {
-    reap_status(ws);
+    reap_status(ws, usage);
     return false;
   }
   if (r < 0 && errno == ECHILD) {  // already reaped elsewhere: should not happen
@@ -108,9 +113,10 @@ bool Child::stop(std::chrono::milliseconds grace) {
   if (wait_for(grace)) return true;
   kill(pid_, SIGKILL);
   int ws = 0;
-  while (waitpid(pid_, &ws, 0) < 0 && errno == EINTR) {
+  struct rusage usage {};
+  while (wait4(pid_, &ws, 0, &usage) < 0 && errno == EINTR) {
   }
-  reap_status(ws);
+  reap_status(ws, usage);
   return true;
 }
 

@@ -2,6 +2,7 @@
 // and the Fast DDS files in /dev/shm that killed children leave.
 #pragma once
 
+#include <sys/resource.h>
 #include <sys/types.h>
 
 #include <chrono>
@@ -37,6 +38,8 @@ class Child {
   // After it ended: exit status (0..255), or 128 + signal.
   std::optional<int> status() const { return status_; }
   bool signalled() const { return signalled_; }
+  // After it ended: its user + system CPU time [s] (wait4's rusage of it).
+  std::optional<double> cpu_s() const { return cpu_s_; }
   // "exit 0", "exit 1", "killed by signal 9" (or "running").
   std::string describe() const;
 
@@ -46,7 +49,8 @@ class Child {
   pid_t pid_ = -1;
   std::optional<int> status_;
   bool signalled_ = false;
-  void reap_status(int wstatus);
+  std::optional<double> cpu_s_;
+  void reap_status(int wstatus, const struct rusage& usage);
 };
 
 // utime + stime of a live process [s]; nullopt if it is gone.

@@ -1,8 +1,10 @@
 // twr-bench secure: what DDS Security costs in latency, measured on the hop benchmark's
 // convoy (bench/README.md "secure").
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <stdexcept>
 
 #include "bench/twr_bench/convoy.hpp"
 #include "convoy_run.hpp"
@@ -34,18 +36,39 @@ std::string make_pki(const Context& ctx, bool origin_auth) {
 }  // namespace
 
 nlohmann::json run_secure(Context& ctx, const SecureOptions& o) {
+  const auto wanted = [&](const std::string& name) {
+    return o.modes.empty() || std::find(o.modes.begin(), o.modes.end(), name) != o.modes.end();
+  };
+  for (const std::string& m : o.modes) {
+    if (m != "loopback" && m != "shm" && m != "secure" && m != "secure-udp" &&
+        m != "secure-no-origin-auth")
+      throw std::invalid_argument("twr-bench secure: --modes: unknown mode '" + m +
+                                  "' (expected loopback, shm, secure, secure-udp, "
+                                  "secure-no-origin-auth)");
+  }
+  if (!wanted("secure"))
+    throw std::invalid_argument(
+        "twr-bench secure: --modes must include secure (the ratios' numerator)");
   const std::string pki = o.pki.empty() ? make_pki(ctx, true) : o.pki;
-  std::vector<Mode> modes{
-      {"loopback", {}}, {"shm", {"--transport", "shm"}}, {"secure", {"--secure", pki}}};
+  // "secure" is --secure on the default transport (data-sharing off under security: the
+  // SHM transport carries the data); "secure-udp" the same over UDP on 127.0.0.1.
+  std::vector<Mode> modes;
+  for (Mode m :
+       std::vector<Mode>{{"loopback", {}},
+                         {"shm", {"--transport", "shm"}},
+                         {"secure", {"--secure", pki}},
+                         {"secure-udp", {"--secure", pki, "--transport", "udp-loopback"}}}) {
+    if (wanted(m.name)) modes.push_back(std::move(m));
+  }
   // Without --pki, also the PKI whose cmd and state submessages carry the common MAC only
   // (no receiver-specific MACs): what origin authentication costs.
   std::string pki_plain;
-  if (o.pki.empty()) {
+  if (o.pki.empty() && wanted("secure-no-origin-auth")) {
     pki_plain = make_pki(ctx, false);
     modes.push_back({"secure-no-origin-auth", {"--secure", pki_plain}});
   }
   // medians[rate][mode] of the follower's own state hop and the world's loop.
-  std::map<int, std::map<std::string, std::vector<double>>> hop50, hop99, loop50, loop99;
+  std::map<int, std::map<std::string, std::vector<double>>> hop50, hop99, loop50, loop99, late, cpu;
   nlohmann::json runs = nlohmann::json::array();
   const int total = o.reps * static_cast<int>(o.rates.size() * modes.size());
   int done = 0;
@@ -63,6 +86,10 @@ nlohmann::json run_secure(Context& ctx, const SecureOptions& o) {
           hop99[rate][m.name].push_back(r.hop_p99);
           loop50[rate][m.name].push_back(r.world.loop_p50_us);
           loop99[rate][m.name].push_back(r.world.loop_p99_us);
+          late[rate][m.name].push_back(r.world.late);
+          // Every process's CPU over the run (start, handshakes and discovery included), in
+          // percent of one core per second of the run.
+          cpu[rate][m.name].push_back(100.0 * r.cpu_s / o.duration_s);
         }
         runs.push_back({{"rate_hz", rate},
                         {"mode", m.name},
@@ -73,13 +100,17 @@ nlohmann::json run_secure(Context& ctx, const SecureOptions& o) {
                         {"own_hop_p99_us", jnum(r.hop_p99)},
                         {"loop_p50_us", r.world.loop_p50_us},
                         {"loop_p99_us", r.world.loop_p99_us},
+                        {"late_steps", r.world.late},
+                        {"steps", r.world.steps},
+                        {"cpu_s", jnum(r.cpu_s)},
                         {"matched_s", jnum(r.world.matched_s.value_or(kNaN))},
                         {"load", r.load}});
       }
     }
   }
   Table t({"rate", "mode", "runs ok", "own hop p50 [us]", "p99", "loop p50 [us]", "p99",
-           "secure / mode: hop p50", "hop p99", "loop p50", "loop p99"});
+           "late steps", "CPU [%]", "secure / mode: hop p50", "hop p99", "loop p50", "loop p99",
+           "CPU"});
   nlohmann::json per_rate = nlohmann::json::array();
   for (int rate : o.rates) {
     nlohmann::json jm = nlohmann::json::object();
@@ -87,15 +118,21 @@ nlohmann::json run_secure(Context& ctx, const SecureOptions& o) {
     for (const Mode& m : modes) {
       const double h50 = med(hop50, m.name), h99 = med(hop99, m.name);
       const double l50 = med(loop50, m.name), l99 = med(loop99, m.name);
-      const double r[4] = {med(hop50, "secure") / h50, med(hop99, "secure") / h99,
-                           med(loop50, "secure") / l50, med(loop99, "secure") / l99};
+      const double lt = med(late, m.name), c = med(cpu, m.name);
+      const double r[5] = {med(hop50, "secure") / h50, med(hop99, "secure") / h99,
+                           med(loop50, "secure") / l50, med(loop99, "secure") / l99,
+                           med(cpu, "secure") / c};
       t.row({rate_name(rate), m.name,
              std::to_string(hop50[rate][m.name].size()) + " of " + std::to_string(o.reps), fmt(h50),
-             fmt(h99), fmt(l50), fmt(l99), fmt(r[0], 2), fmt(r[1], 2), fmt(r[2], 2), fmt(r[3], 2)});
+             fmt(h99), fmt(l50), fmt(l99), fmt(lt), fmt(c), fmt(r[0], 2), fmt(r[1], 2),
+             fmt(r[2], 2), fmt(r[3], 2), fmt(r[4], 2)});
       jm[m.name] = {{"own_hop_p50_us", jnum(h50)},
                     {"own_hop_p99_us", jnum(h99)},
                     {"loop_p50_us", jnum(l50)},
                     {"loop_p99_us", jnum(l99)},
+                    {"late_steps", jnum(lt)},
+                    {"cpu_percent", jnum(c)},
+                    {"secure_over_this_cpu", jnum(r[4])},
                     {"secure_over_this_hop_p50", jnum(r[0])},
                     {"secure_over_this_hop_p99", jnum(r[1])},
                     {"secure_over_this_loop_p50", jnum(r[2])},
@@ -108,9 +145,11 @@ nlohmann::json run_secure(Context& ctx, const SecureOptions& o) {
       "(loopback: data-sharing), with --transport shm (data-sharing off, as under security) and "
       "with --secure (PKI-DH, Access-Permissions, AES-GCM; discovery, metadata and data "
       "encrypted; cmd and state with receiver-specific MACs, and without them as "
-      "secure-no-origin-auth unless --pki is given), "
+      "secure-no-origin-auth unless --pki is given) on the default transport (its data over "
+      "shared memory) and as secure-udp over UDP on 127.0.0.1, "
       "interleaved, %d rep(s), %g s each; medians; loop = the world's state stamp -> the command "
-      "answering it\n\n",
+      "answering it; late steps = the world's steps without their answer in time; CPU = every "
+      "process's user + system time over the run, %% of one core\n\n",
       o.reps, o.duration_s);
   t.print();
   return {{"reps", o.reps},
