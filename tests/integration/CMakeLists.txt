@@ -5,10 +5,14 @@
 add_executable(twr-injector injector_main.cpp)
 target_link_libraries(twr-injector PRIVATE twr_comm twr_guard CLI11::CLI11)
 twr_warnings(twr-injector)
+# Test-only: replays and forges a domain's datagrams on lo (forge_test.cpp).
+add_executable(twr-forger forger_main.cpp)
+target_link_libraries(twr-forger PRIVATE CLI11::CLI11)
+twr_warnings(twr-forger)
 
 add_executable(twr_integration_test bad_input_test.cpp cli_test.cpp fault_test.cpp hosts_test.cpp impairment_test.cpp
   launch_files_test.cpp launcher_test.cpp lockstep_test.cpp monitor_test.cpp process_group.cpp realtime_test.cpp
-  secure_test.cpp capture_test.cpp)
+  secure_test.cpp capture_test.cpp forge_test.cpp)
 target_link_libraries(twr_integration_test PRIVATE twr_launch twr_plot twr_version nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(twr_integration_test PRIVATE
   TWR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
@@ -18,7 +22,7 @@ if(TWR_MAN_PAGES)
   target_compile_definitions(twr_integration_test PRIVATE TWR_MAN_DIR="${PROJECT_BINARY_DIR}/man")
 endif()
 twr_program_paths(twr_integration_test twr-sim twr-leader twr-follower twr-monitor twr-convoy twr-injector
-  twr-plot twr-bench twr-design twr-paper)
+  twr-forger twr-plot twr-bench twr-design twr-paper)
 twr_warnings(twr_integration_test)
 
 # The security tests' intruder: writes one robot's commands with any DDS flags.
@@ -144,6 +148,15 @@ twr_integration_test_case(secure.capture_plain
 twr_integration_test_case(secure.capture_secure
   Capture.WithSecurityNoStateAndNoTopicOutsideTheHandshakeIsOnTheWire 175 120 realtime)
 set_tests_properties(secure.capture_plain secure.capture_secure PROPERTIES SKIP_RETURN_CODE 77)
+# An on-path attacker replaying and forging robot 1's commands (raw socket on lo, root
+# only: GTEST_SKIP with the reason). Domains 195-196.
+twr_integration_test_case(secure.forge_plain
+  Forge.WithoutSecurityTheWorldAppliesForgedCommands 195 120 realtime)
+twr_integration_test_case(secure.forge_secure
+  Forge.WithSecurityForgedAndReplayedDatagramsAreRefused 196 120 realtime)
+set_tests_properties(secure.forge_plain secure.forge_secure PROPERTIES
+  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+set_tests_properties(secure.forge_secure PROPERTIES FIXTURES_REQUIRED twr_pki)
 # Read and write access control of single identities. Domains 176-177.
 twr_integration_test_case(secure.read_other_cmd
   Secure.AFollowersIdentityCannotReadAnotherRobotsCommands 176 60)

@@ -1,0 +1,132 @@
+// An on-path attacker forging robot 1's commands: twr-forger (forger_main.cpp) captures
+// the convoy's UDP datagrams on lo and sends each one carrying a user sample back to its
+// port, replayed and forged (writer sequence number + 2^32, the command's seq and
+// state_seq with bit 40 flipped). Without security the world applies the forged commands
+// (its recording shows robot 1 answering a step >= 2^40: what the check below must see,
+// so the check can fail); with --secure every forged and replayed datagram fails the
+// AES-GCM MACs and the world's recording of robot 1 holds genuine commands only. Root
+// only (a raw AF_PACKET socket): skipped with the reason otherwise.
+
+#include <linux/if_ether.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <csignal>
+#include <cstring>
+#include <functional>
+#include <regex>
+#include <string>
+#include <thread>
+
+#include "convoy_fixture.hpp"
+
+namespace twr::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+constexpr long long kForgedBit = 1LL << 40;  // what the forger flips in state_seq
+
+struct Forged {
+  long replayed = -1, plain = -1, protected_ = -1;
+};
+
+Forged parse_forger(const std::string& log) {
+  Forged f;
+  std::smatch m;
+  if (std::regex_search(log, m, std::regex("replayed ([0-9]+)"))) f.replayed = std::stol(m[1]);
+  if (std::regex_search(log, m, std::regex("forged plain ([0-9]+)"))) f.plain = std::stol(m[1]);
+  if (std::regex_search(log, m, std::regex("forged protected ([0-9]+)")))
+    f.protected_ = std::stol(m[1]);
+  return f;
+}
+
+class Forge : public ConvoyTest {
+ protected:
+  // World (100 Hz, 6 s), leader and follower 1 over UDP on 127.0.0.1 with `dds(name)`
+  // appended, and twr-forger on the domain from before the world starts to its end. The
+  // world's recording and the forger's counts.
+  std::pair<Record, Forged> run(const std::string& label,
+                                const std::function<std::vector<std::string>(std::string)>& dds) {
+    const int fd = ::socket(AF_PACKET, SOCK_DGRAM, 0);
+    if (fd < 0) {
+      skipped_ = skip_note(std::string("a raw AF_PACKET socket on lo needs CAP_NET_RAW (root): ") +
+                           std::strerror(errno));
+      return {};
+    }
+    ::close(fd);
+    const auto dir = test_dir(label);
+    ProcessGroup g(dir);
+    g.start("forger", with_domain({TWR_FORGER_BIN, "--robot", "1", "--duration", "30"}));
+    // The forger captures from its first line on.
+    for (auto end = std::chrono::steady_clock::now() + 20s;
+         g.log("forger").find("capturing") == std::string::npos;) {
+      if (std::chrono::steady_clock::now() > end || g.wait_for("forger", 10ms)) {
+        ADD_FAILURE() << "the forger did not start capturing: " << g.report();
+        return {};
+      }
+    }
+    const auto with = [&](std::vector<std::string> argv, const std::string& name) {
+      argv.insert(argv.end(), {"--transport", "udp-loopback"});
+      const auto extra = dds(name);
+      argv.insert(argv.end(), extra.begin(), extra.end());
+      return with_domain(argv);
+    };
+    g.start("world",
+            with({TWR_SIM_BIN, "--start-timeout", "60", "--scenario", "line", "--followers", "1",
+                  "--rate", "100", "--duration", "6", "--record", (dir / "live.csv").string()},
+                 "world"));
+    g.start("leader", with({TWR_LEADER_BIN, "--profile", "circle", "--radius", "3"}, "leader"));
+    g.start("follower-1", with({TWR_FOLLOWER_BIN, "--id", "1"}, "follower-1"));
+    EXPECT_TRUE(g.wait_for("world", 90s)) << g.report();
+    g.signal("forger", SIGTERM);  // it has seen the whole run
+    EXPECT_TRUE(g.wait_all(30s)) << g.report();
+    std::printf("%s", g.log("forger").c_str());
+    return {parse_record(read_file(dir / "live.csv")), parse_forger(g.log("forger"))};
+  }
+
+  // The steps at which robot 1 applied a forged command.
+  static std::size_t forged_steps(const Record& rec) {
+    std::size_t n = 0;
+    for (const Sample& s : rec.robots.at(1)) n += s.answered_seq >= kForgedBit;
+    return n;
+  }
+
+  std::string skipped_;
+};
+
+TEST_F(Forge, WithoutSecurityTheWorldAppliesForgedCommands) {
+  const auto [rec, f] =
+      run("forge_plain", [](const std::string&) { return std::vector<std::string>{}; });
+  if (!skipped_.empty()) GTEST_SKIP() << skipped_;
+  ASSERT_GT(f.plain, 0) << "the forger found no plain command of robot 1 to forge";
+  ASSERT_EQ(rec.robots.count(1), 1u);
+  const std::size_t n = forged_steps(rec);
+  std::printf("plain: %ld forged commands sent, robot 1 applied a forged one at %zu of %zu steps\n",
+              f.plain, n, rec.robots.at(1).size());
+  EXPECT_GT(n, 0u) << "the world took none of the forged commands: the check below could not fail";
+}
+
+TEST_F(Forge, WithSecurityForgedAndReplayedDatagramsAreRefused) {
+  const auto [rec, f] = run("forge_secure", [](const std::string& name) {
+    return std::vector<std::string>{
+        "--secure", (std::filesystem::path(TWR_TEST_PKI) / "bundles" / name).string()};
+  });
+  if (!skipped_.empty()) GTEST_SKIP() << skipped_;
+  // Robot 1's commands went over the wire (about 600), all of them protected.
+  EXPECT_GT(f.protected_, 300) << "too few protected datagrams were forged";
+  EXPECT_GE(f.replayed, f.protected_);
+  EXPECT_EQ(f.plain, 0) << "a plain command of robot 1 was on the wire under --secure";
+  ASSERT_EQ(rec.robots.count(1), 1u);
+  const auto& r = rec.robots.at(1);
+  ASSERT_GT(r.size(), 500u);
+  EXPECT_EQ(forged_steps(rec), 0u) << "the world applied a forged command of robot 1";
+  // Robot 1 ran on its follower's genuine commands: it moved and tracks within 10 cm.
+  EXPECT_GT(std::hypot(r.back().x - r.front().x, r.back().y - r.front().y), 1.0);
+  EXPECT_LT(std::hypot(r.back().x_e, r.back().y_e), 0.1);
+}
+
+}  // namespace
+}  // namespace twr::test
