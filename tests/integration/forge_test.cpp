@@ -122,7 +122,12 @@ TEST_F(Forge, WithSecurityForgedAndReplayedDatagramsAreRefused) {
   ASSERT_EQ(rec.robots.count(1), 1u);
   const auto& r = rec.robots.at(1);
   ASSERT_GT(r.size(), 500u);
-  EXPECT_EQ(forged_steps(rec), 0u) << "the world applied a forged command of robot 1";
+  const std::size_t n = forged_steps(rec);
+  std::printf(
+      "secure: %ld protected datagrams forged, robot 1 applied a forged command at %zu of %zu "
+      "steps\n",
+      f.protected_, n, r.size());
+  EXPECT_EQ(n, 0u) << "the world applied a forged command of robot 1";
   // Robot 1 ran on its follower's genuine commands: it moved and tracks within 10 cm.
   EXPECT_GT(std::hypot(r.back().x - r.front().x, r.back().y - r.front().y), 1.0);
   EXPECT_LT(std::hypot(r.back().x_e, r.back().y_e), 0.1);
