@@ -37,6 +37,15 @@ set_tests_properties(install.lockstep_convoy PROPERTIES TIMEOUT 180 LABELS "inte
 add_test(NAME package.deb COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/deb_test.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(package.deb PROPERTIES TIMEOUT 300 LABELS "package")
 
+# The .deb installed by apt-get into a clean Debian 12 root (debootstrap, chroot; root and
+# Debian's mirror needed, else skipped with the reason), then a lockstep convoy from the
+# installed programs inside it. Label "package". Domain 197 (in a network namespace).
+add_test(NAME package.deb_clean_root COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/chroot_test.sh
+  ${PROJECT_BINARY_DIR} 197)
+set_tests_properties(package.deb_clean_root PROPERTIES TIMEOUT 1500 LABELS "package"
+  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
+  ENVIRONMENT "TWR_SKIP_NOTE=${TWR_SKIP_NOTES}/package.deb_clean_root.txt")
+
 # twr_core's CMake package: a core-only build (no DDS libraries findable), installed, and a
 # consumer project built against it. Label "package".
 add_test(NAME package.core_consumer COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/core_package_test.sh
