@@ -167,6 +167,8 @@ TEST(CommandLine, BadConfigurationIsNamedAndExitsWith2) {
       {{TWR_CONVOY_BIN, "run", "--grace", "1e300", out}, "grace_s must be at most 3600 s (got 1e+300)"},
       {{TWR_CONVOY_BIN, "run", convoy_count, out}, "followers.count must be an integer in 1..110 (got 100000)"},
       {{TWR_CONVOY_BIN, "run", convoy_short, out}, "world.duration_s must be at least one step of 0.01 s"},
+      {{TWR_BENCH_BIN, "secure", "--modes", "secure,tcp"}, "secure --modes: unknown mode 'tcp' in 'secure,tcp'"},
+      {{TWR_BENCH_BIN, "secure", "--modes", "shm,secure-udp"}, "secure --modes 'shm,secure-udp' must include secure"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.needle);
