@@ -11,9 +11,11 @@
 //     flipped (the world then records the forged state_seq as the step the robot's
 //     command answered: 2^40 or more, a step no run reaches). A protected submessage
 //     (SEC_PREFIX, SEC_BODY, SEC_POSTFIX: DDS Security) gets the same bits flipped in its
-//     AES-GCM ciphertext, where they are the bits of the plain submessage and its
-//     encrypted payload (GCM encrypts in counter mode): without the MACs' checks the
-//     receiver would decrypt a command whose state_seq has bit 40 flipped.
+//     AES-GCM ciphertext at the offsets they have in a plain DATA whose payload is
+//     protected too (GCM encrypts in counter mode, so a flipped ciphertext bit flips the
+//     same plaintext bit): without the MACs' checks the receiver would decrypt a command
+//     whose state_seq has bit 40 flipped. Any flipped bit fails the MACs, whatever the
+//     exact layout.
 //
 //   twr-forger --domain D --robot 1 --duration 8
 //
