@@ -139,7 +139,9 @@ int main(int argc, char** argv) {
           follower.input(own, s, received);
         },
         [&follower, &make_link] { follower.reset(make_link()); });  // a new world: a new history
-    return robot.run();
+    // SIGINT / SIGTERM stop the robot, SIGUSR1 resumes a stopped one: events for the node.
+    return robot.run(twr::robot::Signals{[] { return twr::cli::shutdown_signal(); },
+                                         [] { return twr::cli::resume_requests(); }});
   } catch (const twr::cli::BadFlag& e) {
     std::fprintf(stderr, "twr-follower: error: %s\n", e.what());
     return twr::cli::kExitConfig;

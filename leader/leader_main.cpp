@@ -55,7 +55,9 @@ int main(int argc, char** argv) {
       d.command.has_error(false);
       return d;
     });
-    return robot.run();
+    // SIGINT / SIGTERM stop the robot, SIGUSR1 resumes a stopped one: events for the node.
+    return robot.run(twr::robot::Signals{[] { return twr::cli::shutdown_signal(); },
+                                         [] { return twr::cli::resume_requests(); }});
   } catch (const twr::cli::BadFlag& e) {
     std::fprintf(stderr, "twr-leader: error: %s\n", e.what());
     return twr::cli::kExitConfig;

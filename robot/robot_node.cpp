@@ -5,19 +5,15 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <sstream>
+#include <random>
 #include <stdexcept>
-#include <thread>
 
-#include "cli/shutdown.hpp"
-#include "cli/text.hpp"
 #include "comm/clock.hpp"
 #include "comm/topics.hpp"
 #include "guard/message_check.hpp"
+#include "robot/convert.hpp"
 
 namespace twr::robot {
-
-using Clock = std::chrono::steady_clock;
 
 namespace {
 
@@ -38,9 +34,64 @@ std::string process_text(std::uint32_t pid) {
   return (name.empty() ? std::string("process") : name) + " (pid " + std::to_string(pid) + ")";
 }
 
+// A random non-zero claim key (0 claims nothing).
+std::uint64_t draw_claim_key() {
+  std::random_device rd;
+  std::uint64_t key = 0;
+  while (key == 0) key = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+  return key;
+}
+
+protocol::LoopConfig loop_config(const NodeConfig& c, std::uint64_t key) {
+  protocol::LoopConfig l;
+  l.id = c.id;
+  l.target = c.target;
+  l.process_name = c.process_name;
+  l.controller = c.controller;
+  l.domain = c.domain;
+  l.start_timeout_s = c.start_timeout_s;
+  l.silence_timeout_s = c.silence_timeout_s;
+  l.rate_hz = c.rate_hz;
+  l.silent_after_s = c.silent_after_s;
+  l.wait_for_roster = c.wait_for_roster;
+  l.world_lost = c.world_lost == NodeConfig::WorldLost::kExit
+                     ? protocol::LoopConfig::WorldLost::kExit
+                     : protocol::LoopConfig::WorldLost::kHold;
+  l.stale_after_s = c.stale_after_s;
+  l.resume_on_new_world = c.resume_on_new_world;
+  l.retarget_on_lost = c.retarget_on_lost;
+  l.claim_key = key;
+  return l;
+}
+
+// The mains' IDL-typed callbacks behind the loop's plain ones.
+protocol::Hooks hooks(const ControlFn& control, const InputFn& on_input,
+                      const NewRunFn& on_new_run) {
+  protocol::Hooks h;
+  h.control = [control](const protocol::State& own, const protocol::State* target,
+                        const protocol::StepClock& clock) {
+    const twr::RobotState o = to_idl(own);
+    twr::RobotState t;
+    if (target) t = to_idl(*target);
+    const std::int64_t t0 = comm::monotonic_ns();
+    const Decision d = control(o, target ? &t : nullptr, StepClock{clock.lockstep, clock.now_ns});
+    protocol::Decision out = from_idl(d);
+    out.compute_us = static_cast<double>(comm::monotonic_ns() - t0) * 1e-3;
+    return out;
+  };
+  if (on_input) {
+    h.input = [on_input](bool own, const protocol::State& s, const protocol::StepClock& received) {
+      on_input(own, to_idl(s), StepClock{received.lockstep, received.now_ns});
+    };
+  }
+  h.new_run = on_new_run;
+  return h;
+}
+
 }  // namespace
 
-RobotNode::RobotNode(const NodeConfig& config, ControlFn control, InputFn on_input, NewRunFn on_new_run)
+RobotNode::RobotNode(const NodeConfig& config, ControlFn control, InputFn on_input,
+                     NewRunFn on_new_run)
     : config_(config),
       control_(std::move(control)),
       on_input_(std::move(on_input)),
@@ -48,39 +99,40 @@ RobotNode::RobotNode(const NodeConfig& config, ControlFn control, InputFn on_inp
       participant_(config.domain, config.process_name, config.transport),
       cmd_writer_(participant_, comm::cmd_topic(config.id), comm::kCmdProfile),
       status_writer_(participant_, comm::status_topic(config.id), comm::kStatusProfile),
-      own_guard_(config.id, state_limits(config.transport, INFINITY, 0.3)),
-      target_guard_(config.target.value_or(0), state_limits(config.transport, INFINITY, 0.3)),
-      last_status_write_(Clock::now()),
+      claim_key_(draw_claim_key()),
       claim_ns_(comm::monotonic_ns()),
-      pid_(static_cast<std::uint32_t>(getpid())) {
-  if (!(config.rate_hz == 0.0 || config.rate_hz >= 0.1) || !std::isfinite(config.rate_hz)) {
-    throw std::invalid_argument("control rate must be 0 or >= 0.1 Hz (got " + cli::number_text(config.rate_hz) + ")");
-  }
+      pid_(static_cast<std::uint32_t>(getpid())),
+      loop_(loop_config(config, claim_key_), hooks(control_, on_input_, on_new_run_), claim_ns_),
+      own_guard_(config.id, state_limits(config.transport, INFINITY, 0.3)),
+      target_guard_(config.target.value_or(0), state_limits(config.transport, INFINITY, 0.3)) {
+  next_tick_ns_ = loop_.next_tick_ns(claim_ns_);
   claim_reader_ = std::make_unique<comm::Reader<twr::TrackerStatus>>(
       participant_, comm::status_topic(config.id), comm::kStatusProfile, comm::ReaderOptions{},
-      [this](const twr::TrackerStatus& s) { on_claim(s); });
+      [this](const twr::TrackerStatus& s) { post(ClaimEvent{s}, drain_on_listener()); });
   {
     std::lock_guard lock(mutex_);
-    refresh_status_locked();  // the claim, and "waiting for the world"
+    draining_ = true;  // this thread is the drainer while it writes the first status
   }
+  perform(loop_.start(comm::monotonic_ns()));  // the claim, and "waiting for the world"
+  drain();
   roster_reader_ = std::make_unique<comm::Reader<twr::Roster>>(
       participant_, comm::roster_topic(), comm::kRosterProfile, comm::ReaderOptions{},
-      [this](const twr::Roster& r) { on_roster(r); });
+      [this](const twr::Roster& r) { post(r, drain_on_listener()); });
   own_reader_ = std::make_unique<comm::Reader<twr::RobotState>>(
       participant_, comm::state_topic(config.id), comm::kStateProfile, comm::ReaderOptions{},
-      [this](const twr::RobotState& s) { on_state(true, s); });
+      [this](const twr::RobotState& s) {
+        post(StateEvent{true, s}, drain_on_listener());
+      });
   if (config.target) {
     target_reader_ = std::make_unique<comm::Reader<twr::RobotState>>(
-        participant_, comm::state_topic(*config.target), comm::kStateProfile,
-        comm::ReaderOptions{}, [this](const twr::RobotState& s) { on_state(false, s); });
+        participant_, comm::state_topic(*config.target), comm::kStateProfile, comm::ReaderOptions{},
+        [this](const twr::RobotState& s) {
+          post(StateEvent{false, s}, drain_on_listener());
+        });
   }
   // The node's own thread last: if creating a reader threw, no joinable thread is left
   // behind to terminate the process.
-  if (config.rate_hz > 0.0) {
-    thread_ = std::thread([this] { timer_loop(); });
-  } else if (config.executor == Executor::kThread) {
-    thread_ = std::thread([this] { worker_loop(); });
-  }
+  if (config.executor == Executor::kThread) thread_ = std::thread([this] { worker_loop(); });
 }
 
 RobotNode::~RobotNode() {
@@ -97,13 +149,82 @@ RobotNode::~RobotNode() {
   if (thread_.joinable()) thread_.join();
 }
 
-void RobotNode::on_roster(const twr::Roster& roster) {
-  std::lock_guard lock(mutex_);
+void RobotNode::post(Event e, bool here) {
+  {
+    std::lock_guard lock(mutex_);
+    queue_.push_back(std::move(e));
+    if (!here) {
+      work_cv_.notify_one();
+      return;
+    }
+    if (draining_) return;  // the thread that drains takes it next
+    draining_ = true;
+  }
+  drain();
+}
+
+void RobotNode::drain() {
+  for (;;) {
+    Event e;
+    {
+      std::unique_lock lock(mutex_);
+      if (queue_.empty()) {
+        draining_ = false;
+        work_cv_.notify_one();
+        return;
+      }
+      e = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    const std::int64_t now = comm::monotonic_ns();
+    const protocol::Actions actions = handle(e, now);
+    {
+      std::lock_guard lock(mutex_);
+      next_tick_ns_ = loop_.next_tick_ns(now);
+    }
+    perform(actions);  // outside the lock: a status written comes back to this node's claim reader
+  }
+}
+
+void RobotNode::worker_loop() {
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    work_cv_.wait(lock, [this] { return stop_ || (!queue_.empty() && !draining_); });
+    if (stop_) return;
+    draining_ = true;
+    lock.unlock();
+    drain();
+    lock.lock();
+  }
+}
+
+protocol::Actions RobotNode::handle(Event& e, std::int64_t now) {
+  if (auto* s = std::get_if<StateEvent>(&e)) {
+    // Not even checked until the world's mode is known: the lockstep world re-sends it (a
+    // state the guard had remembered would come back as a repeat and never be acted on).
+    if (!loop_.accepts_states()) return {};
+    guard::StateGuard& guard = s->own ? own_guard_ : target_guard_;
+    if (guard.check(s->state, now).kind == guard::Verdict::kDrop) return loop_.on_dropped(now);
+    return loop_.on_state(s->own, from_idl(s->state), now);
+  }
+  if (auto* r = std::get_if<twr::Roster>(&e)) return handle_roster(*r, now);
+  if (auto* c = std::get_if<ClaimEvent>(&e)) {
+    const twr::TrackerStatus& st = c->status;
+    if (st.claim_key() == claim_key_) return {};  // this node's own status
+    return loop_.on_claim(
+        protocol::ClaimIn{st.claim_key(), st.claim_settled(), process_text(st.pid())}, now);
+  }
+  if (std::holds_alternative<TickEvent>(e)) return loop_.tick(now);
+  if (auto* stop = std::get_if<StopEvent>(&e)) return loop_.on_stop(stop->signal, now);
+  return loop_.on_resume(now);
+}
+
+protocol::Actions RobotNode::handle_roster(const twr::Roster& roster, std::int64_t now) {
   if (const std::string fault = guard::roster_fault(roster); !fault.empty()) {  // dropped, counted
     if (rosters_dropped_++ == 0) {
       std::fprintf(stderr, "%s: roster dropped: %s\n", config_.process_name.c_str(), fault.c_str());
     }
-    return;
+    return {};
   }
   // The world's wheel limits bound the states it sends; a new run starts at seq 0.
   const guard::StateLimits limits =
@@ -111,268 +232,83 @@ void RobotNode::on_roster(const twr::Roster& roster) {
   own_guard_.set_limits(limits);
   target_guard_.set_limits(limits);
   if (roster.epoch() != roster_epoch_) {
-    const bool another_run = roster_epoch_ != 0 && (got_state_ || holding_);
     roster_epoch_ = roster.epoch();
     own_guard_.reset();
     target_guard_.reset();
-    if (another_run) {
-      // A new world: its steps start again at 0 and its robots at their start poses.
-      own_.reset();
-      target_.reset();
-      answered_.reset();
-      last_status_tick_ = -1;
-      if (on_new_run_) on_new_run_();
-      stopped_ = !config_.resume_on_new_world;
-      resume_seen_ = cli::resume_requests();
-      holding_ = false;
-      last_state_ = Clock::now();  // the new world's states are on their way
-      std::fprintf(stderr, "%s: a new world run (epoch %llu): %s\n", config_.process_name.c_str(),
-                   static_cast<unsigned long long>(roster_epoch_),
-                   stopped_ ? "staying stopped until SIGUSR1" : "resuming");
+  }
+  return loop_.on_roster(from_idl(roster), now);
+}
+
+void RobotNode::perform(const protocol::Actions& a) {
+  for (const protocol::Command& c : a.commands) cmd_writer_.write(to_idl(c));
+  if (a.status) write_status(*a.status);
+  for (const std::string& note : a.notes)
+    std::fprintf(stderr, "%s: %s\n", config_.process_name.c_str(), note.c_str());
+  if (a.retarget) {
+    // What the new target's states are checked against now; its reader is made by run().
+    target_guard_.set_topic(*a.retarget);
+  }
+  if (a.retarget || a.exit) {
+    {
+      std::lock_guard lock(mutex_);
+      if (a.retarget) retarget_to_ = a.retarget;
+      if (a.exit) exit_ = a.exit;
     }
-  }
-  bool listed = false;
-  for (const twr::RosterEntry& e : roster.robots()) {
-    if (e.id() != config_.id) continue;
-    listed = true;
-    const std::int32_t want = config_.target ? static_cast<std::int32_t>(*config_.target) : -1;
-    bool target_listed = false;
-    for (const twr::RosterEntry& t : roster.robots()) target_listed = target_listed || t.id() == static_cast<std::uint32_t>(want);
-    if (e.target() != want && want >= 0 && !target_listed && target_lost_.empty() && !retarget_to_) {
-      // The target left the world; the roster names the robot it tracked.
-      if (config_.retarget_on_lost && e.target() >= 0) {
-        retarget_to_ = static_cast<std::uint32_t>(e.target());
-      } else {
-        target_lost_ = "target " + std::to_string(want) + " left the world: holding (zero command)";
-      }
-    } else if (e.target() != want && !(want >= 0 && !target_listed)) {
-      roster_error_ = "the world's roster has robot " + std::to_string(config_.id) +
-                      " tracking " + std::to_string(e.target()) + ", this process tracks " +
-                      std::to_string(want);
-    }
-  }
-  if (!listed) {
-    roster_error_ = "robot " + std::to_string(config_.id) + " is not in the world's roster";
-  }
-  lockstep_ = roster.lockstep();
-  if (roster.state() == twr::RUN_FINISHED) run_end_ = 0;
-  if (roster.state() == twr::RUN_ABORTED) run_end_ = 2;
-  end_detail_ = roster.detail();
-  cv_.notify_all();
-}
-
-void RobotNode::on_claim(const twr::TrackerStatus& other) {
-  // Not mutex_: the node's own status writes (made with mutex_ held) come back here on
-  // the writing thread.
-  std::lock_guard lock(claim_mutex_);
-  if (other.pid() == pid_ && other.claim_ns() == claim_ns_) return;  // this node's own
-  const bool earlier =
-      other.claim_ns() < claim_ns_ || (other.claim_ns() == claim_ns_ && other.pid() < pid_);
-  if (!earlier || !claim_lost_.empty()) return;
-  const double ahead_s = static_cast<double>(claim_ns_ - other.claim_ns()) * 1e-9;
-  claim_lost_ = "robot id " + std::to_string(config_.id) + " is already taken by " +
-                process_text(other.pid()) + ", started " + cli::number_text(ahead_s) +
-                " s before this one; this process does not start";
-  cv_.notify_all();
-}
-
-std::string RobotNode::claim_lost() const {
-  std::lock_guard lock(claim_mutex_);
-  return claim_lost_;
-}
-
-void RobotNode::on_state(bool own, const twr::RobotState& state) {
-  std::lock_guard lock(mutex_);
-  // Not even checked until the world's mode is known: the lockstep world re-sends it (a
-  // state the guard had remembered would come back as a repeat and never be acted on).
-  if (config_.wait_for_roster && !lockstep_) return;
-  guard::StateGuard& guard = own ? own_guard_ : target_guard_;
-  const guard::Verdict verdict = guard.check(state, comm::monotonic_ns());
-  if (verdict.kind == guard::Verdict::kDrop) return;  // counted; nothing acts on it
-  last_state_ = Clock::now();
-  got_state_ = true;
-  holding_ = false;
-  auto& slot = own ? own_ : target_;
-  const bool newer = verdict.kind == guard::Verdict::kNew;
-  const std::int64_t now = comm::monotonic_ns();
-  if (own && newer) {
-    hop_.add(static_cast<double>(now - state.stamp_ns()) * 1e-3);
-    if (last_own_arrival_ns_ != 0) interarrival_.add(static_cast<double>(now - last_own_arrival_ns_) * 1e-3);
-    last_own_arrival_ns_ = now;
-  }
-  if (newer) slot = state;
-  if (newer && on_input_) on_input_(own, state, StepClock{lockstep_.value_or(false), now});
-  if (config_.rate_hz > 0.0) return;  // the timer thread runs the controller
-  // A repeated own state asks for the answer again (the world lost it).
-  const bool resend = own && !newer;
-  if (config_.executor == Executor::kThread) {
-    work_ = true;
-    resend_ = resend_ || resend;
-    work_cv_.notify_one();
-    return;
-  }
-  answer_locked(resend);
-}
-
-void RobotNode::answer_locked(bool resend) {
-  if (!own_ || (config_.target && (!target_ || target_->seq() != own_->seq()))) return;
-  const std::uint64_t k = own_->seq();
-  if (answered_ && k < *answered_) return;
-  if (answered_ && k == *answered_) {
-    if (resend && own_->sim_time() < config_.silent_after_s) cmd_writer_.write(last_command_);
-    return;
-  }
-  compute_locked();
-}
-
-void RobotNode::compute_locked() {
-  if (stopped_ && cli::resume_requests() != resume_seen_) {
-    stopped_ = false;
-    std::fprintf(stderr, "%s: told to resume\n", config_.process_name.c_str());
-  }
-  const std::int64_t t0 = comm::monotonic_ns();
-  Decision d = control_(*own_, config_.target ? &*target_ : nullptr,
-                        StepClock{lockstep_.value_or(false), t0});
-  const double loop_us = static_cast<double>(comm::monotonic_ns() - t0) * 1e-3;
-  if (stopped_) {  // a new world, told to stay: the tracker follows along, the robot does not
-    d.command.u(0.0);
-    d.command.r(0.0);
-    d.command.mode(twr::HOLD);
-  }
-  twr::VelocityCommand& cmd = d.command;
-  cmd.id(config_.id);
-  cmd.seq(commands_sent_);
-  cmd.state_seq(own_->seq());
-  cmd.state_stamp_ns(own_->stamp_ns());
-  cmd.stamp_ns(comm::monotonic_ns());
-  if (own_->sim_time() < config_.silent_after_s) cmd_writer_.write(cmd);
-  ++commands_sent_;
-  answered_ = own_->seq();
-  last_command_ = cmd;
-  loop_sum_us_ += loop_us;
-  loop_max_us_ = std::max(loop_max_us_, loop_us);
-  publish_status(*own_, d);
-}
-
-void RobotNode::worker_loop() {
-  std::unique_lock lock(mutex_);
-  for (;;) {
-    work_cv_.wait(lock, [this] { return work_ || stop_; });
-    if (stop_) return;
-    work_ = false;
-    const bool resend = resend_;
-    resend_ = false;
-    answer_locked(resend);
+    cv_.notify_all();
   }
 }
 
-void RobotNode::timer_loop() {
-  const auto period = static_cast<std::int64_t>(std::llround(1e9 / config_.rate_hz));
-  std::int64_t due = comm::monotonic_ns() + period;
-  std::unique_lock lock(mutex_);
-  while (!stop_) {
-    // steady_clock is CLOCK_MONOTONIC; the wait ends early when the node stops.
-    const Clock::time_point wake{std::chrono::nanoseconds(due)};
-    if (work_cv_.wait_until(lock, wake, [this] { return stop_; })) return;
-    due += period;
-    // The newest states, whatever their steps; only when the world has moved on.
-    if (own_ && (!config_.target || target_) && (!answered_ || own_->seq() > *answered_) &&
-        (!config_.wait_for_roster || lockstep_)) {
-      compute_locked();
-    }
-  }
-}
-
-int RobotNode::run() {
-  const auto started = Clock::now();
-  std::unique_lock lock(mutex_);
-  for (;;) {
-    cv_.wait_for(lock, std::chrono::milliseconds(50));
-    if (const std::string lost = claim_lost(); !lost.empty()) throw IdInUse(lost);
-    if (!roster_error_.empty()) throw std::runtime_error(roster_error_);
-    if (retarget_to_) retarget_locked(lock, *retarget_to_);
-    if (!target_lost_.empty()) hold_locked(target_lost_);
-    refresh_status_locked();
-    if (run_end_ >= 0) {
-      if (run_end_ == 2) {
-        std::fprintf(stderr, "%s: the world aborted the run: %s\n", config_.process_name.c_str(),
-                     end_detail_.c_str());
-      }
-      lock.unlock();
-      status_writer_.wait_for_acknowledgments(std::chrono::milliseconds(500));
-      return run_end_;
-    }
-    if (cli::shutdown_requested()) {
-      write_hold_locked();  // the last word: the world stops the robot now, not at its timeout
-      return 128 + cli::shutdown_signal();
-    }
-    const auto now = Clock::now();
-    if (!got_state_ && now - started > std::chrono::duration<double>(config_.start_timeout_s)) {
-      throw std::runtime_error("no state from the world on domain " +
-                               std::to_string(config_.domain) + " within " +
-                               cli::number_text(config_.start_timeout_s) +
-                               " s (is twr-sim running with this robot in its roster?)");
-    }
-    const double silent_s = std::chrono::duration<double>(now - last_state_).count();
-    if (got_state_ && config_.world_lost == NodeConfig::WorldLost::kExit &&
-        silent_s > config_.silence_timeout_s) {
-      throw std::runtime_error("the world went silent: no state for " +
-                               cli::number_text(config_.silence_timeout_s) + " s");
-    }
-    if (got_state_ && config_.world_lost == NodeConfig::WorldLost::kHold && silent_s > config_.stale_after_s) {
-      hold_locked("no state from the world for " + cli::number_text(std::floor(silent_s * 10.0) / 10.0) +
-                  " s: holding (zero command) until a world runs");
-    }
-  }
-}
-
-void RobotNode::retarget_locked(std::unique_lock<std::mutex>& lock, std::uint32_t target) {
-  retarget_to_.reset();
-  const std::uint32_t old = config_.target.value_or(0);
-  // First what the new target's states are checked and held against, then its reader.
+void RobotNode::retarget(std::uint32_t target) {
   config_.target = target;
-  target_.reset();
-  target_guard_.set_topic(target);
-  if (on_new_run_) on_new_run_();
-  std::fprintf(stderr, "%s: target %u left the world: now tracking %u\n", config_.process_name.c_str(), old,
-               target);
-  lock.unlock();
   auto reader = std::make_unique<comm::Reader<twr::RobotState>>(
       participant_, comm::state_topic(target), comm::kStateProfile, comm::ReaderOptions{},
-      [this](const twr::RobotState& s) { on_state(false, s); });
-  lock.lock();
-  std::swap(reader, target_reader_);
-  lock.unlock();
-  reader.reset();  // the old target's reader, outside the lock its callback takes
-  lock.lock();
-}
-
-void RobotNode::hold_locked(const std::string& why) {
-  if (!holding_ && hold_announced_ != why) {
-    std::fprintf(stderr, "%s: %s\n", config_.process_name.c_str(), why.c_str());
-    hold_announced_ = why;
+      [this](const twr::RobotState& s) {
+        post(StateEvent{false, s}, drain_on_listener());
+      });
+  {
+    std::lock_guard lock(mutex_);
+    std::swap(reader, target_reader_);
   }
-  holding_ = true;
-  const auto now = Clock::now();
-  if (now - last_hold_write_ < std::chrono::milliseconds(500)) return;
-  last_hold_write_ = now;
-  write_hold_locked();  // what a world that comes back first applies
-  twr::TrackerStatus& s = last_status_;
-  fill_status_locked(s);
-  s.health(twr::STALE_INPUT);
-  s.detail(why.substr(0, 127));
-  status_writer_.write(s);
-  last_status_write_ = now;
+  reader.reset();  // the old target's reader, outside the lock its callback takes
 }
 
-void RobotNode::write_hold_locked() {
-  twr::VelocityCommand cmd;  // zero, HOLD (it answers no state)
-  cmd.id(config_.id);
-  cmd.seq(commands_sent_++);
-  cmd.mode(twr::HOLD);
-  cmd.stamp_ns(comm::monotonic_ns());
-  cmd_writer_.write(cmd);
-  cmd_writer_.write(cmd);  // best-effort: once more (the same sample is a repeat, not an error)
+int RobotNode::run(const Signals& signals) {
+  unsigned resumes_seen = signals.resumes ? signals.resumes() : 0;
+  for (;;) {
+    std::optional<std::uint32_t> retarget_to;
+    std::optional<protocol::Exit> exit;
+    {
+      std::unique_lock lock(mutex_);
+      const std::chrono::steady_clock::time_point wake{std::chrono::nanoseconds(next_tick_ns_)};
+      cv_.wait_until(
+          lock, std::min(wake, std::chrono::steady_clock::now() + std::chrono::milliseconds(50)),
+          [this] { return exit_ || retarget_to_; });
+      std::swap(retarget_to, retarget_to_);
+      exit = exit_;
+    }
+    if (retarget_to) retarget(*retarget_to);
+    if (exit) {
+      switch (exit->kind) {
+        case protocol::Exit::Kind::kIdInUse:
+          throw IdInUse(exit->why);
+        case protocol::Exit::Kind::kError:
+          throw std::runtime_error(exit->why);
+        case protocol::Exit::Kind::kEnd:
+          break;
+      }
+      if (exit->code == 0 || exit->code == 2) {
+        status_writer_.wait_for_acknowledgments(std::chrono::milliseconds(500));
+      }
+      return exit->code;
+    }
+    if (const int sig = signals.stop ? signals.stop() : 0; sig != 0) {
+      post(StopEvent{sig}, drain_on_listener());
+    } else if (const unsigned n = signals.resumes ? signals.resumes() : 0; n != resumes_seen) {
+      resumes_seen = n;
+      post(ResumeEvent{}, drain_on_listener());
+    }
+    post(TickEvent{}, drain_on_listener());
+  }
 }
 
 }  // namespace twr::robot

@@ -1,32 +1,21 @@
 #pragma once
-// What the leader and follower processes share: one robot's DDS endpoints and when the
-// controller runs.
+// What the leader and follower processes share: one robot's DDS endpoints, as an adapter
+// over protocol::RobotLoop (the robot's rules: the answer rule, rate mode, timeouts,
+// holds, restarts, re-targeting, the id claim, the status; see protocol/robot_loop.hpp).
 //
-// The node reads its own state (and, for a follower, its target's: every new target
-// state goes to on_target first, in order). By default, when it holds both for the same
-// world step k it calls the robot's control function once and writes the command
-// answering k; a state k that arrives again (the lockstep world re-sends when an answer
-// is missing) gets the same command again; older steps are ignored. This runs on the DDS
-// listener thread (Executor::kListener) or on a thread of the node's own woken by the
-// listener (kThread). With rate_hz > 0 a timer thread of the node's own runs the
-// controller at that rate on the newest states instead (real-time worlds only).
-//
-// Every received state passes guard::StateGuard first: a dropped sample changes nothing
-// (the robot keeps its last command) and is counted in the status. Until the first
-// command the status says what the robot waits for ("waiting for the world", "waiting
-// for target 2").
-//
-// One process per robot id: each node announces its claim (CLOCK_MONOTONIC start and
-// pid) in its status and reads the other statuses of its id. The earliest claim keeps
-// the id (the lower pid on a tie); a node that sees an earlier one exits (run() throws
-// IdInUse). Commands are not held back meanwhile: of two started at once, both answer
-// states until they have discovered each other's claim (the world takes the first
-// answer of each step), then the later one leaves.
+// The listeners turn samples into events and post them to one executor: a queue drained
+// by one thread at a time. With Executor::kListener the thread that posts drains it (the
+// DDS listener thread, or run()'s thread for ticks); with kThread a thread of the node's
+// own does. The drainer runs the sample checks (guard::StateGuard: a dropped sample only
+// counts), calls the loop, and performs the returned actions outside the queue's lock:
+// it writes the commands and the status. run()'s thread makes the readers a re-target
+// asks for, ticks the loop (timeouts, holds, rate mode), turns the signals its caller
+// polls into events, and returns or throws on the loop's exit.
 
-#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -35,12 +24,14 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <variant>
 
 #include "comm/participant.hpp"
 #include "comm/reader.hpp"
 #include "comm/writer.hpp"
 #include "core/latency.hpp"
 #include "guard/sample_guard.hpp"
+#include "protocol/robot_loop.hpp"
 
 namespace twr::robot {
 
@@ -50,7 +41,7 @@ struct Decision {
   double gap = 0.0;              ///< distance to the target [m]
   double spacing_l2 = 0.0;       ///< sqrt(sum x_e^2 dt) so far [m s^0.5]
   std::uint64_t inputs_dropped = 0, held_steps = 0;
-  double input_age_s = 0.0;      ///< age of the own state acted on [s]
+  double input_age_s = 0.0;        ///< age of the own state acted on [s]
   std::uint64_t safety_binds = 0;  ///< steps the safety filter capped so far
   bool safety_bound = false;       ///< it capped this command
 };
@@ -67,16 +58,16 @@ struct IdInUse : std::invalid_argument {
 };
 
 struct NodeConfig {
-  std::string process_name;         ///< participant name, e.g. "twr-follower-3"
+  std::string process_name;  ///< participant name, e.g. "twr-follower-3"
   int domain = 0;
   comm::Transport transport;
   std::uint32_t id = 0;
   std::optional<std::uint32_t> target;  ///< followers only
-  std::string controller;           ///< for the status topic
-  double start_timeout_s = 60.0;    ///< no state at all for this long: exit with an error [s]
-  double silence_timeout_s = 5.0;   ///< states stop for this long after the first: error [s]
+  std::string controller;               ///< for the status topic
+  double start_timeout_s = 60.0;        ///< no state at all for this long: exit with an error [s]
+  double silence_timeout_s = 5.0;       ///< states stop for this long after the first: error [s]
   Executor executor = Executor::kListener;
-  double rate_hz = 0.0;             ///< > 0: run the controller at this rate [Hz]
+  double rate_hz = 0.0;  ///< > 0: run the controller at this rate [Hz]
   /// Fault injection: from this sim time on, write no command (the robot goes silent but
   /// keeps running) [s]. Infinity: never.
   double silent_after_s = std::numeric_limits<double>::infinity();
@@ -108,92 +99,88 @@ struct StepClock {
 };
 
 /// Own state, the target's state (followers; null for the leader) -> decision.
-/// Called at most once per world step, on the listener thread. Must not throw.
+/// Called at most once per world step, on the thread that drains the node's queue. Must not throw.
 using ControlFn = std::function<Decision(const twr::RobotState& own, const twr::RobotState* target,
                                          const StepClock& clock)>;
 /// Each new state (own: true for the robot's own, false for its target's), in seq order per
 /// topic, with the CLOCK_MONOTONIC time it was received, before any control call.
-using InputFn = std::function<void(bool own, const twr::RobotState& state, const StepClock& received)>;
+using InputFn =
+    std::function<void(bool own, const twr::RobotState& state, const StepClock& received)>;
+
+/// What run() polls for signals (the process's main reads its signal flags; the node reads
+/// none itself).
+struct Signals {
+  std::function<int()> stop;          ///< the signal that asked to stop (SIGINT, SIGTERM), or 0
+  std::function<unsigned()> resumes;  ///< resume requests so far (SIGUSR1)
+};
 
 class RobotNode {
  public:
   /// Creates the participant and endpoints; throws std::runtime_error naming what failed.
-  RobotNode(const NodeConfig& config, ControlFn control, InputFn on_input = {}, NewRunFn on_new_run = {});
+  RobotNode(const NodeConfig& config, ControlFn control, InputFn on_input = {},
+            NewRunFn on_new_run = {});
   ~RobotNode();
 
   /// Blocks until the world reports the run finished (returns 0) or aborted (returns 2),
-  /// SIGINT/SIGTERM (returns 128 + signal), or a timeout (throws std::runtime_error
-  /// naming it). Checks the roster's target for this robot against the configured one.
-  int run();
+  /// a stop signal (returns 128 + signal), or a timeout or a roster that contradicts the
+  /// configuration (throws std::runtime_error naming it); another process keeping the id
+  /// throws IdInUse.
+  int run(const Signals& signals);
 
  private:
-  void on_state(bool own, const twr::RobotState& state);
-  void on_roster(const twr::Roster& roster);
-  // With mutex_ held: answer the paired step if it is new, re-send if asked to.
-  void answer_locked(bool resend);
-  // With mutex_ held: run the controller on own_ (and target_) and write the command.
-  void compute_locked();
-  void publish_status(const twr::RobotState& own, const Decision& d);
-  // With mutex_ held: id, target, controller, loop statistics, drops and claim.
-  void fill_status_locked(twr::TrackerStatus& s) const;
-  // With mutex_ held: before the first command, what the node waits for; after it, the
-  // last status again when the drop count changed.
-  void refresh_status_locked();
-  void on_claim(const twr::TrackerStatus& other);
-  std::string claim_lost() const;
+  struct StateEvent {
+    bool own;
+    twr::RobotState state;
+  };
+  struct ClaimEvent {
+    twr::TrackerStatus status;
+  };
+  struct TickEvent {};
+  struct StopEvent {
+    int signal;
+  };
+  struct ResumeEvent {};
+  using Event =
+      std::variant<StateEvent, twr::Roster, ClaimEvent, TickEvent, StopEvent, ResumeEvent>;
+
+  // Queues `e`; drains the queue on this thread if `here` and no thread drains it now.
+  void post(Event e, bool here);
+  void drain();
+  protocol::Actions handle(Event& e, std::int64_t now);
+  protocol::Actions handle_roster(const twr::Roster& roster, std::int64_t now);
+  void perform(const protocol::Actions& a);
+  void write_status(const protocol::Status& s);  // node_status.cpp
   void worker_loop();
-  void timer_loop();
+  void retarget(std::uint32_t target);
+  bool drain_on_listener() const noexcept { return config_.executor == Executor::kListener; }
 
   NodeConfig config_;
   ControlFn control_;
   InputFn on_input_;
   NewRunFn on_new_run_;
-  // World lost and found again: holding (no world), stopped (a new world, told to stay).
-  bool holding_ = false, stopped_ = false;
-  unsigned resume_seen_ = 0;
-  std::chrono::steady_clock::time_point last_hold_write_;
-  void hold_locked(const std::string& why);
-  void write_hold_locked();  // a zero HOLD command, the next seq
-  // With mutex_ held (released while the reader is made): track `target` from now on.
-  void retarget_locked(std::unique_lock<std::mutex>& lock, std::uint32_t target);
-  std::optional<std::uint32_t> retarget_to_;  // set by on_roster, done by run()
-  std::string target_lost_;                   // holding: the target left, no retarget
-  std::string hold_announced_;
   comm::Participant participant_;
   comm::Writer<twr::VelocityCommand> cmd_writer_;
   comm::Writer<twr::TrackerStatus> status_writer_;
+  // This process's claim on the id: the key decides; claim_ns and pid name it (same host).
+  std::uint64_t claim_key_;
+  std::int64_t claim_ns_;
+  std::uint32_t pid_;
 
-  std::mutex mutex_;
-  std::condition_variable cv_;
-  std::optional<twr::RobotState> own_, target_;
-  std::optional<std::uint64_t> answered_;
-  twr::VelocityCommand last_command_;
-  std::uint64_t commands_sent_ = 0;
-  std::int64_t last_status_tick_ = -1;
-  double loop_sum_us_ = 0.0, loop_max_us_ = 0.0;
-  // Own state, measured where the controller runs: write -> held, and inter-arrival.
-  core::LatencyHistogram hop_{50'000}, interarrival_{200'000};
-  std::int64_t last_own_arrival_ns_ = 0;
-  std::chrono::steady_clock::time_point last_state_;
-  bool got_state_ = false;
-  int run_end_ = -1;  // 0 finished, 2 aborted
-  std::optional<bool> lockstep_;  // from the roster
-  std::string end_detail_, roster_error_;
-  // Sample checks of the own and the target's state topic.
-  guard::StateGuard own_guard_, target_guard_;
+  // Touched only by the thread that drains the queue.
+  protocol::RobotLoop loop_;
+  guard::StateGuard own_guard_, target_guard_;  // sample checks of the own and the target's topic
   std::uint64_t roster_epoch_ = 0;
   std::uint64_t rosters_dropped_ = 0;  // by guard::roster_fault
-  std::uint64_t drops_reported_ = 0;
-  twr::TrackerStatus last_status_;
-  std::chrono::steady_clock::time_point last_status_write_;
-  // This process's claim on the id.
-  std::int64_t claim_ns_ = 0;
-  std::uint32_t pid_ = 0;
-  mutable std::mutex claim_mutex_;  // for claim_lost_ (on_claim does not take mutex_)
-  std::string claim_lost_;
+
+  std::mutex mutex_;                 // the queue and what the drainer hands to run()
+  std::condition_variable cv_;       // wakes run()
   std::condition_variable work_cv_;  // kThread: wakes the worker
-  bool work_ = false, resend_ = false, stop_ = false;
-  std::thread thread_;  // kThread worker or rate timer
+  std::deque<Event> queue_;
+  bool draining_ = false, stop_ = false;
+  std::int64_t next_tick_ns_ = 0;
+  std::optional<std::uint32_t> retarget_to_;
+  std::optional<protocol::Exit> exit_;
+  std::thread thread_;  // kThread worker
 
   // Readers last: their callbacks use the members above and stop when they are destroyed.
   std::unique_ptr<comm::Reader<twr::Roster>> roster_reader_;
