@@ -9,7 +9,7 @@ twr_warnings(twr-injector)
 add_executable(twr_integration_test bad_input_test.cpp cli_test.cpp fault_test.cpp hosts_test.cpp impairment_test.cpp
   launch_files_test.cpp launcher_test.cpp lockstep_test.cpp monitor_test.cpp process_group.cpp realtime_test.cpp
   secure_test.cpp capture_test.cpp)
-target_link_libraries(twr_integration_test PRIVATE twr_launch twr_plot twr_version nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(twr_integration_test PRIVATE twr_launch twr_plot twr_version twr_comm nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(twr_integration_test PRIVATE
   TWR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
   TWR_LAUNCH_DIR="${PROJECT_SOURCE_DIR}/launch"

@@ -10,6 +10,9 @@
 #include <string>
 #include <thread>
 
+#include "comm/participant.hpp"
+#include "comm/reader.hpp"
+#include "comm/topics.hpp"
 #include "convoy_fixture.hpp"
 
 namespace twr::test {
@@ -18,6 +21,22 @@ namespace {
 using namespace std::chrono_literals;
 
 class BadInput : public ConvoyTest {};
+
+// Waits until robot `id`'s status says its claim on the id is settled (it keeps the id
+// against any other claim from then on); false after `timeout`.
+bool claim_settled(std::uint32_t id, std::chrono::milliseconds timeout) {
+  comm::Participant p(std::stoi(test_domain()), "twr-test-claim-watch");
+  comm::Reader<twr::TrackerStatus> reader(p, comm::status_topic(id), comm::kStatusProfile);
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  twr::TrackerStatus s;
+  while (std::chrono::steady_clock::now() < until) {
+    while (reader.take(s)) {
+      if (s.claim_settled()) return true;
+    }
+    std::this_thread::sleep_for(10ms);  // polls the topic; the status decides
+  }
+  return false;
+}
 
 // The injector's "state|command <reason> <n>" lines.
 struct Injected {
@@ -111,8 +130,8 @@ TEST_F(BadInput, ASecondFollowerWithATakenIdRefusesToStart) {
   ProcessGroup g(dir);
   const std::vector<std::string> follower{TWR_FOLLOWER_BIN, "--id", "1", "--start-timeout", "30"};
   g.start("first", with_domain(follower));
-  // The first one is running (its status, with its claim, published) when the second starts.
-  std::this_thread::sleep_for(1500ms);
+  // The first one holds the id (its status says its claim is settled) when the second starts.
+  ASSERT_TRUE(claim_settled(1, 20s)) << g.report();
   g.start("second", with_domain(follower));
   ASSERT_TRUE(g.wait_for("second", 20s)) << g.report();
   EXPECT_EQ(g.exit_code("second"), 2) << g.report();
