@@ -121,6 +121,8 @@ twr_integration_test_case(bad_input.duplicate_id_at_once
   BadInput.TwoFollowersStartedAtOnceWithOneIdLeaveExactlyOne 172 60)
 twr_integration_test_case(bad_input.missing_target
   BadInput.AFollowerWhoseTargetIsMissingWaitsAndDoesNotMove 173 60)
+twr_integration_test_case(bad_input.forged_status
+  BadInput.AForgedStatusWithNoClaimDoesNotStopAFollower 115 60)
 # DDS Security: two PKIs made at test time (never committed), the second with another
 # CA. Domains 150-153.
 add_test(NAME secure.pki COMMAND sh -c

@@ -144,6 +144,26 @@ TEST_F(BadInput, ASecondFollowerWithATakenIdRefusesToStart) {
   EXPECT_EQ(g.exit_code("first"), 128 + SIGTERM) << g.report();
 }
 
+TEST_F(BadInput, AForgedStatusWithNoClaimDoesNotStopAFollower) {
+  // A status on twr/1/status with every field but the id left zero (claim_ns 0 was the
+  // earliest claim there could be, and made the follower leave).
+  const auto dir = test_dir("forged_status");
+  ProcessGroup g(dir);
+  g.start("follower-1", with_domain({TWR_FOLLOWER_BIN, "--id", "1", "--start-timeout", "30"}));
+  g.start("forger", with_domain({TWR_TEST_CMD_WRITER_BIN, "--kind", "status", "--id", "1",
+                                 "--duration", "2"}));
+  ASSERT_TRUE(g.wait_for("forger", 20s)) << g.report();
+  EXPECT_EQ(g.exit_code("forger"), 0) << g.report();
+  // The follower's claim reader matched, so it got the forged statuses (reliable).
+  EXPECT_EQ(g.log("forger").find("done, 0 readers matched"), std::string::npos) << g.log("forger");
+  EXPECT_NE(g.log("forger").find("readers matched"), std::string::npos) << g.log("forger");
+  EXPECT_FALSE(g.wait_for("follower-1", 200ms)) << "a status with no claim took the id\n"
+                                                << g.report();
+  g.signal("follower-1", SIGTERM);
+  ASSERT_TRUE(g.wait_all(20s)) << g.report();
+  EXPECT_EQ(g.exit_code("follower-1"), 128 + SIGTERM) << g.report();
+}
+
 TEST_F(BadInput, TwoFollowersStartedAtOnceWithOneIdLeaveExactlyOne) {
   const auto dir = test_dir("duplicate_at_once");
   ProcessGroup g(dir);
