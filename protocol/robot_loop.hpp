@@ -78,7 +78,7 @@ struct Command {
   std::uint64_t seq = 0;
   std::uint64_t state_seq = 0;
   std::int64_t state_stamp_ns = 0;
-  std::int64_t stamp_ns = 0;
+  std::int64_t stamp_ns = 0;  ///< the event's time (the writer may stamp its send time)
   double u = 0.0, r = 0.0;
   Mode mode = Mode::kTrack;
   bool has_error = false;

@@ -240,7 +240,13 @@ protocol::Actions RobotNode::handle_roster(const twr::Roster& roster, std::int64
 }
 
 void RobotNode::perform(const protocol::Actions& a) {
-  for (const protocol::Command& c : a.commands) cmd_writer_.write(to_idl(c));
+  for (protocol::Command c : a.commands) {
+    // Stamped just before its first write (the send time); a re-send of it is the same sample.
+    if (!last_stamp_ || last_stamp_->first != c.seq)
+      last_stamp_.emplace(c.seq, comm::monotonic_ns());
+    c.stamp_ns = last_stamp_->second;
+    cmd_writer_.write(to_idl(c));
+  }
   if (a.status) write_status(*a.status);
   for (const std::string& note : a.notes)
     std::fprintf(stderr, "%s: %s\n", config_.process_name.c_str(), note.c_str());

@@ -24,6 +24,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 #include <variant>
 
 #include "comm/participant.hpp"
@@ -170,7 +171,8 @@ class RobotNode {
   protocol::RobotLoop loop_;
   guard::StateGuard own_guard_, target_guard_;  // sample checks of the own and the target's topic
   std::uint64_t roster_epoch_ = 0;
-  std::uint64_t rosters_dropped_ = 0;  // by guard::roster_fault
+  std::uint64_t rosters_dropped_ = 0;                                 // by guard::roster_fault
+  std::optional<std::pair<std::uint64_t, std::int64_t>> last_stamp_;  // command seq, its stamp
 
   std::mutex mutex_;                 // the queue and what the drainer hands to run()
   std::condition_variable cv_;       // wakes run()
