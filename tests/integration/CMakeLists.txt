@@ -13,7 +13,7 @@ twr_warnings(twr-forger)
 add_executable(twr_integration_test bad_input_test.cpp cli_test.cpp fault_test.cpp hosts_test.cpp impairment_test.cpp
   launch_files_test.cpp launcher_test.cpp lockstep_test.cpp monitor_test.cpp process_group.cpp realtime_test.cpp
   secure_test.cpp capture_test.cpp forge_test.cpp)
-target_link_libraries(twr_integration_test PRIVATE twr_launch twr_plot twr_version nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(twr_integration_test PRIVATE twr_launch twr_plot twr_version twr_comm nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(twr_integration_test PRIVATE
   TWR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
   TWR_LAUNCH_DIR="${PROJECT_SOURCE_DIR}/launch"
@@ -125,6 +125,8 @@ twr_integration_test_case(bad_input.duplicate_id_at_once
   BadInput.TwoFollowersStartedAtOnceWithOneIdLeaveExactlyOne 172 60)
 twr_integration_test_case(bad_input.missing_target
   BadInput.AFollowerWhoseTargetIsMissingWaitsAndDoesNotMove 173 60)
+twr_integration_test_case(bad_input.forged_status
+  BadInput.AForgedStatusWithNoClaimDoesNotStopAFollower 115 60)
 # DDS Security: two PKIs made at test time (never committed), the second with another
 # CA. Domains 150-153.
 add_test(NAME secure.pki COMMAND sh -c
