@@ -53,6 +53,7 @@ endif()
 include(cmake/TwrTesting.cmake)
 
 add_subdirectory(core)
+add_subdirectory(protocol)
 if(TWR_BUILD_DDS)
   add_subdirectory(cli)
   add_subdirectory(idl)

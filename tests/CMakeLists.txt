@@ -7,6 +7,7 @@ file(WRITE ${CMAKE_BINARY_DIR}/CTestCustom.cmake
   "set(CTEST_CUSTOM_POST_TEST \"\\\"${CMAKE_COMMAND}\\\" -DNOTES=${TWR_SKIP_NOTES} -P \\\"${CMAKE_CURRENT_SOURCE_DIR}/print_skip_notes.cmake\\\"\")\n")
 
 add_subdirectory(core)
+add_subdirectory(protocol)
 if(NOT TWR_BUILD_DDS)
   return()  # the core alone
 endif()
