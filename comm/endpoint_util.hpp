@@ -1,10 +1,16 @@
 // endpoint_util.hpp: internal helpers shared by writer.cpp and reader.cpp.
 #pragma once
 
+#include <fastdds/rtps/common/InstanceHandle.h>
 #include <fastdds/rtps/common/Time_t.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdint>
+#include <mutex>
+#include <string>
 #include <thread>
+#include <vector>
 
 namespace twr::comm::detail {
 
@@ -14,6 +20,51 @@ inline eprosima::fastrtps::Duration_t to_duration(std::chrono::nanoseconds ns) {
   const auto rest = ns - sec;
   return eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(sec.count()),
                                         static_cast<std::uint32_t>(rest.count()));
+}
+
+// The matched remote endpoints of one local endpoint, kept from its listener's matched
+// callbacks (Fast DDS 2.9 has no get_matched_publications/subscriptions).
+class MatchedSet {
+ public:
+  void update(const eprosima::fastrtps::rtps::InstanceHandle_t& handle, int change) {
+    const auto guid = eprosima::fastrtps::rtps::iHandle2GUID(handle);
+    std::lock_guard lock(mutex_);
+    if (change > 0) {
+      guids_.push_back(guid);
+    } else if (change < 0) {
+      const auto it = std::find(guids_.begin(), guids_.end(), guid);
+      if (it != guids_.end()) guids_.erase(it);
+    }
+  }
+  // Their participants: GUID prefixes in hex.
+  std::vector<std::string> participants() const {
+    std::lock_guard lock(mutex_);
+    std::vector<std::string> out;
+    for (const auto& g : guids_) out.push_back(prefix_hex(g.guidPrefix));
+    return out;
+  }
+  static std::string prefix_hex(const eprosima::fastrtps::rtps::GuidPrefix_t& p) {
+    static constexpr char kHex[] = "0123456789abcdef";
+    std::string s;
+    for (auto b : p.value) {
+      s += kHex[(b >> 4) & 0xf];
+      s += kHex[b & 0xf];
+    }
+    return s;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<eprosima::fastrtps::rtps::GUID_t> guids_;
+};
+
+// A writer's GUID hashed to 64 bits (FNV-1a over its 16 bytes).
+inline std::uint64_t guid_key(const eprosima::fastrtps::rtps::GUID_t& g) {
+  std::uint64_t h = 1469598103934665603ull;
+  const auto mix = [&h](std::uint8_t b) { h = (h ^ b) * 1099511628211ull; };
+  for (auto b : g.guidPrefix.value) mix(b);
+  for (auto b : g.entityId.value) mix(b);
+  return h;
 }
 
 // Polls `done` every 5 ms until it returns true or `timeout` passes.

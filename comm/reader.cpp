@@ -20,6 +20,7 @@ struct ReaderBase::Impl : public fdds::DataReaderListener {
   std::function<void(std::uint32_t)> on_deadline_missed;
   fdds::TypeSupport type;
   void* scratch = nullptr;  // listener thread only: the sample handed to on_data
+  MatchedSet matched;       // the matched writers
 
   ~Impl() override {
     if (scratch != nullptr) type.delete_data(scratch);
@@ -28,8 +29,12 @@ struct ReaderBase::Impl : public fdds::DataReaderListener {
   void on_data_available(fdds::DataReader* r) override {
     fdds::SampleInfo info;
     while (r->take_next_sample(scratch, &info) == ReturnCode::RETCODE_OK) {
-      if (info.valid_data) on_data(scratch);
+      if (info.valid_data) on_data(scratch, SampleOrigin{guid_key(info.sample_identity.writer_guid())});
     }
+  }
+
+  void on_subscription_matched(fdds::DataReader* /*r*/, const fdds::SubscriptionMatchedStatus& status) override {
+    matched.update(status.last_publication_handle, status.current_count_change);
   }
 
   void on_requested_deadline_missed(fdds::DataReader* /*r*/,
@@ -64,8 +69,8 @@ ReaderBase::ReaderBase(const Participant& participant, TypeId type, const std::s
     mask << fdds::StatusMask::data_available();
   }
   if (impl_->on_deadline_missed) mask << fdds::StatusMask::requested_deadline_missed();
-  fdds::DataReaderListener* listener = mask == fdds::StatusMask::none() ? nullptr : impl_.get();
-  impl_->reader = subscriber->create_datareader(dds_topic, qos, listener, mask);
+  mask << fdds::StatusMask::subscription_matched();
+  impl_->reader = subscriber->create_datareader(dds_topic, qos, impl_.get(), mask);
   if (impl_->reader == nullptr) {
     throw std::runtime_error("twr::comm: create_datareader failed for topic '" + topic +
                              "' with profile '" + profile + "'");
@@ -97,6 +102,8 @@ int ReaderBase::matched() const noexcept {
   }
   return status.current_count;
 }
+
+std::vector<std::string> ReaderBase::matched_participants() const { return impl_->matched.participants(); }
 
 bool ReaderBase::wait_for_matched(int n, std::chrono::milliseconds timeout) const {
   return poll_until([&] { return matched() >= n; }, timeout);

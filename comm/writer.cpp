@@ -1,6 +1,7 @@
 #include "comm/writer.hpp"
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <stdexcept>
 
@@ -10,10 +11,15 @@
 
 namespace twr::comm::detail {
 
-struct WriterBase::Impl {
+struct WriterBase::Impl : public fdds::DataWriterListener {
   std::shared_ptr<ParticipantCore> core;
   fdds::DataWriter* writer = nullptr;
   std::string topic;
+  MatchedSet matched;  // the matched readers
+
+  void on_publication_matched(fdds::DataWriter* /*w*/, const fdds::PublicationMatchedStatus& status) override {
+    matched.update(status.last_subscription_handle, status.current_count_change);
+  }
 };
 
 WriterBase::WriterBase(const Participant& participant, TypeId type, const std::string& topic,
@@ -32,7 +38,8 @@ WriterBase::WriterBase(const Participant& participant, TypeId type, const std::s
   // Data-sharing bypasses the transport: only the loopback transport may use it, so
   // that --transport names what carries the data (transport.hpp).
   if (!allows_data_sharing(impl_->core->transport())) qos.data_sharing().off();
-  impl_->writer = publisher->create_datawriter(dds_topic, qos, nullptr, fdds::StatusMask::none());
+  impl_->writer = publisher->create_datawriter(dds_topic, qos, impl_.get(),
+                                                fdds::StatusMask::publication_matched());
   if (impl_->writer == nullptr) {
     throw std::runtime_error("twr::comm: create_datawriter failed for topic '" + topic +
                              "' with profile '" + profile + "'");
@@ -40,7 +47,10 @@ WriterBase::WriterBase(const Participant& participant, TypeId type, const std::s
 }
 
 WriterBase::~WriterBase() {
-  if (impl_ && impl_->writer != nullptr) impl_->core->publisher()->delete_datawriter(impl_->writer);
+  if (impl_ && impl_->writer != nullptr) {
+    impl_->writer->set_listener(nullptr);
+    impl_->core->publisher()->delete_datawriter(impl_->writer);
+  }
 }
 
 WriterBase::WriterBase(WriterBase&&) noexcept = default;
@@ -58,6 +68,8 @@ int WriterBase::matched() const noexcept {
   }
   return status.current_count;
 }
+
+std::vector<std::string> WriterBase::matched_participants() const { return impl_->matched.participants(); }
 
 bool WriterBase::wait_for_matched(int n, std::chrono::milliseconds timeout) const {
   return poll_until([&] { return matched() >= n; }, timeout);

@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "comm/participant.hpp"
 #include "comm/types.hpp"
@@ -35,6 +36,8 @@ class WriterBase {
 
   // Number of matched readers. Never throws.
   int matched() const noexcept;
+  // The participants (GUID prefixes in hex) of the matched readers.
+  std::vector<std::string> matched_participants() const;
   // Waits (polling, 5 ms) until at least n readers are matched; false on timeout.
   bool wait_for_matched(int n, std::chrono::milliseconds timeout) const;
   // Reliable profiles: waits until every matched reader acknowledged every sample
@@ -63,6 +66,7 @@ class Writer : private detail::WriterBase {
   bool write(const T& sample) noexcept { return write_erased(&sample); }
 
   using WriterBase::matched;
+  using WriterBase::matched_participants;
   using WriterBase::topic;
   using WriterBase::wait_for_acknowledgments;
   using WriterBase::wait_for_matched;

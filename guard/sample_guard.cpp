@@ -143,6 +143,15 @@ Verdict SampleGuard<Sample, Limits>::check(const Sample& s, std::int64_t now_ns)
   return v;
 }
 
+template <class Sample, class Limits>
+Verdict SampleGuard<Sample, Limits>::check_fields(const Sample& s, std::int64_t now_ns) noexcept {
+  if (const auto reason = fault(s, id_, limits_, now_ns)) {
+    drops_.add(*reason, s.seq(), 0);
+    return {Verdict::kDrop, *reason};
+  }
+  return {};
+}
+
 template class SampleGuard<twr::RobotState, StateLimits>;
 template class SampleGuard<twr::VelocityCommand, CommandLimits>;
 

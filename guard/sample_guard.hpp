@@ -89,6 +89,13 @@ class SampleGuard {
   void reset() noexcept { last_.reset(); }
   /// Classifies `s` received at `now_ns`; remembers it when new, counts it when dropped.
   Verdict check(const Sample& s, std::int64_t now_ns) noexcept;
+  /// The checks on the fields alone (no seq rule: the world counts seq per writer,
+  /// protocol/world_loop.hpp); counts a drop.
+  Verdict check_fields(const Sample& s, std::int64_t now_ns) noexcept;
+  /// Counts a drop decided elsewhere (the world's rules).
+  void count_drop(twr::DropReason reason, std::uint64_t seq, std::uint64_t good_seq) noexcept {
+    drops_.add(reason, seq, good_seq);
+  }
   const DropCounts& drops() const noexcept { return drops_; }
 
  private:

@@ -190,8 +190,9 @@ class WorldLoop {
   std::int64_t max_lateness_ns_ = 0;
 };
 
-/// A participant's GUID prefix (12 bytes), as the adapter reports matched endpoints.
-using ParticipantKey = std::vector<std::uint8_t>;
+/// A participant, as the adapter names the matched endpoints' owners (comm/: its GUID
+/// prefix in hex).
+using ParticipantKey = std::string;
 
 /// The per-robot endpoint rule: robot i is matched once one participant both writes its
 /// cmd topic and reads its own state topic (and, for a follower, its target's state

@@ -2,13 +2,13 @@
 add_library(twr_world offline.cpp world.cpp)
 add_library(twr::world ALIAS twr_world)
 target_include_directories(twr_world PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(twr_world PUBLIC twr_core)
+target_link_libraries(twr_world PUBLIC twr_core twr_protocol)
 twr_warnings(twr_world)
 
 # twr_live_world: the same world over DDS (lockstep), and its YAML robots file.
-add_library(twr_live_world command_slot.cpp live_world.cpp realtime_world.cpp world_file.cpp world_link.cpp)
+add_library(twr_live_world live_run.cpp live_world.cpp realtime_world.cpp world_file.cpp world_link.cpp)
 target_include_directories(twr_live_world PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(twr_live_world PUBLIC twr_world twr_comm twr_cli twr_guard yaml-cpp)
+target_link_libraries(twr_live_world PUBLIC twr_world twr_protocol twr_comm twr_cli twr_guard yaml-cpp)
 twr_warnings(twr_live_world)
 
 add_executable(twr-sim sim_main.cpp)

@@ -2,6 +2,9 @@
 // The live world process: owns physics for every robot, publishes the roster and every
 // state over DDS, and steps either in lockstep with the robots or on the wall clock.
 //
+// The rules of both modes are one state machine, protocol/world_loop.hpp (docs/design.md
+// "The world's rules"); sim_world/live_run.hpp carries out its actions.
+//
 // Lockstep (docs/design.md "The lockstep protocol"): the roster is fixed before step 0,
 // and stepping starts once every endpoint has matched. State k goes to every robot; a
 // command answers it only if it carries state_seq k, duplicates are ignored. The world
@@ -17,12 +20,13 @@
 // reported, and the schedule is kept (no silent stretching).
 
 #include <cstdint>
-#include "core/latency.hpp"
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "comm/transport.hpp"
+#include "core/latency.hpp"
 #include "sim_world/offline.hpp"
 
 namespace twr::sim {
@@ -49,6 +53,9 @@ struct LiveConfig {
   double noise_psi_rad = 0.0;       ///< std dev of the published psi [rad]
   std::uint64_t seed = 1;           ///< for the noise
   bool progress = true;             ///< a progress line on stderr every few seconds
+  /// Polled by the world: true ends the run, stopped (twr-sim: after SIGINT/SIGTERM).
+  /// Empty: never.
+  std::function<bool()> stop_requested;
 };
 
 struct LiveSummary {
@@ -59,7 +66,8 @@ struct LiveSummary {
   std::uint64_t overruns = 0;       ///< real-time: steps started after their deadline
   double max_lateness_us = 0.0;     ///< real-time: worst step start after its deadline [us]
   std::uint64_t braking_steps = 0;  ///< real-time: robot-steps braked for a stale command
-  std::uint64_t cmd_drops = 0;      ///< commands dropped by the sample checks (never applied)
+  std::uint64_t cmd_drops = 0;      ///< commands dropped by the sample checks and the world's rules
+  std::size_t max_cmd_writers = 1;  ///< most writers heard at once on one robot's cmd topic
   /// Latency percentiles [us] and sample count.
   struct Percentiles {
     std::uint64_t n = 0;
@@ -70,7 +78,7 @@ struct LiveSummary {
   std::vector<std::uint64_t> late_per_robot;  ///< real-time, in roster order
   Proximity proximity;
   bool collision = false;
-  bool interrupted = false;         ///< SIGINT/SIGTERM
+  bool interrupted = false;         ///< stopped (LiveConfig::stop_requested)
 };
 
 /// Percentiles of a histogram, for a summary.

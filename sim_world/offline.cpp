@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "core/delayed_follower.hpp"
+#include "protocol/world_loop.hpp"
 
 namespace twr::sim {
 
@@ -103,31 +104,70 @@ Proximity run_offline(const Scenario& scenario, const core::ControllerSpec& cont
                                    scenario.leader_start_accel);
 
   const auto steps = static_cast<std::uint64_t>(std::floor(duration / options.dt + 1e-9));
-  std::vector<std::optional<core::Velocity>> commands(scenario.robots.size());
-  std::vector<std::optional<core::PostureError>> errors(scenario.robots.size());
+  // The lockstep world's rules (protocol/world_loop.hpp), with every answer in process:
+  // the same step rule and the same command -> velocity path as over DDS.
+  protocol::WorldLoopConfig rules;
+  rules.robots = scenario.robots.size();
+  rules.lockstep = true;
+  rules.steps = steps;
+  rules.dt = options.dt;
+  protocol::WorldLoop loop(rules);
+  std::vector<std::optional<core::Velocity>> applied(scenario.robots.size());
   Proximity proximity{std::numeric_limits<double>::infinity(), 0.0, -1, -1};
-  for (std::uint64_t k = 0;; ++k) {
+  bool states_out = false, done = false;
+  const auto carry_out = [&](const std::vector<protocol::Action>& actions) {
+    for (const protocol::Action& a : actions) {
+      if (a.kind == protocol::Action::kPublishStates) {
+        states_out = true;
+      } else if (a.kind == protocol::Action::kRecord) {
+        const auto states = world.states();
+        for (std::size_t i = 0; i < states.size(); ++i) {
+          sink(Row{world.time(), states[i].id, scenario.robots[i].target, states[i].pose, states[i].velocity,
+                   loop.plan()[i].error});
+        }
+        done = done || a.k == steps;  // steps 0: state 0 only
+      } else if (a.kind == protocol::Action::kStep) {
+        for (std::size_t i = 0; i < applied.size(); ++i) applied[i] = loop.plan()[i].velocity;
+        world.step(applied);
+      } else if (a.kind == protocol::Action::kEnd) {
+        done = true;
+      }
+    }
+  };
+  carry_out(loop.start(0));
+  while (!done) {
+    if (!states_out) throw std::logic_error("offline: the world's rules did not step");
+    states_out = false;
     const auto states = world.states();
     const double t = world.time();
+    const std::uint64_t k = loop.step();
     track_proximity(states, t, proximity);
     // Every robot answers state k from state k alone, as it does over DDS.
-    commands[0] = leader.at(t);
-    for (std::size_t i = 1; i < states.size(); ++i) {
-      const BodyState& ref = states[target[i]];
-      core::DelayedFollower& f = followers[i - 1];
-      f.receive_own({t, states[i].pose, states[i].velocity}, t, t);
-      f.receive_target({t, ref.pose, ref.velocity}, t, t);
-      const auto out = f.step(t);
-      errors[i] = out ? std::optional(out->error) : std::nullopt;
-      // No usable command: brake (the world treats zero as a stop).
-      commands[i] = out ? out->command : core::Velocity{};
+    for (std::size_t i = 0; i < states.size() && !done; ++i) {
+      protocol::Command c;
+      c.robot = i;
+      c.writer = i + 1;
+      c.seq = c.state_seq = k;
+      core::Velocity v;
+      if (i == 0) {
+        v = leader.at(t);
+      } else {
+        const BodyState& ref = states[target[i]];
+        core::DelayedFollower& f = followers[i - 1];
+        f.receive_own({t, states[i].pose, states[i].velocity}, t, t);
+        f.receive_target({t, ref.pose, ref.velocity}, t, t);
+        const auto out = f.step(t);
+        if (out) {
+          v = out->command;
+          c.error = out->error;
+        } else {
+          c.mode = protocol::Mode::kBrake;  // no usable command: brake
+        }
+      }
+      c.u = v.u;
+      c.r = v.r;
+      carry_out(loop.on_command(c));
     }
-    for (std::size_t i = 0; i < states.size(); ++i) {
-      sink(Row{t, states[i].id, scenario.robots[i].target, states[i].pose, states[i].velocity,
-               errors[i]});
-    }
-    if (k == steps) break;
-    world.step(commands);
   }
   return proximity;
 }

@@ -173,6 +173,7 @@ int run_live_command(const Flags& f, const twr::sim::Scenario& scenario) {
   c.noise_pos_m = f.noise_pos;
   c.noise_psi_rad = f.noise_psi;
   c.seed = f.seed;
+  c.stop_requested = [] { return twr::cli::shutdown_requested(); };  // SIGINT/SIGTERM
   std::fprintf(stderr, "twr-sim: %s, %zu robots, %s, dt %g s, %s, domain %d\n",
                scenario.name.c_str(), scenario.robots.size(),
                realtime ? ("real time at " + std::to_string(static_cast<int>(f.rate)) + " Hz").c_str()
@@ -203,8 +204,11 @@ int run_live_command(const Flags& f, const twr::sim::Scenario& scenario) {
                "N %llu\n", s.loop.p90, s.loop.p999, static_cast<unsigned long long>(s.loop.n),
                s.cmd_hop.p50, s.cmd_hop.p90, s.cmd_hop.p99, s.cmd_hop.p999, s.cmd_hop.max,
                static_cast<unsigned long long>(s.cmd_hop.n));
+  if (s.max_cmd_writers > 1) {
+    std::fprintf(stderr, "twr-sim: up to %zu writers at once on one robot's command topic\n", s.max_cmd_writers);
+  }
   if (s.cmd_drops > 0) {
-    std::fprintf(stderr, "twr-sim: %llu commands dropped by the sample checks (never applied)\n",
+    std::fprintf(stderr, "twr-sim: %llu commands dropped by the sample checks and the world's rules (never applied)\n",
                  static_cast<unsigned long long>(s.cmd_drops));
   }
   const int prox = report_proximity(s.proximity, c.robot_radius);

@@ -7,10 +7,10 @@
 #include <stdexcept>
 #include <thread>
 
-#include "cli/shutdown.hpp"
 #include "cli/text.hpp"
 #include "comm/clock.hpp"
 #include "comm/topics.hpp"
+#include "protocol/world_loop.hpp"
 
 namespace twr::sim {
 
@@ -50,29 +50,21 @@ WorldLink::WorldLink(const LiveConfig& c, bool lockstep, CommandSink sink)
   limits.check_stamps = c.transport.kind != comm::TransportKind::kUdpInterface;
   for (const ScenarioRobot& r : c.robots)
     guards_.emplace_back(static_cast<std::uint32_t>(r.id), limits);
-  accepted_ns_.assign(c.robots.size(), 0);
-  stale_after_ns_ = static_cast<std::int64_t>(c.cmd_timeout_s * 1e9);
   for (std::size_t i = 0; i < c.robots.size(); ++i) {
     const auto id = static_cast<std::uint32_t>(c.robots[i].id);
     states_.emplace_back(participant_, comm::state_topic(id), comm::kStateProfile);
     commands_.emplace_back(participant_, comm::cmd_topic(id), comm::kCmdProfile,
-                           comm::ReaderOptions{}, [this, sink, i](const twr::VelocityCommand& cmd) {
+                           comm::ReaderOptions{},
+                           [this, sink, i](const twr::VelocityCommand& cmd, const comm::SampleOrigin& from) {
                              const std::int64_t now = comm::monotonic_ns();
                              {
                                std::lock_guard lock(guards_mutex_);
-                               // After a command timeout the stream starts afresh: a
-                               // restarted robot process counts its seq from 0 again.
-                               if (!lockstep_ && accepted_ns_[i] != 0 &&
-                                   now - accepted_ns_[i] > stale_after_ns_) {
-                                 guards_[i].reset();
-                               }
-                               if (guards_[i].check(cmd, now).kind == guard::Verdict::kDrop) {
+                               if (guards_[i].check_fields(cmd, now).kind == guard::Verdict::kDrop) {
                                  last_dropped_ = i;
                                  return;
                                }
-                               accepted_ns_[i] = now;
                              }
-                             sink(i, cmd, now);
+                             sink(i, cmd, from.writer, now);
                            });
   }
 }
@@ -112,11 +104,22 @@ bool WorldLink::wait_for_discovery() {
   using Clock = std::chrono::steady_clock;
   const auto started = Clock::now();
   const auto deadline = started + std::chrono::duration<double>(config_.start_timeout_s);
+  std::map<int, std::size_t> index;
+  for (std::size_t i = 0; i < size(); ++i) index[config_.robots[i].id] = i;
   for (;;) {
     std::ostringstream missing;
+    std::vector<std::vector<std::string>> readers(size());
+    for (std::size_t i = 0; i < size(); ++i) readers[i] = states_[i].matched_participants();
     for (std::size_t i = 0; i < size(); ++i) {
-      if (commands_[i].matched() < 1) {
+      const ScenarioRobot& r = config_.robots[i];
+      const std::size_t target = r.target < 0 ? i : index.at(r.target);
+      const auto writers = commands_[i].matched_participants();
+      if (writers.empty()) {
         missing << "\n  " << robot_label(i) << ": no writer on " << commands_[i].topic();
+      } else if (!protocol::robot_matched(writers, readers[i], r.target < 0 ? nullptr : &readers[target])) {
+        missing << "\n  " << robot_label(i) << ": no participant both writes " << commands_[i].topic()
+                << " and reads " << states_[i].topic()
+                << (r.target < 0 ? std::string() : " and " + states_[target].topic());
       }
       if (states_[i].matched() < state_readers_[i]) {
         missing << "\n  " << robot_label(i) << ": " << states_[i].matched() << " of "
@@ -128,7 +131,7 @@ bool WorldLink::wait_for_discovery() {
       std::fprintf(stderr, "twr-sim: every endpoint matched after %.3f s\n", took);
       return true;
     }
-    if (cli::shutdown_requested()) return false;
+    if (stop_requested()) return false;
     if (Clock::now() > deadline) {
       throw std::runtime_error("discovery incomplete after " + cli::number_text(config_.start_timeout_s) +
                                " s on domain " + std::to_string(config_.domain) + ":" +
@@ -189,6 +192,12 @@ void WorldLink::publish_world_status(twr::WorldStatus& status) {
     guard::to_idl(all, commands_[last_dropped_].topic().c_str(), status.cmd_drops());
   }
   status_.write(status);
+}
+
+void WorldLink::count_rule_drop(std::size_t i, twr::DropReason reason, std::uint64_t seq) {
+  std::lock_guard lock(guards_mutex_);
+  guards_[i].count_drop(reason, seq, 0);
+  last_dropped_ = i;
 }
 
 std::uint64_t WorldLink::command_drops() const {

@@ -24,20 +24,30 @@ namespace twr::sim {
 class WorldLink {
  public:
   /// Called on the DDS listener thread for each command of robot index i that passed the
-  /// checks, with its CLOCK_MONOTONIC receive time [ns].
-  using CommandSink = std::function<void(std::size_t i, const twr::VelocityCommand&, std::int64_t)>;
+  /// field checks, with its writer's key and its CLOCK_MONOTONIC receive time [ns]. The
+  /// seq and answer rules are the WorldLoop's (protocol/world_loop.hpp).
+  using CommandSink =
+      std::function<void(std::size_t i, const twr::VelocityCommand&, std::uint64_t writer, std::int64_t)>;
 
   /// Creates every endpoint and opens the recording. Throws std::runtime_error naming
   /// what failed.
   WorldLink(const LiveConfig& config, bool lockstep, CommandSink sink);
+  bool stop_requested() const { return config_.stop_requested && config_.stop_requested(); }
   ~WorldLink();
 
   /// Publishes the roster in `state`, with `detail` (truncated to the IDL bound).
   void publish_roster(twr::RunState state, const std::string& detail);
-  /// Blocks until every state and command endpoint of every robot has matched. Returns
-  /// false on SIGINT/SIGTERM; throws std::runtime_error naming the missing endpoints on
-  /// timeout.
+  /// Blocks until every robot's endpoints have matched, per robot: one participant writes
+  /// its cmd topic and reads its state topic (a follower's also its target's), and every
+  /// state topic has its readers (1 + followers + monitors). Returns false once
+  /// LiveConfig::stop_requested says so; throws std::runtime_error naming the missing
+  /// endpoints on timeout.
   bool wait_for_discovery();
+  /// Writers matched on robot index i's cmd topic.
+  int cmd_writers(std::size_t i) const { return commands_[i].matched(); }
+  /// Counts a command of robot index i dropped by the world's rules (in the status).
+  void count_rule_drop(std::size_t i, twr::DropReason reason, std::uint64_t seq);
+  const std::string& cmd_topic(std::size_t i) const { return commands_[i].topic(); }
   /// Publishes every robot's state at step k (with the configured noise, if any).
   void publish_states(const World& world, std::uint64_t k);
   /// Publishes the last step's states again, unchanged (same noise, new stamps).
@@ -81,8 +91,6 @@ class WorldLink {
   std::vector<char> removed_;                 // robots that left (remove_robot)
   mutable std::mutex guards_mutex_;
   std::vector<guard::CommandGuard> guards_;  // per robot index; guards_mutex_
-  std::vector<std::int64_t> accepted_ns_;    // last accepted command received; guards_mutex_
-  std::int64_t stale_after_ns_ = 0;          // the command timeout
   std::size_t last_dropped_ = 0;             // index of the robot with the newest drop
   std::vector<comm::Reader<twr::VelocityCommand>> commands_;  // last: they call the sink
 };

@@ -8,7 +8,7 @@ twr_warnings(twr-injector)
 
 add_executable(twr_integration_test bad_input_test.cpp cli_test.cpp fault_test.cpp hosts_test.cpp impairment_test.cpp
   launch_files_test.cpp launcher_test.cpp lockstep_test.cpp monitor_test.cpp process_group.cpp realtime_test.cpp
-  secure_test.cpp capture_test.cpp)
+  secure_test.cpp capture_test.cpp world_rules_test.cpp)
 target_link_libraries(twr_integration_test PRIVATE twr_launch twr_plot twr_version nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(twr_integration_test PRIVATE
   TWR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
@@ -112,6 +112,15 @@ twr_integration_test_case(fault.sigterm_writes_hold
   Fault.ARobotStoppedBySigtermHoldsAtOnce 145 120 realtime)
 twr_integration_test_case(fault.slow_follower_stops
   Fault.AFollowerAtATenthOfAHertzStopsAtOnce 146 120 realtime)
+# The world's rules (protocol/world_loop.hpp): domains 160-164.
+twr_integration_test_case(fault.foreign_cmd_writer_locks_nothing
+  WorldRules.AForeignWriterOnARobotsCommandsLocksNothingOnceItStops 160 120 realtime)
+twr_integration_test_case(fault.lockstep_follower_restarted
+  WorldRules.LockstepFollowerKilledAndRestartedFinishes 161 180 realtime)
+twr_integration_test_case(world.two_cmd_writers_reported
+  WorldRules.TwoWritersOnOneRobotsCommandsAreReported 162 90 realtime)
+twr_integration_test_case(world.no_stand_in_for_a_missing_follower
+  WorldRules.NoReaderOrForeignWriterStandsInForAMissingFollower 163 90)
 # Bad input (issue 9): domains 170-189.
 twr_integration_test_case(bad_input.samples
   BadInput.CraftedSamplesAreDroppedCountedAndMoveNoRobot 170 120)

@@ -2,6 +2,7 @@
 // for robot --id every 10 ms for --duration seconds, whatever it receives, each
 // answering --state-seq (a marker the world's recording would show if the world
 // applied one), with the DDS flags of every process (--secure, --identity, ...).
+// --forge-from N makes the k-th command carry seq and state_seq N + k.
 // --kind state|status|roster|world writes one of those samples instead (to show an identity
 // may not); --read reads robot --id's commands instead of writing them.
 // Exit codes: 0 wrote (or read) for the whole duration; 1 error (e.g. the writer or
@@ -11,6 +12,7 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <optional>
 #include <thread>
 
 #include "cli/dds_flags.hpp"
@@ -48,6 +50,9 @@ int main(int argc, char** argv) {
   app.add_option("--id", id, "robot whose commands to write")->required();
   app.add_option("--duration", duration, "write for this long [s]")->capture_default_str();
   app.add_option("--state-seq", state_seq, "state seq every command claims to answer");
+  std::optional<std::uint64_t> forge_from;
+  app.add_option("--forge-from", forge_from,
+                 "the k-th command carries seq and state_seq N + k (a writer far ahead of the robot's)");
   app.add_option("--u", u, "forward speed [m/s]")->capture_default_str();
   app.add_option("--r", r, "yaw rate [rad/s]")->capture_default_str();
   std::string kind = "cmd";
@@ -117,7 +122,8 @@ int main(int argc, char** argv) {
     c.u(u);
     c.r(r);
     for (std::uint64_t seq = 0; std::chrono::steady_clock::now() < end; ++seq) {
-      c.seq(seq);
+      c.seq(forge_from ? *forge_from + seq : seq);
+      if (forge_from) c.state_seq(*forge_from + seq);
       c.stamp_ns(twr::comm::monotonic_ns());
       c.state_stamp_ns(c.stamp_ns());
       writer.write(c);

@@ -370,7 +370,7 @@ TEST(WorldLoop, BadConfigNamesTheField) {
 }
 
 TEST(RobotMatched, OneParticipantMustWriteTheCommandsAndReadTheStates) {
-  const ParticipantKey follower{1, 2, 3}, monitor{9, 9, 9}, leader{4, 5, 6};
+  const ParticipantKey follower = "010203", monitor = "090909", leader = "040506";
   // The follower's state reader alone, or a monitor's, matches nothing without the
   // robot's own command writer.
   EXPECT_FALSE(robot_matched({}, {monitor, follower}, nullptr));

@@ -1,0 +1,176 @@
+// The world's rules (protocol/world_loop.hpp) in multi-process convoys: a foreign writer
+// on a robot's command topic, a lockstep follower killed and restarted, two writers on
+// one topic reported. The foreign writer is twr_test_cmd_writer (a Fast DDS participant
+// of its own). Judged from the world's sim-time recording and its output, never from
+// sleeps.
+
+#include <signal.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <thread>
+
+#include "convoy_fixture.hpp"
+
+namespace twr::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+const std::vector<std::string> kUdp{"--transport", "udp-loopback"};
+
+std::vector<std::string> joined(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+// Sim time of the last complete row of a recording; -1 when it has none yet.
+double record_time(const std::filesystem::path& path) {
+  const std::string text = std::filesystem::exists(path) ? read_file(path) : std::string();
+  const std::size_t end = text.rfind('\n');
+  if (end == std::string::npos || end == 0) return -1.0;
+  const std::size_t start = text.rfind('\n', end - 1);
+  if (start == std::string::npos) return -1.0;  // the header only
+  return std::atof(text.c_str() + start + 1);
+}
+
+bool wait_for_record_time(const std::filesystem::path& path, double t, std::chrono::seconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (record_time(path) >= t) return true;
+    std::this_thread::sleep_for(20ms);
+  }
+  return false;
+}
+
+class WorldRules : public ConvoyTest {
+ protected:
+  void TearDown() override {
+    launch::remove_orphaned_segments(shm_before_);  // a SIGKILLed process's, if any
+    ConvoyTest::TearDown();
+  }
+};
+
+TEST_F(WorldRules, AForeignWriterOnARobotsCommandsLocksNothingOnceItStops) {
+  // A 200 Hz convoy (leader + 1 follower) over UDP; from sim t = 2 s a foreign writer
+  // sends robot 1's commands for 2 s with seq and state_seq 1,000,000 + k. They answer
+  // states the world has not published: dropped. Robot 1 moves with its follower's
+  // commands throughout, and is never braked once the foreign writer has stopped.
+  const auto dir = test_dir("world_rules_hijack");
+  const auto record = dir / "world.csv";
+  ProcessGroup g(dir);
+  start_convoy(g,
+               joined({"--scenario", "line", "--followers", "1", "--rate", "200", "--duration", "8",
+                       "--line-spacing", "1", "--record", record.string()},
+                      kUdp),
+               joined({"--profile", "circle", "--radius", "3"}, kUdp),
+               joined({"--controller", "2c", "--d0", "1"}, kUdp), 1);
+  ASSERT_TRUE(wait_for_record_time(record, 2.0, 60s)) << g.report();
+  g.start("foreign", with_domain(joined({TWR_TEST_CMD_WRITER_BIN, "--id", "1", "--duration", "2",
+                                         "--forge-from", "1000000", "--u", "0", "--r", "0"},
+                                        kUdp)));
+  ASSERT_TRUE(g.wait_for("foreign", 30s)) << g.report();
+  const double t_end = record_time(record);  // the world's sim time when it had stopped
+  ASSERT_TRUE(g.wait_all(60s)) << g.report();
+  ASSERT_EQ(g.exit_code("world"), 0) << g.report();
+  EXPECT_EQ(g.exit_code("foreign"), 0) << g.report();
+  EXPECT_NE(g.log("foreign").find("1 readers matched"), std::string::npos) << g.report();
+
+  const Record rec = parse_record(read_file(record));
+  const auto& r1 = rec.robots.at(1);
+  ASSERT_LT(t_end + 1.0, r1.back().t) << "the foreign writer stopped too late to judge";
+  std::size_t braked_during = 0, braked_after = 0;
+  for (const Sample& s : r1) {
+    ASSERT_LT(s.answered_seq, 1'000'000) << "a forged command was applied at t = " << s.t;
+    if (s.t > 1.0 && s.t <= t_end + 0.2) braked_during += s.braking;
+    if (s.t > t_end + 0.2) {
+      braked_after += s.braking;
+      EXPECT_FALSE(s.braking) << "robot 1 braked at t = " << s.t << " (foreign writer gone at " << t_end << ")";
+    }
+  }
+  std::printf("foreign writer gone at sim t = %.2f s; robot 1 braked %zu steps before, %zu after\n", t_end,
+              braked_during, braked_after);
+  EXPECT_GT(std::abs(r1.back().u), 0.5);  // tracking
+  EXPECT_NE(g.log("world").find("commands dropped"), std::string::npos) << g.log("world");
+}
+
+TEST_F(WorldRules, LockstepFollowerKilledAndRestartedFinishes) {
+  // Lockstep, leader + 2 followers over UDP. Follower 1 is SIGKILLed once the recording
+  // passes sim t = 2 s and started again: the world, stalled at its step, hears the new
+  // process (a new writer counting from seq 0) and the run finishes.
+  const auto dir = test_dir("world_rules_lockstep_restart");
+  const auto record = dir / "world.csv";
+  ProcessGroup g(dir);
+  start_convoy(g,
+               joined({"--lockstep", "--scenario", "line", "--followers", "2", "--dt", "0.01", "--duration",
+                       "15", "--line-spacing", "1", "--silence-timeout", "60", "--record", record.string()},
+                      kUdp),
+               joined({"--profile", "circle", "--radius", "3"}, kUdp),
+               joined({"--controller", "2c", "--d0", "1"}, kUdp), 2);
+  ASSERT_TRUE(wait_for_record_time(record, 2.0, 60s)) << g.report();
+  g.signal("follower-1", SIGKILL);
+  ASSERT_TRUE(g.wait_for("follower-1", 10s)) << g.report();
+  const double t_kill = record_time(record);
+  g.start("follower-1-again", with_domain(joined({TWR_FOLLOWER_BIN, "--id", "1", "--controller", "2c", "--d0", "1"},
+                                                 kUdp)));
+  ASSERT_TRUE(g.wait_all(120s)) << g.report();
+  ASSERT_EQ(g.exit_code("world"), 0) << g.report();
+  EXPECT_EQ(g.exit_code("leader"), 0) << g.report();
+  EXPECT_EQ(g.exit_code("follower-2"), 0) << g.report();
+  EXPECT_EQ(g.exit_code("follower-1-again"), 0) << g.report();
+  const Record rec = parse_record(read_file(record));
+  ASSERT_LT(t_kill, 14.0) << "the run had finished before the kill";
+  for (const auto& [id, r] : rec.robots) EXPECT_EQ(r.size(), 1501u) << "robot " << id;
+  std::printf("follower 1 killed at sim t = %.2f s, the restarted one answered to the end\n", t_kill);
+}
+
+TEST_F(WorldRules, TwoWritersOnOneRobotsCommandsAreReported) {
+  // A second writer on robot 1's command topic (plausible commands, state_seq 0) while
+  // its follower runs: the world says so on stderr.
+  const auto dir = test_dir("world_rules_two_writers");
+  const auto record = dir / "world.csv";
+  ProcessGroup g(dir);
+  start_convoy(g,
+               {"--scenario", "line", "--followers", "1", "--rate", "100", "--duration", "6", "--line-spacing", "1",
+                "--record", record.string()},
+               {"--profile", "circle", "--radius", "3"}, {"--controller", "2c", "--d0", "1"}, 1);
+  ASSERT_TRUE(wait_for_record_time(record, 1.0, 60s)) << g.report();
+  g.start("second", with_domain({TWR_TEST_CMD_WRITER_BIN, "--id", "1", "--duration", "1"}));
+  ASSERT_TRUE(g.wait_all(60s)) << g.report();
+  ASSERT_EQ(g.exit_code("world"), 0) << g.report();
+  EXPECT_NE(g.log("world").find("robot 1 (follower of 0): 2 writers on twr/1/cmd"), std::string::npos)
+      << g.log("world");
+  EXPECT_NE(g.log("world").find("up to 2 writers at once on one robot's command topic"), std::string::npos)
+      << g.log("world");
+}
+
+TEST_F(WorldRules, NoReaderOrForeignWriterStandsInForAMissingFollower) {
+  // Follower 2 is missing; a foreign writer writes its commands and a monitor reads every
+  // state topic, so each topic has the endpoint counts the world waits for. The world
+  // matches per robot (one participant writes twr/2/cmd and reads twr/2/state and
+  // twr/1/state): it never steps, and its discovery timeout names robot 2.
+  const auto dir = test_dir("world_rules_no_stand_in");
+  const auto record = dir / "world.csv";
+  ProcessGroup g(dir);
+  g.start("world", with_domain({TWR_SIM_BIN, "--scenario", "line", "--followers", "2", "--rate", "100",
+                                "--duration", "2", "--start-timeout", "8", "--record", record.string()}));
+  g.start("leader", with_domain({TWR_LEADER_BIN, "--profile", "circle", "--radius", "3"}));
+  g.start("follower-1", with_domain({TWR_FOLLOWER_BIN, "--id", "1", "--controller", "2c", "--d0", "1"}));
+  g.start("foreign", with_domain({TWR_TEST_CMD_WRITER_BIN, "--id", "2", "--duration", "30"}));
+  g.start("monitor", with_domain({TWR_MONITOR_BIN, "--headless", "--duration", "30"}));
+  ASSERT_TRUE(g.wait_for("world", 60s)) << g.report();
+  for (const char* name : {"leader", "follower-1", "foreign", "monitor"}) g.signal(name, SIGTERM);
+  ASSERT_TRUE(g.wait_all(30s)) << g.report();
+  EXPECT_EQ(g.exit_code("world"), 1) << g.report();
+  const std::string log = g.log("world");
+  EXPECT_NE(log.find("robot 2 (follower of 1): no participant both writes twr/2/cmd and reads twr/2/state and "
+                     "twr/1/state"),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(log.find("robot 1 (follower of 0): no"), std::string::npos) << log;
+  EXPECT_LT(record_time(record), 0.0) << "the world stepped";
+}
+
+}  // namespace
+}  // namespace twr::test
