@@ -15,7 +15,8 @@ std::string seconds_text(std::int64_t ns) {
 }
 
 void require(bool ok, const char* field, const std::string& value) {
-  if (!ok) throw std::invalid_argument(std::string("WorldLoopConfig.") + field + ": bad value " + value);
+  if (!ok)
+    throw std::invalid_argument(std::string("WorldLoopConfig.") + field + ": bad value " + value);
 }
 
 }  // namespace
@@ -40,7 +41,8 @@ void WorldLoopConfig::validate() const {
 WorldLoop::WorldLoop(WorldLoopConfig config) : c_(std::move(config)) {
   c_.validate();
   if (c_.labels.empty()) {
-    for (std::size_t i = 0; i < c_.robots; ++i) c_.labels.push_back("robot index " + std::to_string(i));
+    for (std::size_t i = 0; i < c_.robots; ++i)
+      c_.labels.push_back("robot index " + std::to_string(i));
   }
   period_ns_ = static_cast<std::int64_t>(std::llround(c_.dt * 1e9));
   writers_.resize(c_.robots);
@@ -104,12 +106,13 @@ void WorldLoop::end(EndCode code, std::string why) {
 // moves it, and a new writer (a restarted robot) starts its own.
 Verdict WorldLoop::accept_seq(const Command& c) {
   std::vector<WriterEntry>& ws = writers_[c.robot];
-  auto it = std::find_if(ws.begin(), ws.end(), [&](const WriterEntry& w) { return w.key == c.writer; });
+  auto it =
+      std::find_if(ws.begin(), ws.end(), [&](const WriterEntry& w) { return w.key == c.writer; });
   if (it == ws.end()) {
     if (ws.size() == kMaxWriters) {  // bounded: the least recently heard writer goes
-      ws.erase(std::min_element(ws.begin(), ws.end(), [](const WriterEntry& a, const WriterEntry& b) {
-        return a.heard_ns < b.heard_ns;
-      }));
+      ws.erase(std::min_element(
+          ws.begin(), ws.end(),
+          [](const WriterEntry& a, const WriterEntry& b) { return a.heard_ns < b.heard_ns; }));
     }
     ws.push_back({c.writer, c.seq, c.received_ns});
     return Verdict::kAnswer;
@@ -222,8 +225,9 @@ const std::vector<Action>& WorldLoop::tick(std::int64_t now) {
   if (c_.lockstep) {
     for (std::size_t i = 0; i < c_.robots; ++i) {
       if (!kept_[i] && now - std::max(heard_ns_[i], step_start_ns_) > c_.silence_ns) {
-        end(EndCode::kAborted, c_.labels[i] + " answered no state for " + seconds_text(c_.silence_ns) +
-                                   " s (step " + std::to_string(k_) + ")");
+        end(EndCode::kAborted, c_.labels[i] + " answered no state for " +
+                                   seconds_text(c_.silence_ns) + " s (step " + std::to_string(k_) +
+                                   ")");
         return out_;
       }
     }
@@ -246,7 +250,8 @@ const std::vector<Action>& WorldLoop::tick(std::int64_t now) {
     // tick came, which may be later).
     p.late = !cmd || cmd->state_seq != k_ || cmd->received_ns > due;
     p.braking = !cmd || now - cmd->received_ns > c_.cmd_timeout_ns;
-    if (!v.removed && c_.remove_after_ns > 0 && cmd && now - cmd->received_ns > c_.remove_after_ns) {
+    if (!v.removed && c_.remove_after_ns > 0 && cmd &&
+        now - cmd->received_ns > c_.remove_after_ns) {
       v.removed = true;
       emit(Action::kRemove, i);
       emit(Action::kPublishRoster, i);
@@ -277,7 +282,8 @@ bool robot_matched(const std::vector<ParticipantKey>& cmd_writers,
     return std::find(set.begin(), set.end(), p) != set.end();
   };
   for (const ParticipantKey& p : cmd_writers) {
-    if (has(own_state_readers, p) && (target_state_readers == nullptr || has(*target_state_readers, p))) {
+    if (has(own_state_readers, p) &&
+        (target_state_readers == nullptr || has(*target_state_readers, p))) {
       return true;
     }
   }

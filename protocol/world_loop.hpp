@@ -44,10 +44,10 @@ enum class Mode : std::uint8_t { kTrack, kBrake, kHold };
 
 /// A received command, as the adapter saw it (the IDL sample plus who wrote it and when).
 struct Command {
-  std::size_t robot = 0;       ///< roster index
-  std::uint64_t writer = 0;    ///< key of the writer (its publication GUID, hashed)
-  std::uint64_t seq = 0;       ///< the writer's counter
-  std::uint64_t state_seq = 0; ///< the state it answers
+  std::size_t robot = 0;        ///< roster index
+  std::uint64_t writer = 0;     ///< key of the writer (its publication GUID, hashed)
+  std::uint64_t seq = 0;        ///< the writer's counter
+  std::uint64_t state_seq = 0;  ///< the state it answers
   Mode mode = Mode::kTrack;
   double u = 0.0, r = 0.0;
   std::optional<core::PostureError> error;  ///< the error it acted on
@@ -61,8 +61,8 @@ struct WorldLoopConfig {
   std::size_t robots = 0;
   std::vector<std::string> labels;  ///< per robot, for messages ("robot 2 (follower of 1)")
   bool lockstep = true;
-  std::uint64_t steps = 0;  ///< run states 0..steps; 0 = until stopped
-  double dt = 0.001;        ///< sim time per step [s] (real time: the period)
+  std::uint64_t steps = 0;                    ///< run states 0..steps; 0 = until stopped
+  double dt = 0.001;                          ///< sim time per step [s] (real time: the period)
   std::int64_t resend_ns = 20'000'000;        ///< lockstep
   std::int64_t silence_ns = 5'000'000'000;    ///< lockstep
   std::int64_t cmd_timeout_ns = 500'000'000;  ///< real time

@@ -18,7 +18,8 @@ LiveConfig checked(LiveConfig c, bool lockstep) {
   if (c.robots.empty()) throw std::invalid_argument("the world has no robots");
   if (!lockstep) {
     if (!(c.rate_hz > 0.0) || !std::isfinite(c.rate_hz)) {
-      throw std::invalid_argument("rate must be finite and > 0 Hz (got " + std::to_string(c.rate_hz) + ")");
+      throw std::invalid_argument("rate must be finite and > 0 Hz (got " +
+                                  std::to_string(c.rate_hz) + ")");
     }
     c.dt = 1.0 / c.rate_hz;
   }
@@ -32,8 +33,9 @@ std::vector<RobotBody> bodies(const LiveConfig& c) {
 }
 
 std::string label(const ScenarioRobot& r) {
-  return r.target < 0 ? "robot " + std::to_string(r.id) + " (leader)"
-                      : "robot " + std::to_string(r.id) + " (follower of " + std::to_string(r.target) + ")";
+  return r.target < 0
+             ? "robot " + std::to_string(r.id) + " (leader)"
+             : "robot " + std::to_string(r.id) + " (follower of " + std::to_string(r.target) + ")";
 }
 
 protocol::WorldLoopConfig loop_config(const LiveConfig& c, bool lockstep) {
@@ -73,7 +75,8 @@ LiveRun::LiveRun(const LiveConfig& config, bool lockstep)
   status_.robots().resize(c_.robots.size());
   proximity_ = {std::numeric_limits<double>::infinity(), 0.0, -1, -1};
   link_ = std::make_unique<WorldLink>(
-      c_, lockstep, [this](std::size_t i, const twr::VelocityCommand& cmd, std::uint64_t writer, std::int64_t t) {
+      c_, lockstep,
+      [this](std::size_t i, const twr::VelocityCommand& cmd, std::uint64_t writer, std::int64_t t) {
         on_command(i, cmd, writer, t);
       });
 }
@@ -95,7 +98,8 @@ void LiveRun::start() {
   execute_locked(loop_.start(now), now);
 }
 
-void LiveRun::on_command(std::size_t i, const twr::VelocityCommand& cmd, std::uint64_t writer, std::int64_t now) {
+void LiveRun::on_command(std::size_t i, const twr::VelocityCommand& cmd, std::uint64_t writer,
+                         std::int64_t now) {
   protocol::Command c;
   c.robot = i;
   c.writer = writer;
@@ -118,9 +122,10 @@ void LiveRun::on_command(std::size_t i, const twr::VelocityCommand& cmd, std::ui
       break;
     case protocol::Verdict::kDropped:
       // A writer's seq went back, or it answered a state this world has not published.
-      link_->count_rule_drop(i, loop_.robot(i).drops_seq != backwards ? twr::DROP_SEQ_BACKWARDS
-                                                                       : twr::DROP_OUT_OF_LIMITS,
-                             cmd.seq());
+      link_->count_rule_drop(
+          i,
+          loop_.robot(i).drops_seq != backwards ? twr::DROP_SEQ_BACKWARDS : twr::DROP_OUT_OF_LIMITS,
+          cmd.seq());
       break;
     case protocol::Verdict::kIgnored:
       break;
@@ -186,9 +191,11 @@ void LiveRun::execute_locked(const std::vector<Action>& actions, std::int64_t no
         break;
       case Action::kWriters:
         max_writers_ = std::max(max_writers_, a.count);
-        std::fprintf(stderr, "twr-sim: %s: %zu writers on %s (%d matched): one robot's commands, more than one writer\n",
-                     link_->robot_label(a.robot).c_str(), a.count, link_->cmd_topic(a.robot).c_str(),
-                     link_->cmd_writers(a.robot));
+        std::fprintf(stderr,
+                     "twr-sim: %s: %zu writers on %s (%d matched): one robot's commands, more than "
+                     "one writer\n",
+                     link_->robot_label(a.robot).c_str(), a.count,
+                     link_->cmd_topic(a.robot).c_str(), link_->cmd_writers(a.robot));
         break;
       case Action::kEnd:
         ended_ = true;
@@ -234,7 +241,8 @@ void LiveRun::publish_status_locked(std::int64_t now) {
     s.loop_p50_us(loop_hist_.percentile(0.5));
     s.loop_p99_us(loop_hist_.percentile(0.99));
   } else {
-    for (std::size_t i = 0; i < c_.robots.size(); ++i) s.robots()[i].id(static_cast<std::uint32_t>(c_.robots[i].id));
+    for (std::size_t i = 0; i < c_.robots.size(); ++i)
+      s.robots()[i].id(static_cast<std::uint32_t>(c_.robots[i].id));
   }
   link_->publish_world_status(s);
 }
@@ -244,7 +252,8 @@ void LiveRun::progress_locked(std::int64_t now) {
   if (lockstep_) {
     const std::uint64_t k = loop_.step();
     std::fprintf(stderr, "twr-sim: step %llu%s, %.0f steps/s\n", static_cast<unsigned long long>(k),
-                 c_.steps ? (" of " + std::to_string(c_.steps)).c_str() : "", static_cast<double>(k) / wall);
+                 c_.steps ? (" of " + std::to_string(c_.steps)).c_str() : "",
+                 static_cast<double>(k) / wall);
   } else {
     std::fprintf(stderr, "twr-sim: t = %.1f s, %llu late steps, %llu overruns\n", world_.time(),
                  static_cast<unsigned long long>(loop_.late_steps()),
@@ -268,7 +277,8 @@ LiveSummary LiveRun::finish() {
     s.braking_steps = loop_.braking_steps();
     s.late_steps = lockstep_ ? 0 : loop_.late_steps();
     if (!lockstep_) {
-      for (std::size_t i = 0; i < c_.robots.size(); ++i) s.late_per_robot.push_back(loop_.robot(i).late_steps);
+      for (std::size_t i = 0; i < c_.robots.size(); ++i)
+        s.late_per_robot.push_back(loop_.robot(i).late_steps);
     }
     s.loop = percentiles(loop_hist_);
     s.cmd_hop = percentiles(cmd_hop_);

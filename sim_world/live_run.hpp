@@ -48,7 +48,8 @@ class LiveRun {
   LiveSummary finish();
 
  private:
-  void on_command(std::size_t i, const twr::VelocityCommand& cmd, std::uint64_t writer, std::int64_t now);
+  void on_command(std::size_t i, const twr::VelocityCommand& cmd, std::uint64_t writer,
+                  std::int64_t now);
   void execute_locked(const std::vector<protocol::Action>& actions, std::int64_t now);
   void publish_status_locked(std::int64_t now);
   void record_locked();

@@ -12,8 +12,8 @@
 namespace twr::sim {
 
 LiveSummary::Percentiles percentiles(const core::LatencyHistogram& h) {
-  return {h.count(), h.percentile(0.5), h.percentile(0.9), h.percentile(0.99), h.percentile(0.999),
-          h.max()};
+  return {h.count(),          h.percentile(0.5),   h.percentile(0.9),
+          h.percentile(0.99), h.percentile(0.999), h.max()};
 }
 
 LiveSummary run_lockstep_world(const LiveConfig& c) {

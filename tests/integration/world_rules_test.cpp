@@ -35,7 +35,8 @@ double record_time(const std::filesystem::path& path) {
   return std::atof(text.c_str() + start + 1);
 }
 
-bool wait_for_record_time(const std::filesystem::path& path, double t, std::chrono::seconds timeout) {
+bool wait_for_record_time(const std::filesystem::path& path, double t,
+                          std::chrono::seconds timeout) {
   const auto end = std::chrono::steady_clock::now() + timeout;
   while (std::chrono::steady_clock::now() < end) {
     if (record_time(path) >= t) return true;
@@ -86,13 +87,18 @@ TEST_F(WorldRules, AForeignWriterOnARobotsCommandsLocksNothingOnceItStops) {
     if (s.t > 1.0 && s.t <= t_end + 0.2) braked_during += s.braking;
     if (s.t > t_end + 0.2) {
       braked_after += s.braking;
-      EXPECT_FALSE(s.braking) << "robot 1 braked at t = " << s.t << " (foreign writer gone at " << t_end << ")";
+      EXPECT_FALSE(s.braking) << "robot 1 braked at t = " << s.t << " (foreign writer gone at "
+                              << t_end << ")";
     }
   }
-  std::printf("foreign writer gone at sim t = %.2f s; robot 1 braked %zu steps before, %zu after\n", t_end,
-              braked_during, braked_after);
+  std::printf("foreign writer gone at sim t = %.2f s; robot 1 braked %zu steps before, %zu after\n",
+              t_end, braked_during, braked_after);
   EXPECT_GT(std::abs(r1.back().u), 0.5);  // tracking
-  EXPECT_NE(g.log("world").find("commands dropped"), std::string::npos) << g.log("world");
+  const std::string log = g.log("world");
+  const std::size_t drops = log.find("commands dropped");
+  ASSERT_NE(drops, std::string::npos) << log;
+  std::printf("%s\n", log.substr(log.rfind('\n', drops) + 1, log.find('\n', drops) - log.rfind('\n', drops) - 1).c_str());
+  EXPECT_NE(log.find("robot 1 (follower of 0): 2 writers on twr/1/cmd"), std::string::npos) << log;
 }
 
 TEST_F(WorldRules, LockstepFollowerKilledAndRestartedFinishes) {
@@ -102,18 +108,20 @@ TEST_F(WorldRules, LockstepFollowerKilledAndRestartedFinishes) {
   const auto dir = test_dir("world_rules_lockstep_restart");
   const auto record = dir / "world.csv";
   ProcessGroup g(dir);
-  start_convoy(g,
-               joined({"--lockstep", "--scenario", "line", "--followers", "2", "--dt", "0.01", "--duration",
-                       "15", "--line-spacing", "1", "--silence-timeout", "60", "--record", record.string()},
-                      kUdp),
-               joined({"--profile", "circle", "--radius", "3"}, kUdp),
-               joined({"--controller", "2c", "--d0", "1"}, kUdp), 2);
+  start_convoy(
+      g,
+      joined({"--lockstep", "--scenario", "line", "--followers", "2", "--dt", "0.01", "--duration",
+              "15", "--line-spacing", "1", "--silence-timeout", "60", "--record", record.string()},
+             kUdp),
+      joined({"--profile", "circle", "--radius", "3"}, kUdp),
+      joined({"--controller", "2c", "--d0", "1"}, kUdp), 2);
   ASSERT_TRUE(wait_for_record_time(record, 2.0, 60s)) << g.report();
   g.signal("follower-1", SIGKILL);
   ASSERT_TRUE(g.wait_for("follower-1", 10s)) << g.report();
   const double t_kill = record_time(record);
-  g.start("follower-1-again", with_domain(joined({TWR_FOLLOWER_BIN, "--id", "1", "--controller", "2c", "--d0", "1"},
-                                                 kUdp)));
+  g.start("follower-1-again",
+          with_domain(
+              joined({TWR_FOLLOWER_BIN, "--id", "1", "--controller", "2c", "--d0", "1"}, kUdp)));
   ASSERT_TRUE(g.wait_all(120s)) << g.report();
   ASSERT_EQ(g.exit_code("world"), 0) << g.report();
   EXPECT_EQ(g.exit_code("leader"), 0) << g.report();
@@ -122,7 +130,8 @@ TEST_F(WorldRules, LockstepFollowerKilledAndRestartedFinishes) {
   const Record rec = parse_record(read_file(record));
   ASSERT_LT(t_kill, 14.0) << "the run had finished before the kill";
   for (const auto& [id, r] : rec.robots) EXPECT_EQ(r.size(), 1501u) << "robot " << id;
-  std::printf("follower 1 killed at sim t = %.2f s, the restarted one answered to the end\n", t_kill);
+  std::printf("follower 1 killed at sim t = %.2f s, the restarted one answered to the end\n",
+              t_kill);
 }
 
 TEST_F(WorldRules, TwoWritersOnOneRobotsCommandsAreReported) {
@@ -132,16 +141,18 @@ TEST_F(WorldRules, TwoWritersOnOneRobotsCommandsAreReported) {
   const auto record = dir / "world.csv";
   ProcessGroup g(dir);
   start_convoy(g,
-               {"--scenario", "line", "--followers", "1", "--rate", "100", "--duration", "6", "--line-spacing", "1",
-                "--record", record.string()},
+               {"--scenario", "line", "--followers", "1", "--rate", "100", "--duration", "6",
+                "--line-spacing", "1", "--record", record.string()},
                {"--profile", "circle", "--radius", "3"}, {"--controller", "2c", "--d0", "1"}, 1);
   ASSERT_TRUE(wait_for_record_time(record, 1.0, 60s)) << g.report();
   g.start("second", with_domain({TWR_TEST_CMD_WRITER_BIN, "--id", "1", "--duration", "1"}));
   ASSERT_TRUE(g.wait_all(60s)) << g.report();
   ASSERT_EQ(g.exit_code("world"), 0) << g.report();
-  EXPECT_NE(g.log("world").find("robot 1 (follower of 0): 2 writers on twr/1/cmd"), std::string::npos)
+  EXPECT_NE(g.log("world").find("robot 1 (follower of 0): 2 writers on twr/1/cmd"),
+            std::string::npos)
       << g.log("world");
-  EXPECT_NE(g.log("world").find("up to 2 writers at once on one robot's command topic"), std::string::npos)
+  EXPECT_NE(g.log("world").find("up to 2 writers at once on one robot's command topic"),
+            std::string::npos)
       << g.log("world");
 }
 
@@ -153,10 +164,12 @@ TEST_F(WorldRules, NoReaderOrForeignWriterStandsInForAMissingFollower) {
   const auto dir = test_dir("world_rules_no_stand_in");
   const auto record = dir / "world.csv";
   ProcessGroup g(dir);
-  g.start("world", with_domain({TWR_SIM_BIN, "--scenario", "line", "--followers", "2", "--rate", "100",
-                                "--duration", "2", "--start-timeout", "8", "--record", record.string()}));
+  g.start("world",
+          with_domain({TWR_SIM_BIN, "--scenario", "line", "--followers", "2", "--rate", "100",
+                       "--duration", "2", "--start-timeout", "8", "--record", record.string()}));
   g.start("leader", with_domain({TWR_LEADER_BIN, "--profile", "circle", "--radius", "3"}));
-  g.start("follower-1", with_domain({TWR_FOLLOWER_BIN, "--id", "1", "--controller", "2c", "--d0", "1"}));
+  g.start("follower-1",
+          with_domain({TWR_FOLLOWER_BIN, "--id", "1", "--controller", "2c", "--d0", "1"}));
   g.start("foreign", with_domain({TWR_TEST_CMD_WRITER_BIN, "--id", "2", "--duration", "30"}));
   g.start("monitor", with_domain({TWR_MONITOR_BIN, "--headless", "--duration", "30"}));
   ASSERT_TRUE(g.wait_for("world", 60s)) << g.report();
@@ -164,9 +177,11 @@ TEST_F(WorldRules, NoReaderOrForeignWriterStandsInForAMissingFollower) {
   ASSERT_TRUE(g.wait_all(30s)) << g.report();
   EXPECT_EQ(g.exit_code("world"), 1) << g.report();
   const std::string log = g.log("world");
-  EXPECT_NE(log.find("robot 2 (follower of 1): no participant both writes twr/2/cmd and reads twr/2/state and "
-                     "twr/1/state"),
-            std::string::npos)
+  EXPECT_NE(
+      log.find(
+          "robot 2 (follower of 1): no participant both writes twr/2/cmd and reads twr/2/state and "
+          "twr/1/state"),
+      std::string::npos)
       << log;
   EXPECT_EQ(log.find("robot 1 (follower of 0): no"), std::string::npos) << log;
   EXPECT_LT(record_time(record), 0.0) << "the world stepped";

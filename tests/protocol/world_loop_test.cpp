@@ -297,7 +297,8 @@ TEST(WorldLoop, HoldIsAnAnswerAndMeansZero) {
   }
   std::uint64_t seq = 100;
   for (int k = 51; k <= 300; ++k) {
-    if (k % 40 == 0) loop.on_command(cmd(0, 1, seq++, 0, k * 10 * kMs - kMs, Mode::kHold, 1.5, 0.4));
+    if (k % 40 == 0)
+      loop.on_command(cmd(0, 1, seq++, 0, k * 10 * kMs - kMs, Mode::kHold, 1.5, 0.4));
     ASSERT_FALSE(has(loop.tick(k * 10 * kMs), Action::kRemove)) << k;
     if (k > 80) {
       EXPECT_FALSE(loop.plan()[0].braking) << k;
