@@ -36,6 +36,7 @@ void WorldLoopConfig::validate() const {
   require(cmd_timeout_ns > 0, "cmd_timeout_ns", std::to_string(cmd_timeout_ns));
   require(remove_after_ns >= 0, "remove_after_ns", std::to_string(remove_after_ns));
   require(writer_window_ns > 0, "writer_window_ns", std::to_string(writer_window_ns));
+  require(takeover_ns > 0, "takeover_ns", std::to_string(takeover_ns));
 }
 
 WorldLoop::WorldLoop(WorldLoopConfig config) : c_(std::move(config)) {
@@ -48,6 +49,7 @@ WorldLoop::WorldLoop(WorldLoopConfig config) : c_(std::move(config)) {
   writers_.resize(c_.robots);
   reported_writers_.assign(c_.robots, 1);
   kept_.resize(c_.robots);
+  primary_.resize(c_.robots);
   heard_ns_.assign(c_.robots, 0);
   plan_.resize(c_.robots);
   view_.resize(c_.robots);
@@ -119,6 +121,7 @@ Verdict WorldLoop::accept_seq(const Command& c) {
   }
   if (c.seq < it->last_seq) {
     ++view_[c.robot].drops_seq;
+    drop_ = Drop::kSeqBackwards;
     return Verdict::kDropped;
   }
   it->heard_ns = c.received_ns;
@@ -140,6 +143,7 @@ void WorldLoop::count_writers(std::size_t i, std::int64_t now) {
 const std::vector<Action>& WorldLoop::on_command(const Command& c) {
   out_.clear();
   verdict_ = Verdict::kIgnored;
+  drop_ = Drop::kNone;
   if (!started_ || ended_) return out_;
   if (c.robot >= c_.robots) {
     verdict_ = Verdict::kDropped;
@@ -150,17 +154,42 @@ const std::vector<Action>& WorldLoop::on_command(const Command& c) {
   if (verdict_ == Verdict::kDropped) return out_;
   if (c.state_seq > k_) {  // answers a state this world has not published: no answer
     ++view_[c.robot].drops_unpublished;
+    drop_ = Drop::kUnpublished;
     verdict_ = Verdict::kDropped;
     return out_;
   }
+  if (verdict_ == Verdict::kIgnored) {  // a repeat
+    if (primary_[c.robot] == c.writer) heard_ns_[c.robot] = c.received_ns;
+    return out_;
+  }
+  if (other_writer_while_robot_lives(c)) return out_;
   heard_ns_[c.robot] = c.received_ns;
-  if (verdict_ == Verdict::kIgnored) return out_;  // a repeat
   if (c_.lockstep) {
     lockstep_answer(c);
   } else {
     realtime_offer(c);
   }
+  if (verdict_ == Verdict::kAnswer || verdict_ == Verdict::kKept) primary_[c.robot] = c.writer;
   return out_;
+}
+
+// A writer that is not the robot's, while the robot's writer lives: not used; at or
+// below the robot writer's seq it is dropped as the per-robot seq rule would.
+bool WorldLoop::other_writer_while_robot_lives(const Command& c) {
+  const std::optional<std::uint64_t>& primary = primary_[c.robot];
+  if (!primary || *primary == c.writer) return false;
+  const std::vector<WriterEntry>& ws = writers_[c.robot];
+  const auto it =
+      std::find_if(ws.begin(), ws.end(), [&](const WriterEntry& w) { return w.key == *primary; });
+  if (it == ws.end() || c.received_ns - it->heard_ns > c_.takeover_ns)
+    return false;  // silent: take over
+  verdict_ = Verdict::kIgnored;
+  if (c.seq <= it->last_seq) {
+    ++view_[c.robot].drops_seq;
+    drop_ = c.seq == it->last_seq ? Drop::kSeqRepeated : Drop::kSeqBackwards;
+    verdict_ = Verdict::kDropped;
+  }
+  return true;
 }
 
 void WorldLoop::lockstep_answer(const Command& c) {

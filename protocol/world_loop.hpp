@@ -14,8 +14,12 @@
 // The command acceptance rule (both modes):
 //   - seq is counted per writer (the sample's writer key): a writer's command with a
 //     lower seq than that writer's last is dropped, an equal one is a repeat (ignored).
-//     A new writer (a restarted robot counts from seq 0 again) is heard at once; no
-//     writer's samples touch another's counter, so no single sample locks a stream;
+//     No writer's samples touch another's counter, so no single sample locks a stream;
+//   - the robot's writer is the one whose commands were last used. Another writer's are
+//     not used while it lives (heard within takeover_ns); with a seq at or below the
+//     robot writer's they are dropped as the old per-robot seq rule would. Once the
+//     robot's writer is silent that long, another takes over (a restarted robot, which
+//     counts from seq 0 again);
 //   - a command answering a state the world has not published (state_seq beyond the
 //     current step) is no answer: dropped and counted;
 //   - a HOLD is an answer (the robot's newest word); HOLD and BRAKE mean zero speed,
@@ -69,6 +73,9 @@ struct WorldLoopConfig {
   std::int64_t remove_after_ns = 0;           ///< real time; 0: never
   /// A writer counts as one of a robot's writers while heard within this window.
   std::int64_t writer_window_ns = 1'000'000'000;
+  /// Another writer's commands are taken only once the robot's writer (the one whose
+  /// commands were last used) has been silent this long.
+  std::int64_t takeover_ns = 500'000'000;
   /// Throws std::invalid_argument naming the field and the value.
   void validate() const;
 };
@@ -116,6 +123,14 @@ struct RobotView {
   bool removed = false;
 };
 
+/// Why the last command was dropped.
+enum class Drop : std::uint8_t {
+  kNone,
+  kSeqRepeated,   ///< another writer's, while the robot's own lives, at the same seq as the robot's
+  kSeqBackwards,  ///< below the writer's own last seq, or (another writer's) below the robot's
+  kUnpublished,   ///< answers a state the world has not published
+};
+
 enum class Verdict : std::uint8_t {
   kAnswer,   ///< a first answer to a state, kept (lockstep: this step's answer)
   kKept,     ///< kept, not a first answer (real time: a newer word for a state already answered)
@@ -138,6 +153,7 @@ class WorldLoop {
   const std::vector<Action>& stop(std::int64_t now);
 
   Verdict verdict() const noexcept { return verdict_; }
+  Drop drop() const noexcept { return drop_; }
   /// The step whose states are published.
   std::uint64_t step() const noexcept { return k_; }
   bool started() const noexcept { return started_; }
@@ -165,6 +181,7 @@ class WorldLoop {
   };
   Action& emit(Action::Kind kind, std::size_t robot = 0);
   Verdict accept_seq(const Command& c);
+  bool other_writer_while_robot_lives(const Command& c);
   void count_writers(std::size_t i, std::int64_t now);
   void lockstep_answer(const Command& c);
   void realtime_offer(const Command& c);
@@ -175,6 +192,8 @@ class WorldLoop {
   WorldLoopConfig c_;
   std::vector<Action> out_;
   Verdict verdict_ = Verdict::kIgnored;
+  Drop drop_ = Drop::kNone;
+  std::vector<std::optional<std::uint64_t>> primary_;  // per robot: the writer last used
   bool started_ = false, ended_ = false;
   std::uint64_t k_ = 0;
   std::int64_t t0_ = 0, period_ns_ = 0, last_send_ns_ = 0, step_start_ns_ = 0;

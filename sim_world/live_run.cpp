@@ -48,6 +48,7 @@ protocol::WorldLoopConfig loop_config(const LiveConfig& c, bool lockstep) {
   w.resend_ns = to_ns(c.resend_period_s);
   w.silence_ns = to_ns(c.silence_timeout_s);
   w.cmd_timeout_ns = to_ns(c.cmd_timeout_s);
+  w.takeover_ns = to_ns(c.cmd_timeout_s);  // another writer takes over a robot silent that long
   w.remove_after_ns = to_ns(c.remove_after_s);
   return w;
 }
@@ -111,7 +112,6 @@ void LiveRun::on_command(std::size_t i, const twr::VelocityCommand& cmd, std::ui
   if (cmd.has_error()) c.error = core::PostureError{cmd.x_e(), cmd.y_e(), cmd.psi_e()};
   c.received_ns = now;
   std::lock_guard lock(mutex_);
-  const std::uint64_t backwards = i < loop_.size() ? loop_.robot(i).drops_seq : 0;
   const auto& actions = loop_.on_command(c);
   switch (loop_.verdict()) {
     case protocol::Verdict::kAnswer:
@@ -121,11 +121,14 @@ void LiveRun::on_command(std::size_t i, const twr::VelocityCommand& cmd, std::ui
       cmd_hop_.add(static_cast<double>(now - cmd.stamp_ns()) * 1e-3);
       break;
     case protocol::Verdict::kDropped:
-      // A writer's seq went back, or it answered a state this world has not published.
-      link_->count_rule_drop(
-          i,
-          loop_.robot(i).drops_seq != backwards ? twr::DROP_SEQ_BACKWARDS : twr::DROP_OUT_OF_LIMITS,
-          cmd.seq());
+      // A writer's seq went back, another writer's is behind the robot's, or it answered
+      // a state this world has not published.
+      link_->count_rule_drop(i,
+                             loop_.drop() == protocol::Drop::kSeqRepeated ? twr::DROP_SEQ_REPEATED
+                             : loop_.drop() == protocol::Drop::kSeqBackwards
+                                 ? twr::DROP_SEQ_BACKWARDS
+                                 : twr::DROP_OUT_OF_LIMITS,
+                             cmd.seq());
       break;
     case protocol::Verdict::kIgnored:
       break;

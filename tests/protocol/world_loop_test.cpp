@@ -144,18 +144,44 @@ TEST(WorldLoop, LockstepSilentRobotAbortsNamed) {
 
 TEST(WorldLoop, LockstepRestartedWriterIsHeard) {
   // A follower killed and restarted: the new process is a new writer counting from seq
-  // 0. Its answers are heard (the old rule kept one seq per robot and ignored them).
+  // 0. Once the old writer has been silent for the takeover time (0.5 s) its answers are
+  // taken (the old rule kept one seq per robot and ignored them: the run aborted).
   WorldLoop loop(lockstep_config(2));
   loop.start(0);
   for (int k = 0; k < 50; ++k) answer_step(loop, k * kMs);
   ASSERT_EQ(loop.step(), 50u);
   loop.on_command(cmd(0, 100, 50, 50, 60 * kMs));
-  loop.on_command(cmd(1, 999, 0, 50, 61 * kMs));  // the restarted robot 1, seq 0
+  loop.on_command(cmd(1, 999, 0, 50, 61 * kMs));  // the old writer was heard 12 ms ago
+  EXPECT_NE(loop.verdict(), Verdict::kAnswer);
+  EXPECT_EQ(loop.step(), 50u);
+  loop.on_command(cmd(1, 999, 1, 50, 560 * kMs));  // 511 ms: the new process takes over
   EXPECT_EQ(loop.verdict(), Verdict::kAnswer);
   EXPECT_EQ(loop.step(), 51u);
-  loop.on_command(cmd(0, 100, 51, 51, 62 * kMs));
-  loop.on_command(cmd(1, 999, 1, 51, 63 * kMs));
+  loop.on_command(cmd(0, 100, 51, 51, 562 * kMs));
+  loop.on_command(cmd(1, 999, 2, 51, 563 * kMs));
   EXPECT_EQ(loop.step(), 52u);
+  // The old writer, were it to come back, is now the other one.
+  loop.on_command(cmd(1, 101, 50, 52, 564 * kMs));
+  EXPECT_NE(loop.verdict(), Verdict::kAnswer);
+}
+
+TEST(WorldLoop, AnotherWritersCommandsAreNotUsedWhileTheRobotsOwnLives) {
+  // An injector copying robot 0's commands: the same seq with other content, a lower
+  // seq (dropped and counted, as the per-robot seq rule did), and a higher seq with a
+  // plausible state_seq (not used). The robot's own commands move it.
+  WorldLoop loop(realtime_config(1));
+  loop.start(0);
+  loop.on_command(cmd(0, 1, 10, 0, kMs, Mode::kTrack, 1.0, 0.0));
+  loop.on_command(cmd(0, 2, 10, 0, 2 * kMs, Mode::kTrack, 3.0, 0.0));
+  EXPECT_EQ(loop.verdict(), Verdict::kDropped);
+  EXPECT_EQ(loop.drop(), Drop::kSeqRepeated);
+  loop.on_command(cmd(0, 3, 9, 0, 3 * kMs, Mode::kTrack, 3.0, 0.0));
+  EXPECT_EQ(loop.drop(), Drop::kSeqBackwards);
+  loop.on_command(cmd(0, 4, 11, 0, 4 * kMs, Mode::kTrack, 3.0, 0.0));
+  EXPECT_EQ(loop.verdict(), Verdict::kIgnored);
+  loop.tick(10 * kMs);
+  EXPECT_EQ(loop.plan()[0].velocity.u, 1.0);
+  EXPECT_EQ(loop.robot(0).drops_seq, 2u);
 }
 
 TEST(WorldLoop, ForgedFutureStateSeqIsDroppedAndLocksNothing) {
@@ -196,12 +222,13 @@ TEST(WorldLoop, SeqIsCountedPerWriter) {
   loop.start(0);
   loop.on_command(cmd(0, 1, 1'000'000, 0, kMs));  // a huge seq from one writer...
   EXPECT_EQ(loop.verdict(), Verdict::kAnswer);
-  loop.on_command(cmd(0, 2, 5, 0, 2 * kMs));  // ...does not hold back another's
+  loop.on_command(cmd(0, 2, 5, 0, 600 * kMs));  // ...does not hold back another's once it is silent
   EXPECT_NE(loop.verdict(), Verdict::kDropped);
-  loop.on_command(cmd(0, 2, 4, 0, 3 * kMs));  // but a writer's own seq must not go back
+  loop.on_command(cmd(0, 2, 4, 0, 601 * kMs));  // but a writer's own seq must not go back
   EXPECT_EQ(loop.verdict(), Verdict::kDropped);
+  EXPECT_EQ(loop.drop(), Drop::kSeqBackwards);
   EXPECT_EQ(loop.robot(0).drops_seq, 1u);
-  loop.on_command(cmd(0, 2, 5, 0, 4 * kMs));  // and the same seq again is a repeat
+  loop.on_command(cmd(0, 2, 5, 0, 602 * kMs));  // and the same seq again is a repeat
   EXPECT_EQ(loop.verdict(), Verdict::kIgnored);
 }
 
