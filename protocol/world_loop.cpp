@@ -124,8 +124,9 @@ Verdict WorldLoop::accept_seq(const Command& c) {
     drop_ = Drop::kSeqBackwards;
     return Verdict::kDropped;
   }
+  // An equal seq is a repeat (the same answer again): it goes on to the step rules, which
+  // ignore a duplicate answer; another writer's repeat may take over a silent robot.
   it->heard_ns = c.received_ns;
-  if (c.seq == it->last_seq) return Verdict::kIgnored;  // a repeat of the same sample
   it->last_seq = c.seq;
   return Verdict::kAnswer;
 }
@@ -156,10 +157,6 @@ const std::vector<Action>& WorldLoop::on_command(const Command& c) {
     ++view_[c.robot].drops_unpublished;
     drop_ = Drop::kUnpublished;
     verdict_ = Verdict::kDropped;
-    return out_;
-  }
-  if (verdict_ == Verdict::kIgnored) {  // a repeat
-    if (primary_[c.robot] == c.writer) heard_ns_[c.robot] = c.received_ns;
     return out_;
   }
   if (other_writer_while_robot_lives(c)) return out_;

@@ -13,7 +13,8 @@
 //
 // The command acceptance rule (both modes):
 //   - seq is counted per writer (the sample's writer key): a writer's command with a
-//     lower seq than that writer's last is dropped, an equal one is a repeat (ignored).
+//     lower seq than that writer's last is dropped (an equal one is a repeat: the step
+//     rules ignore a duplicate answer).
 //     No writer's samples touch another's counter, so no single sample locks a stream;
 //   - the robot's writer is the one whose commands were last used. Another writer's are
 //     not used while it lives (heard within takeover_ns); with a seq at or below the

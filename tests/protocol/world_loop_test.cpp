@@ -154,11 +154,11 @@ TEST(WorldLoop, LockstepRestartedWriterIsHeard) {
   loop.on_command(cmd(1, 999, 0, 50, 61 * kMs));  // the old writer was heard 12 ms ago
   EXPECT_NE(loop.verdict(), Verdict::kAnswer);
   EXPECT_EQ(loop.step(), 50u);
-  loop.on_command(cmd(1, 999, 1, 50, 560 * kMs));  // 511 ms: the new process takes over
+  loop.on_command(cmd(1, 999, 0, 50, 560 * kMs));  // the same answer again, 511 ms on: taken
   EXPECT_EQ(loop.verdict(), Verdict::kAnswer);
   EXPECT_EQ(loop.step(), 51u);
   loop.on_command(cmd(0, 100, 51, 51, 562 * kMs));
-  loop.on_command(cmd(1, 999, 2, 51, 563 * kMs));
+  loop.on_command(cmd(1, 999, 1, 51, 563 * kMs));
   EXPECT_EQ(loop.step(), 52u);
   // The old writer, were it to come back, is now the other one.
   loop.on_command(cmd(1, 101, 50, 52, 564 * kMs));
@@ -228,8 +228,8 @@ TEST(WorldLoop, SeqIsCountedPerWriter) {
   EXPECT_EQ(loop.verdict(), Verdict::kDropped);
   EXPECT_EQ(loop.drop(), Drop::kSeqBackwards);
   EXPECT_EQ(loop.robot(0).drops_seq, 1u);
-  loop.on_command(cmd(0, 2, 5, 0, 602 * kMs));  // and the same seq again is a repeat
-  EXPECT_EQ(loop.verdict(), Verdict::kIgnored);
+  loop.on_command(cmd(0, 2, 5, 0, 602 * kMs));  // and the same seq again is a repeat, kept
+  EXPECT_EQ(loop.verdict(), Verdict::kKept);
 }
 
 TEST(WorldLoop, ASecondWriterIsReported) {
