@@ -45,7 +45,8 @@ struct LiveConfig {
   double silence_timeout_s = 5.0;   ///< lockstep: a robot answering nothing this long aborts [s]
   double resend_period_s = 0.02;    ///< lockstep: re-send state k if answers are missing [s]
   double rate_hz = 200.0;           ///< real-time step rate [Hz]
-  double cmd_timeout_s = 0.5;       ///< real-time: older commands brake the robot [s]
+  double cmd_timeout_s = 0.5;       ///< real-time: older commands brake the robot; both modes: another
+                                    ///< writer takes over a robot whose writer is silent this long [s]
   /// Real time: a robot whose commands have stopped for this long leaves the world
   /// (WorldLink::remove_robot) [s]; 0: never.
   double remove_after_s = 0.0;
