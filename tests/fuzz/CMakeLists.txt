@@ -43,9 +43,9 @@ set(fuzz_sources_world_file ${S}/sim_world/world_file.cpp)
 set(fuzz_sources_waypoints ${S}/cli/convoy_flags.cpp)
 set(fuzz_sources_samples ${S}/guard/sample_guard.cpp ${PROJECT_BINARY_DIR}/idl/gen/twr.cxx)
 set(fuzz_libs_launch_config -lyaml-cpp)
-set(fuzz_libs_world_file $<TARGET_FILE:twr_world> $<TARGET_FILE:twr_core> -lyaml-cpp)
+set(fuzz_libs_world_file $<TARGET_FILE:twr_world> $<TARGET_FILE:twr_protocol> $<TARGET_FILE:twr_core> -lyaml-cpp)
 set(fuzz_libs_waypoints $<TARGET_FILE:twr_core> -lyaml-cpp)
-set(fuzz_libs_samples $<TARGET_FILE:twr_world> $<TARGET_FILE:twr_core> -lfastcdr)
+set(fuzz_libs_samples $<TARGET_FILE:twr_world> $<TARGET_FILE:twr_protocol> $<TARGET_FILE:twr_core> -lfastcdr)
 
 set(fuzzers)
 foreach(t ${fuzz_targets})
@@ -55,7 +55,7 @@ foreach(t ${fuzz_targets})
     COMMAND ${TWR_CLANGXX} -std=c++20 -g -O1 -fsanitize=fuzzer,address -I${S} -I${CMAKE_CURRENT_SOURCE_DIR}
             -isystem ${PROJECT_BINARY_DIR}/idl/gen -isystem ${EIGEN3_INCLUDE_DIRS}
             ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${t}.cpp ${fuzz_sources_${t}} ${fuzz_libs_${t}} -o ${out}
-    DEPENDS fuzz_${t}.cpp yaml_file.hpp ${fuzz_sources_${t}} twr_world twr_core twr_idl
+    DEPENDS fuzz_${t}.cpp yaml_file.hpp ${fuzz_sources_${t}} twr_world twr_protocol twr_core twr_idl
     COMMENT "clang++ libFuzzer: twr_fuzz_${t}"
     VERBATIM)
   list(APPEND fuzzers ${out})
