@@ -97,7 +97,9 @@ TEST_F(WorldRules, AForeignWriterOnARobotsCommandsLocksNothingOnceItStops) {
   const std::string log = g.log("world");
   const std::size_t drops = log.find("commands dropped");
   ASSERT_NE(drops, std::string::npos) << log;
-  std::printf("%s\n", log.substr(log.rfind('\n', drops) + 1, log.find('\n', drops) - log.rfind('\n', drops) - 1).c_str());
+  std::printf("%s\n", log.substr(log.rfind('\n', drops) + 1,
+                                 log.find('\n', drops) - log.rfind('\n', drops) - 1)
+                          .c_str());
   EXPECT_NE(log.find("robot 1 (follower of 0): 2 writers on twr/1/cmd"), std::string::npos) << log;
 }
 
@@ -141,13 +143,16 @@ TEST_F(WorldRules, TwoWritersOnOneRobotsCommandsAreReported) {
   const auto record = dir / "world.csv";
   ProcessGroup g(dir);
   start_convoy(g,
-               {"--scenario", "line", "--followers", "1", "--rate", "100", "--duration", "6",
+               {"--scenario", "line", "--followers", "1", "--rate", "100", "--duration", "8",
                 "--line-spacing", "1", "--record", record.string()},
                {"--profile", "circle", "--radius", "3"}, {"--controller", "2c", "--d0", "1"}, 1);
   ASSERT_TRUE(wait_for_record_time(record, 1.0, 60s)) << g.report();
-  g.start("second", with_domain({TWR_TEST_CMD_WRITER_BIN, "--id", "1", "--duration", "1"}));
+  // 3 s: long enough to match the world's reader on a loaded machine (samples written
+  // before the match are lost).
+  g.start("second", with_domain({TWR_TEST_CMD_WRITER_BIN, "--id", "1", "--duration", "3"}));
   ASSERT_TRUE(g.wait_all(60s)) << g.report();
   ASSERT_EQ(g.exit_code("world"), 0) << g.report();
+  ASSERT_NE(g.log("second").find("done, 1 readers matched"), std::string::npos) << g.report();
   EXPECT_NE(g.log("world").find("robot 1 (follower of 0): 2 writers on twr/1/cmd"),
             std::string::npos)
       << g.log("world");
