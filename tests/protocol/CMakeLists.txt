@@ -2,6 +2,7 @@
 # One test file per state machine; add a file to the list to add its tests.
 set(TWR_PROTOCOL_TESTS
   robot_loop_test.cpp
+  world_loop_test.cpp
 )
 add_executable(twr_protocol_test ${TWR_PROTOCOL_TESTS})
 target_link_libraries(twr_protocol_test PRIVATE twr_protocol GTest::gtest_main)
