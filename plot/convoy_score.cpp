@@ -22,34 +22,22 @@ int position_of(const std::map<int, const RobotTrack*>& by_id, const RobotTrack&
   return depth;
 }
 
-FollowerScore score_one(const RobotTrack& own, const RobotTrack& target, const core::Spacing& spacing,
-                        double t_from, const core::DriveLimits& drive) {
-  if (own.samples.size() != target.samples.size()) {
-    throw std::invalid_argument("robot " + std::to_string(own.id) + " has " + std::to_string(own.samples.size()) +
-                                " rows, its target " + std::to_string(target.id) + " " +
-                                std::to_string(target.samples.size()));
-  }
+FollowerScore score_one(const RobotTrack& own, const RobotTrack& target,
+                        const core::Spacing& spacing, double t_from,
+                        const core::DriveLimits& drive) {
   FollowerScore s;
   s.id = own.id;
   s.target = target.id;
-  core::SpacingReference reference(spacing, drive, own.samples.size() + 2);
+  const std::vector<core::PostureError> errors = true_errors(own, target, spacing, drive);
   double sum_sq = 0.0, l2_sum = 0.0;
   std::size_t n = 0;
   for (std::size_t k = 0; k < own.samples.size(); ++k) {
     const Sample& a = own.samples[k];
-    const Sample& b = target.samples[k];
-    if (a.t != b.t) {
-      throw std::invalid_argument("robot " + std::to_string(own.id) + " row " + std::to_string(k) + " is at t = " +
-                                  std::to_string(a.t) + ", its target's at t = " + std::to_string(b.t));
-    }
-    reference.observe({b.t, {b.x, b.y, b.psi}, {b.u, b.r}});
-    const core::Posture pose{a.x, a.y, a.psi};
-    const auto ref = reference.at(pose);
-    if (!ref || !core::is_finite(pose)) {
+    const core::PostureError& e = errors[k];
+    if (std::isnan(e.x_e)) {
       s.finite = false;
       continue;
     }
-    const core::PostureError e = core::body_frame_error(pose, ref->pose);  // eq. (8)
     if (k > 0) l2_sum += e.x_e * e.x_e * (a.t - own.samples[k - 1].t);
     s.peak_x_e = std::max(s.peak_x_e, std::abs(e.x_e));
     if (a.t + 1e-9 < t_from) continue;
@@ -65,6 +53,33 @@ FollowerScore score_one(const RobotTrack& own, const RobotTrack& target, const c
 }
 
 }  // namespace
+
+std::vector<core::PostureError> true_errors(const RobotTrack& own, const RobotTrack& target,
+                                            const core::Spacing& spacing, core::DriveLimits drive) {
+  if (own.samples.size() != target.samples.size()) {
+    throw std::invalid_argument("robot " + std::to_string(own.id) + " has " +
+                                std::to_string(own.samples.size()) + " rows, its target " +
+                                std::to_string(target.id) + " " +
+                                std::to_string(target.samples.size()));
+  }
+  core::SpacingReference reference(spacing, drive, own.samples.size() + 2);
+  std::vector<core::PostureError> out(own.samples.size(), core::PostureError{kNaN, kNaN, kNaN});
+  for (std::size_t k = 0; k < own.samples.size(); ++k) {
+    const Sample& a = own.samples[k];
+    const Sample& b = target.samples[k];
+    if (a.t != b.t) {
+      throw std::invalid_argument("robot " + std::to_string(own.id) + " row " + std::to_string(k) +
+                                  " is at t = " + std::to_string(a.t) +
+                                  ", its target's at t = " + std::to_string(b.t));
+    }
+    reference.observe({b.t, {b.x, b.y, b.psi}, {b.u, b.r}});
+    const core::Posture pose{a.x, a.y, a.psi};
+    const auto ref = reference.at(pose);
+    if (!ref || !core::is_finite(pose)) continue;
+    out[k] = core::body_frame_error(pose, ref->pose);  // eq. (8)
+  }
+  return out;
+}
 
 double closest_approach(const Recording& rec) {
   double best = std::numeric_limits<double>::infinity();
@@ -82,6 +97,12 @@ double closest_approach(const Recording& rec) {
 
 ConvoyScore score_convoy(const Recording& rec, const core::Spacing& spacing, double t_from,
                          core::DriveLimits drive) {
+  return score_convoy(
+      rec, [&spacing](int) { return spacing; }, t_from, drive);
+}
+
+ConvoyScore score_convoy(const Recording& rec, const std::function<core::Spacing(int)>& spacing_of,
+                         double t_from, core::DriveLimits drive) {
   std::map<int, const RobotTrack*> by_id;
   for (const RobotTrack& r : rec.robots) by_id[r.id] = &r;
   ConvoyScore out;
@@ -93,7 +114,7 @@ ConvoyScore score_convoy(const Recording& rec, const core::Spacing& spacing, dou
       throw std::invalid_argument(rec.path + ": robot " + std::to_string(r.id) + " tracks robot " +
                                   std::to_string(r.target) + ", which is not in the recording");
     }
-    FollowerScore s = score_one(r, *it->second, spacing, t_from, drive);
+    FollowerScore s = score_one(r, *it->second, spacing_of(r.id), t_from, drive);
     s.position = position_of(by_id, r);
     l2[s.id] = s.spacing_l2;
     peak[s.id] = s.peak_x_e;
@@ -107,7 +128,8 @@ ConvoyScore score_convoy(const Recording& rec, const core::Spacing& spacing, dou
     if (std::isfinite(s.string_ratio) && !(out.max_string_ratio >= s.string_ratio)) {
       out.max_string_ratio = s.string_ratio;
     }
-    if (std::isfinite(s.peak_ratio) && !(out.max_peak_ratio >= s.peak_ratio)) out.max_peak_ratio = s.peak_ratio;
+    if (std::isfinite(s.peak_ratio) && !(out.max_peak_ratio >= s.peak_ratio))
+      out.max_peak_ratio = s.peak_ratio;
     out.worst_max_error = std::max(out.worst_max_error, s.max_error);
     out.worst_rms_error = std::max(out.worst_rms_error, s.rms_error);
     if (!s.finite) out.worst_max_error = out.worst_rms_error = kNaN;

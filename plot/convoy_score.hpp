@@ -5,6 +5,7 @@
 // true states), so an error the follower could not see (its inputs were delayed or lost) is
 // counted too.
 
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -28,7 +29,7 @@ struct FollowerScore {
   double string_ratio = 0.0;
   double peak_x_e = 0.0;    ///< max |x_e| to the true reference over the whole run [m]
   double peak_ratio = 0.0;  ///< peak_x_e over the target's (NaN when the target is the leader)
-  bool finite = true;  ///< every recorded state and error was a number
+  bool finite = true;       ///< every recorded state and error was a number
 };
 
 struct ConvoyScore {
@@ -38,6 +39,19 @@ struct ConvoyScore {
   double max_string_ratio = 0.0;         ///< NaN with fewer than two followers in a chain
   double max_peak_ratio = 0.0;           ///< the same for peak_x_e
 };
+
+/// The body-frame error (eq. 8) of follower `own` to its true reference, rebuilt from
+/// `target`'s recorded states with `spacing` and `drive`, at each of own's rows; NaN in all
+/// three where there is no reference yet or a state is not a number. Throws
+/// std::invalid_argument when the rows do not line up with the target's (count or times).
+std::vector<core::PostureError> true_errors(const RobotTrack& own, const RobotTrack& target,
+                                            const core::Spacing& spacing, core::DriveLimits drive);
+
+/// The drive limits the reference is bounded by when none are given: the followers'
+/// defaults (no wheel-speed bound, core::kDefaultWheelAccel).
+inline core::DriveLimits default_drive() {
+  return {std::numeric_limits<double>::infinity(), core::kDefaultWheelAccel};
+}
 
 /// Scores every follower of `rec` (a robot with a target) against `spacing`, the errors
 /// from sim time `t_from` on. Throws std::invalid_argument when a follower's target is
@@ -49,7 +63,11 @@ double closest_approach(const Recording& rec);
 /// `drive` bounds the headway reference as the followers' did (their --max-wheel-speed and
 /// --max-wheel-accel).
 ConvoyScore score_convoy(const Recording& rec, const core::Spacing& spacing, double t_from,
-                         core::DriveLimits drive = {std::numeric_limits<double>::infinity(),
-                                                    core::kDefaultWheelAccel});
+                         core::DriveLimits drive = default_drive());
+
+/// The same with each follower's own spacing: `spacing_of(id)` (a launch file's
+/// per-follower gap_s and d0).
+ConvoyScore score_convoy(const Recording& rec, const std::function<core::Spacing(int)>& spacing_of,
+                         double t_from, core::DriveLimits drive = default_drive());
 
 }  // namespace twr::plot

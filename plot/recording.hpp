@@ -9,15 +9,19 @@ namespace twr::plot {
 
 /// One robot at one step.
 struct Sample {
-  double t = 0.0;    ///< [s]
-  double x = 0.0;    ///< [m]
-  double y = 0.0;    ///< [m]
-  double psi = 0.0;  ///< [rad]
-  double u = 0.0;    ///< [m/s] over the step that ended at t
-  double r = 0.0;    ///< [rad/s]
+  double t = 0.0;      ///< [s]
+  double x = 0.0;      ///< [m]
+  double y = 0.0;      ///< [m]
+  double psi = 0.0;    ///< [rad]
+  double u = 0.0;      ///< [m/s] over the step that ended at t
+  double r = 0.0;      ///< [rad/s]
   double x_e = 0.0;    ///< body-frame error to the reference [m]; NaN when the row has none
   double y_e = 0.0;    ///< [m]; NaN when the row has none
   double psi_e = 0.0;  ///< [rad]; NaN when the row has none
+  // The real-time recording's columns; -1 where the recording has none (lockstep, offline).
+  long long answered_seq = -1;  ///< the state seq the applied command answered; -1 before any
+  int late = -1;                ///< 1: the applied command was late for this step
+  int braking = -1;             ///< 1: the robot was braked for a stale command
 };
 
 /// Every row of one robot, in file order.
@@ -35,7 +39,8 @@ struct Recording {
 };
 
 /// Reads a recording. The header must begin with the columns of twr::sim::kCsvHeader; any
-/// further columns (the real-time world's) are accepted and ignored. Throws
+/// further columns are accepted; the real-time world's (answered_seq, late, braking) are read
+/// into the samples, others ignored. Throws
 /// std::runtime_error naming the file, and the line for a bad row: a missing file, a
 /// header that is not a recording (expected and found), a row whose field count differs
 /// from the header's, a field that is not a number, or a file with no rows. A last line

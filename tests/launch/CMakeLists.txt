@@ -9,3 +9,8 @@ add_executable(twr_supervisor_test supervisor_test.cpp)
 target_link_libraries(twr_supervisor_test PRIVATE twr_launch nlohmann_json::nlohmann_json GTest::gmock_main)
 twr_warnings(twr_supervisor_test)
 twr_discover_tests(twr_supervisor_test LABELS "unit;launch" PROPERTIES TIMEOUT 60)
+# The run summary's errors to the true reference (synthetic recordings; no DDS).
+add_executable(twr_summary_test summary_test.cpp)
+target_link_libraries(twr_summary_test PRIVATE twr_launch nlohmann_json::nlohmann_json GTest::gmock_main)
+twr_warnings(twr_summary_test)
+twr_discover_tests(twr_summary_test LABELS "unit;launch" PROPERTIES TIMEOUT 60)
