@@ -22,3 +22,9 @@ followers:
 grace_s: 5
 output:
   dir: out/chain20
+# What `twr-convoy test launch/chain20.yaml` checks: no two of the twenty within 0.3 m
+# (checked while the run goes), the loop latency bounded in lockstep, no child fails.
+expect:
+  closest_approach_m: {min: 0.3, during: true}
+  loop_p99_us: 100000
+  no_child_failed: true

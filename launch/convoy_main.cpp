@@ -16,8 +16,10 @@
 #include "cli/version.hpp"
 #include "comm/participant.hpp"
 #include "comm/transport.hpp"
-#include "launch/grants.hpp"
 #include "comm/version.hpp"
+#include "launch/expect.hpp"
+#include "launch/gate.hpp"
+#include "launch/grants.hpp"
 #include "launch/launch_config.hpp"
 #include "launch/programs.hpp"
 #include "launch/shm_cleanup.hpp"
@@ -41,8 +43,8 @@ std::string num(double v) {
 // nothing), so it sees the participants of the same PKI only.
 void check_domain_free(const LaunchConfig& c) {
   twr::comm::Transport transport = twr::comm::parse_transport(c.transport);
-  transport.max_initial_peers = static_cast<unsigned>(
-      std::min<std::size_t>(120, std::max<std::size_t>(32, twr::launch::followers_of(c).size() + 6)));
+  transport.max_initial_peers = static_cast<unsigned>(std::min<std::size_t>(
+      120, std::max<std::size_t>(32, twr::launch::followers_of(c).size() + 6)));
   transport.discovery_server = c.discovery_server;
   if (!c.security.empty()) transport.security = {c.security, "monitor"};
   twr::comm::Participant probe(c.domain, "twr-convoy-probe", transport);
@@ -75,7 +77,8 @@ std::string write_world_file(const LaunchConfig& c, const fs::path& dir) {
 std::vector<std::string> dds_of(const LaunchConfig& c, const std::vector<std::string>& dds,
                                 const std::string& child) {
   std::vector<std::string> out = dds;
-  if (!c.security.empty()) out.insert(out.end(), {"--secure", twr::launch::security_bundle_of(c, child)});
+  if (!c.security.empty())
+    out.insert(out.end(), {"--secure", twr::launch::security_bundle_of(c, child)});
   return out;
 }
 
@@ -88,7 +91,8 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
   const std::string monitor_bin = twr::launch::find_program("twr-monitor", TWR_MONITOR_BIN);
   const auto followers = twr::launch::followers_of(c);
   // UDP discovery probes this many participant ids per host: every process, + a margin.
-  const std::size_t peers = std::min<std::size_t>(120, std::max<std::size_t>(32, followers.size() + 6));
+  const std::size_t peers =
+      std::min<std::size_t>(120, std::max<std::size_t>(32, followers.size() + 6));
   std::vector<std::string> dds{"--domain",    std::to_string(c.domain), "--transport", c.transport,
                                "--max-peers", std::to_string(peers)};
   if (!c.discovery_server.empty())
@@ -102,12 +106,13 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
     world.argv.insert(world.argv.end(), {"--rate", num(c.rate_hz)});
   }
   if (c.scenario == "paper") {
-    world.argv.insert(world.argv.end(), {"--scenario", "paper", "--followers", std::to_string(followers.size())});
+    world.argv.insert(world.argv.end(),
+                      {"--scenario", "paper", "--followers", std::to_string(followers.size())});
   } else {
     world.argv.insert(world.argv.end(), {"--robots", write_world_file(c, dir)});
   }
-  world.argv.insert(world.argv.end(), {"--duration", num(c.duration_s), "--monitors", "1", "--record",
-                                       (dir / "world.csv").string()});
+  world.argv.insert(world.argv.end(), {"--duration", num(c.duration_s), "--monitors", "1",
+                                       "--record", (dir / "world.csv").string()});
   const auto world_dds = dds_of(c, dds, "world");
   world.argv.insert(world.argv.end(), world_dds.begin(), world_dds.end());
   world.argv.insert(world.argv.end(), c.world_args.begin(), c.world_args.end());
@@ -118,7 +123,8 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
       {leader_bin, "--profile", c.profile, "--speed", num(c.speed), "--radius", num(c.radius)},
       c.leader_restart,
       false};
-  if (!c.waypoints_file.empty()) leader.argv.insert(leader.argv.end(), {"--waypoints", c.waypoints_file});
+  if (!c.waypoints_file.empty())
+    leader.argv.insert(leader.argv.end(), {"--waypoints", c.waypoints_file});
   const auto leader_dds = dds_of(c, dds, "leader");
   leader.argv.insert(leader.argv.end(), leader_dds.begin(), leader_dds.end());
   leader.argv.insert(leader.argv.end(), c.leader_args.begin(), c.leader_args.end());
@@ -135,8 +141,9 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
     if (f.rate_hz) child.argv.insert(child.argv.end(), {"--rate", num(*f.rate_hz)});
     const twr::launch::ImpairmentSpec& imp = f.impairment.value_or(c.impairment);
     if (imp.delay_s > 0 || imp.jitter_s > 0 || imp.loss_pct > 0 || imp.compensate) {
-      child.argv.insert(child.argv.end(), {"--delay", num(imp.delay_s), "--jitter", num(imp.jitter_s), "--loss",
-                                           num(imp.loss_pct), "--impair-seed", std::to_string(imp.seed)});
+      child.argv.insert(child.argv.end(),
+                        {"--delay", num(imp.delay_s), "--jitter", num(imp.jitter_s), "--loss",
+                         num(imp.loss_pct), "--impair-seed", std::to_string(imp.seed)});
       if (imp.compensate) child.argv.push_back("--compensate");
     }
     const auto follower_dds = dds_of(c, dds, child.name);
@@ -150,7 +157,8 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
                     twr::launch::Restart::kNever,
                     c.dashboard};
   if (!c.dashboard) {
-    monitor.argv.insert(monitor.argv.end(), {"--headless", "--until-finished", "--csv", (dir / "samples.csv").string()});
+    monitor.argv.insert(monitor.argv.end(), {"--headless", "--until-finished", "--csv",
+                                             (dir / "samples.csv").string()});
   }
   const auto monitor_dds = dds_of(c, dds, "monitor");
   monitor.argv.insert(monitor.argv.end(), monitor_dds.begin(), monitor_dds.end());
@@ -165,12 +173,23 @@ void check_grants(const LaunchConfig& c) {
   if (missing.empty()) return;
   std::string list;
   for (const std::string& m : missing) list += (list.empty() ? "" : "; ") + m;
-  throw std::invalid_argument("security: the PKI in " + c.security + " does not grant what this convoy needs: " +
-                              list + " (make it with scripts/make-pki --launch FILE, or --targets ID:T and --retarget)");
+  throw std::invalid_argument(
+      "security: the PKI in " + c.security + " does not grant what this convoy needs: " + list +
+      " (make it with scripts/make-pki --launch FILE, or --targets ID:T and --retarget)");
 }
 
-int run(const LaunchConfig& c) {
+// How a run is judged: `run` (expectations only listed), `test` / `run --check`.
+struct Judging {
+  bool check = false;
+  std::string junit;  ///< JUnit XML path; empty: none
+};
+
+int run(const LaunchConfig& c, const Judging& judging) {
   twr::launch::validate(c);
+  if (judging.check && c.expectations.empty()) {
+    throw std::invalid_argument(
+        c.source + ": nothing to check: give an expect: section or --expect KEY<OP>VALUE");
+  }
   check_grants(c);
   // A run never overwrites an earlier one unless forced (a configuration error: exit 2).
   if (const std::string earlier = twr::launch::earlier_run_in(c.out_dir);
@@ -191,14 +210,22 @@ int run(const LaunchConfig& c) {
   twr::cli::install_shutdown_handlers();
   const auto specs = children(c, dir);
   const auto shm_before = twr::launch::fastdds_shm_entries();
-  std::printf("twr-convoy: %zu processes on domain %d (%s, %s); logs in %s\n", specs.size(), c.domain,
-              c.lockstep ? "lockstep" : "real time", c.source.c_str(), (dir / "logs").c_str());
+  std::printf("twr-convoy: %zu processes on domain %d (%s, %s); logs in %s\n", specs.size(),
+              c.domain, c.lockstep ? "lockstep" : "real time", c.source.c_str(),
+              (dir / "logs").c_str());
   std::fflush(stdout);
   twr::launch::Supervisor sup((dir / "logs").string(), !c.dashboard);
   for (const auto& s : specs) sup.start(s);
 
   const auto grace = std::chrono::milliseconds(static_cast<long>(c.grace_s * 1000));
+  const auto started = std::chrono::steady_clock::now();
+  // During-run gates follow the world's recording as it is written.
+  std::optional<twr::launch::RecordingWatch> watch;
+  if (judging.check) watch.emplace((dir / "world.csv").string(), c.expectations);
+  std::optional<twr::launch::GateViolation> gate;
   std::string failure;
+  std::vector<std::string> failed_children;
+  bool world_failed = false;
   bool world_done = false;
   auto world_end = std::chrono::steady_clock::now();
   for (;;) {
@@ -207,24 +234,45 @@ int run(const LaunchConfig& c) {
       if (name == "world") {
         world_done = true;
         world_end = std::chrono::steady_clock::now();
-        if (e.failed()) failure = "world " + e.describe() + " (see " + (dir / "logs/world.log").string() + ")";
+        if (e.failed()) {
+          failure = "world " + e.describe() + " (see " + (dir / "logs/world.log").string() + ")";
+          world_failed = true;
+        }
       } else if (name == "monitor" && c.dashboard) {
         if (e.failed() && e.status != 128 + SIGINT && !twr::cli::shutdown_requested()) {
-          failure = "monitor " + e.describe() + " (see " + (dir / "logs/monitor.log").string() + ")";
+          failure =
+              "monitor " + e.describe() + " (see " + (dir / "logs/monitor.log").string() + ")";
         } else if (!world_done && !twr::cli::shutdown_requested()) {
           break;  // the user quit the dashboard
         }
       } else if (e.failed() && !twr::cli::shutdown_requested()) {
-        failure = name + " " + e.describe() + " (see " + (dir / "logs" / (name + ".log")).string() + ")";
+        failure =
+            name + " " + e.describe() + " (see " + (dir / "logs" / (name + ".log")).string() + ")";
+        failed_children.push_back(failure);
       }
     }
     if (!failure.empty() || twr::cli::shutdown_requested()) break;
+    if (watch) {
+      try {
+        gate = watch->poll();
+      } catch (const std::exception& e) {
+        failure = std::string("cannot follow the recording: ") + e.what();
+        break;
+      }
+      if (gate) {
+        std::printf("twr-convoy: %s; stopping the run\n", gate->describe(c.expectations).c_str());
+        std::fflush(stdout);
+        break;
+      }
+    }
     bool others = false;
     for (const std::string& n : sup.names()) others |= sup.running(n);
     if (!others) break;
     if (c.dashboard && !sup.running("monitor")) break;
     // After the world ends, the robots leave on their own; the headless monitor too.
-    if (world_done && !c.dashboard && std::chrono::steady_clock::now() - world_end > grace + std::chrono::seconds(2)) break;
+    if (world_done && !c.dashboard &&
+        std::chrono::steady_clock::now() - world_end > grace + std::chrono::seconds(2))
+      break;
   }
   const bool killed = sup.stop_all(grace) || sup.any_signalled();
   // A child that crashed on its way out (its recording or report may be incomplete).
@@ -232,90 +280,183 @@ int run(const LaunchConfig& c) {
     const std::string what = name + " crashed while stopping: it " + sup.exit_of(name).describe() +
                              " (see " + (dir / "logs" / (name + ".log")).string() + ")";
     failure += (failure.empty() ? "" : "; ") + what;
+    failed_children.push_back(what);
+    if (name == "world") world_failed = true;
   }
   if (killed) {
     // A process killed (or crashed) leaves its shared-memory files: remove the ones this
     // run made that nothing has open any more.
     const int removed = twr::launch::remove_orphaned_segments(shm_before);
-    if (removed > 0) std::printf("twr-convoy: removed %d shared-memory files left by killed children\n", removed);
+    if (removed > 0)
+      std::printf("twr-convoy: removed %d shared-memory files left by killed children\n", removed);
   }
   std::fflush(stdout);
+  std::optional<twr::launch::Summary> summary;
   if (fs::exists(dir / "world.csv") && fs::file_size(dir / "world.csv") > 100) {
     try {
-      const auto summary = twr::launch::summarize({(dir / "world.csv").string(), (dir / "monitor.json").string()});
-      std::printf("\n%s", summary.table.c_str());
-      const std::string path = c.summary_path.empty() ? (dir / "summary.json").string() : c.summary_path;
-      std::ofstream(path) << summary.json << "\n";
+      const auto followers = twr::launch::followers_of(c);
+      twr::launch::SummaryInputs in{(dir / "world.csv").string(), (dir / "monitor.json").string()};
+      in.spacing_of = [&](int id) {
+        for (const auto& f : followers) {
+          if (f.id == id) return twr::core::Spacing{f.gap_s.value_or(c.gap_s), f.d0.value_or(c.d0)};
+        }
+        return twr::core::Spacing{c.gap_s, c.d0};
+      };
+      summary = twr::launch::summarize(in);
+      std::printf("\n%s", summary->table.c_str());
+      const std::string path =
+          c.summary_path.empty() ? (dir / "summary.json").string() : c.summary_path;
+      std::ofstream(path) << summary->json << "\n";
       std::printf("twr-convoy: summary in %s\n", path.c_str());
     } catch (const std::exception& e) {
       std::fprintf(stderr, "twr-convoy: no summary: %s\n", e.what());
     }
   }
-  if (!failure.empty()) {
-    std::fprintf(stderr, "twr-convoy: error: %s\n", failure.c_str());
+  if (!judging.check) {
+    if (!c.expectations.empty()) {
+      std::printf("twr-convoy: %zu expectation(s) not checked (twr-convoy test, or run --check)\n",
+                  c.expectations.size());
+    }
+    if (!failure.empty()) {
+      std::fprintf(stderr, "twr-convoy: error: %s\n", failure.c_str());
+      return 1;
+    }
+    if (twr::cli::shutdown_requested()) return 128 + twr::cli::shutdown_signal();
+    return 0;
+  }
+  // test / --check: 1 when the run itself failed (nothing to judge, the world failed, a
+  // child failed that no no_child_failed expectation covers), 3 when an expectation failed.
+  if (!failure.empty()) std::fprintf(stderr, "twr-convoy: error: %s\n", failure.c_str());
+  if (twr::cli::shutdown_requested()) return 128 + twr::cli::shutdown_signal();
+  if (!summary) {
+    std::fprintf(
+        stderr,
+        "twr-convoy: error: the run itself failed: no recording to judge the expectations on\n");
     return 1;
   }
-  if (twr::cli::shutdown_requested()) return 128 + twr::cli::shutdown_signal();
+  const auto results =
+      twr::launch::evaluate(c.expectations, summary->measures, {failed_children, gate});
+  std::printf("\n%s", twr::launch::results_table(results).c_str());
+  if (!judging.junit.empty()) {
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    std::ofstream out(judging.junit);
+    out << twr::launch::junit_xml(results, fs::path(c.source).filename().string(), wall);
+    if (!out) throw std::runtime_error("cannot write " + judging.junit);
+    std::printf("twr-convoy: JUnit XML in %s\n", judging.junit.c_str());
+  }
+  bool any_failed = false, child_covered = false;
+  for (const auto& r : results) any_failed |= !r.passed;
+  for (const auto& e : c.expectations) child_covered |= e.key->key == "no_child_failed";
+  if (world_failed) {
+    std::fprintf(stderr, "twr-convoy: error: the run itself failed: the world did not complete\n");
+    return 1;
+  }
+  if (any_failed) return twr::launch::kExitExpectationFailed;
+  if (!failed_children.empty() && !child_covered) return 1;
+  if (!failure.empty() && failed_children.empty())
+    return 1;  // e.g. the recording could not be followed
   return 0;
 }
 
 }  // namespace
 
+// The options of `run` and `test` (the same, into one RunFlags: one subcommand is parsed).
+struct RunFlags {
+  std::string file;
+  LaunchConfig flags;
+  bool no_dashboard = false;
+  std::vector<std::string> expect;
+  std::string junit;
+  bool check = false;
+};
+
+void add_run_options(CLI::App* cmd, RunFlags& f) {
+  cmd->add_option("file", f.file, "launch file (YAML; see launch/*.yaml)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option(
+         "--followers", f.flags.followers,
+         "followers in the chain (up to 110: a domain's UDP port map holds ~120 participants)")
+      ->check(CLI::Range(1, 110));
+  cmd->add_option("--controller", f.flags.controller, "1a 1b 1c 2a 2b 2c 3a 3b 3c");
+  cmd->add_option("--gap-s", f.flags.gap_s, "followers' time gap [s]")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--d0", f.flags.d0, "followers' standstill distance [m]")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--profile", f.flags.profile,
+                  "leader: paper circle figure8 stop-and-go waypoints");
+  cmd->add_option("--speed", f.flags.speed, "leader speed [m/s]")->check(CLI::PositiveNumber);
+  cmd->add_option("--radius", f.flags.radius, "leader circle / figure-eight radius [m]");
+  cmd->add_option("--duration", f.flags.duration_s, "sim time [s]")->check(CLI::PositiveNumber);
+  cmd->add_flag("--lockstep", f.flags.lockstep,
+                "lockstep world (deterministic, as fast as it goes)");
+  cmd->add_option("--rate", f.flags.rate_hz, "real-time world rate [Hz]")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--dashboard", f.flags.dashboard, "show the live dashboard (q ends the run)");
+  cmd->add_flag("--no-dashboard", f.no_dashboard, "no dashboard even if the file asks for one");
+  cmd->add_option("--domain", f.flags.domain,
+                  "DDS domain id (default: $TWR_DOMAIN, else the file's domain, else 0); above "
+                  "101 its ports reach Linux's ephemeral range (a warning)")
+      ->envname("TWR_DOMAIN")
+      ->check(CLI::Range(0, 232));
+  cmd->add_option("--transport", f.flags.transport,
+                  "loopback shm udp-loopback lossy-udp:<pct> udp:<interface>");
+  cmd->add_option("--delay", f.flags.impairment.delay_s,
+                  "every follower: delay added to its inputs [s]")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--jitter", f.flags.impairment.jitter_s,
+                  "every follower: input jitter, U[0, J) [s]")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--loss", f.flags.impairment.loss_pct,
+                  "every follower: % of input states dropped")
+      ->check(CLI::Range(0.0, 99.999));
+  cmd->add_flag("--compensate", f.flags.impairment.compensate,
+                "every follower: predict by the sample age");
+  cmd->add_option(
+         "--secure", f.flags.security,
+         "DDS Security: the directory scripts/make-pki wrote; each process gets only its own "
+         "bundle from it")
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--discovery-server", f.flags.discovery_server,
+                  "IPv4:PORT of a Fast DDS Discovery Server every process discovers through");
+  cmd->add_flag("--force", f.flags.force,
+                "start even if the domain is in use, or OUT_DIR holds an earlier run "
+                "(overwritten)");
+  cmd->add_option("--out-dir", f.flags.out_dir, "recordings, logs and summary");
+  cmd->add_option("--summary", f.flags.summary_path,
+                  "summary JSON (default: OUT_DIR/summary.json)");
+  cmd->add_option("--grace", f.flags.grace_s, "SIGTERM to SIGKILL [s]")->check(CLI::PositiveNumber);
+  cmd->add_option("--expect", f.expect,
+                  "an expectation, repeatable: KEY<=VALUE, KEY>=VALUE, KEY[1,3]<=VALUE, "
+                  "closest_approach_m>=0.3@during, no_child_failed=true (docs/testing-convoys.md)");
+  cmd->add_option("--junit", f.junit,
+                  "with test or --check: write the results as JUnit XML to this file");
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"twr-convoy: launch a multi-process convoy from one YAML file or flags"};
   twr::cli::add_version_flag(app, "twr-convoy", twr::comm::fastdds_version());
   app.require_subcommand(1);
+  RunFlags rf;
   CLI::App* run_cmd = app.add_subcommand("run", "start the convoy, supervise it, print a summary");
-  std::string file;
-  LaunchConfig flags;
-  run_cmd->add_option("file", file, "launch file (YAML; see launch/*.yaml)")->check(CLI::ExistingFile);
-  run_cmd->add_option("--followers", flags.followers,
-                      "followers in the chain (up to 110: a domain's UDP port map holds ~120 participants)")
-      ->check(CLI::Range(1, 110));
-  run_cmd->add_option("--controller", flags.controller, "1a 1b 1c 2a 2b 2c 3a 3b 3c");
-  run_cmd->add_option("--gap-s", flags.gap_s, "followers' time gap [s]")->check(CLI::NonNegativeNumber);
-  run_cmd->add_option("--d0", flags.d0, "followers' standstill distance [m]")->check(CLI::NonNegativeNumber);
-  run_cmd->add_option("--profile", flags.profile, "leader: paper circle figure8 stop-and-go waypoints");
-  run_cmd->add_option("--speed", flags.speed, "leader speed [m/s]")->check(CLI::PositiveNumber);
-  run_cmd->add_option("--radius", flags.radius, "leader circle / figure-eight radius [m]");
-  run_cmd->add_option("--duration", flags.duration_s, "sim time [s]")->check(CLI::PositiveNumber);
-  run_cmd->add_flag("--lockstep", flags.lockstep, "lockstep world (deterministic, as fast as it goes)");
-  run_cmd->add_option("--rate", flags.rate_hz, "real-time world rate [Hz]")->check(CLI::PositiveNumber);
-  run_cmd->add_flag("--dashboard", flags.dashboard, "show the live dashboard (q ends the run)");
-  bool no_dashboard = false;
-  run_cmd->add_flag("--no-dashboard", no_dashboard, "no dashboard even if the file asks for one");
-  run_cmd
-      ->add_option("--domain", flags.domain,
-                   "DDS domain id (default: $TWR_DOMAIN, else the file's domain, else 0); above "
-                   "101 its ports reach Linux's ephemeral range (a warning)")
-      ->envname("TWR_DOMAIN")
-      ->check(CLI::Range(0, 232));
-  run_cmd->add_option("--transport", flags.transport, "loopback shm udp-loopback lossy-udp:<pct> udp:<interface>");
-  run_cmd->add_option("--delay", flags.impairment.delay_s, "every follower: delay added to its inputs [s]")
-      ->check(CLI::NonNegativeNumber);
-  run_cmd->add_option("--jitter", flags.impairment.jitter_s, "every follower: input jitter, U[0, J) [s]")
-      ->check(CLI::NonNegativeNumber);
-  run_cmd->add_option("--loss", flags.impairment.loss_pct, "every follower: % of input states dropped")
-      ->check(CLI::Range(0.0, 99.999));
-  run_cmd->add_flag("--compensate", flags.impairment.compensate, "every follower: predict by the sample age");
-  run_cmd
-      ->add_option(
-          "--secure", flags.security,
-          "DDS Security: the directory scripts/make-pki wrote; each process gets only its own "
-          "bundle from it")
-      ->check(CLI::ExistingDirectory);
-  run_cmd->add_option("--discovery-server", flags.discovery_server,
-                      "IPv4:PORT of a Fast DDS Discovery Server every process discovers through");
-  run_cmd->add_flag("--force", flags.force,
-                    "start even if the domain is in use, or OUT_DIR holds an earlier run "
-                    "(overwritten)");
-  run_cmd->add_option("--out-dir", flags.out_dir, "recordings, logs and summary");
-  run_cmd->add_option("--summary", flags.summary_path, "summary JSON (default: OUT_DIR/summary.json)");
-  run_cmd->add_option("--grace", flags.grace_s, "SIGTERM to SIGKILL [s]")->check(CLI::PositiveNumber);
+  add_run_options(run_cmd, rf);
+  run_cmd->add_flag("--check", rf.check,
+                    "check the expectations as `test` does (exit 3 when one fails)");
+  CLI::App* test_cmd = app.add_subcommand("test",
+                                          "run the convoy and check its expectations: exit 0 when "
+                                          "all hold, 3 when one fails, 1 when the run "
+                                          "itself failed, 2 for a bad configuration");
+  add_run_options(test_cmd, rf);
+  bool list_keys = false;
+  test_cmd->add_flag("--keys", list_keys,
+                     "print the expectation keys as a Markdown table and exit");
   CLI::App* targets_cmd = app.add_subcommand(
-      "targets", "print each follower's target and re-targeting (what scripts/make-pki --launch reads)");
+      "targets",
+      "print each follower's target and re-targeting (what scripts/make-pki --launch reads)");
   std::string targets_file;
-  targets_cmd->add_option("file", targets_file, "launch file (YAML)")->required()->check(CLI::ExistingFile);
+  targets_cmd->add_option("file", targets_file, "launch file (YAML)")
+      ->required()
+      ->check(CLI::ExistingFile);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -334,11 +475,21 @@ int main(int argc, char** argv) {
       return twr::cli::error_exit("twr-convoy", e);
     }
   }
+  if (list_keys) {
+    std::printf("%s", twr::launch::keys_markdown().c_str());
+    return 0;
+  }
+  CLI::App* cmd = test_cmd->parsed() ? test_cmd : run_cmd;
+  const LaunchConfig& flags = rf.flags;
+  const bool no_dashboard = rf.no_dashboard;
   try {
-    LaunchConfig c = file.empty() ? LaunchConfig{} : twr::launch::read_launch_file(file);
+    LaunchConfig c = rf.file.empty() ? LaunchConfig{} : twr::launch::read_launch_file(rf.file);
     // Flags override the file.
-    auto given = [&](const char* f) { return run_cmd->count(f) > 0; };
-    if (given("--followers")) { c.followers = flags.followers; c.follower_specs.clear(); }
+    auto given = [&](const char* f) { return cmd->count(f) > 0; };
+    if (given("--followers")) {
+      c.followers = flags.followers;
+      c.follower_specs.clear();
+    }
     if (given("--controller")) c.controller = flags.controller;
     if (given("--gap-s")) c.gap_s = flags.gap_s;
     if (given("--d0")) c.d0 = flags.d0;
@@ -347,7 +498,8 @@ int main(int argc, char** argv) {
     if (given("--loss")) c.impairment.loss_pct = flags.impairment.loss_pct;
     if (given("--compensate")) c.impairment.compensate = true;
     if (given("--delay") || given("--jitter") || given("--loss") || given("--compensate")) {
-      for (twr::launch::FollowerSpec& f : c.follower_specs) f.impairment.reset();  // the flags apply to all
+      for (twr::launch::FollowerSpec& f : c.follower_specs)
+        f.impairment.reset();  // the flags apply to all
     }
     if (given("--profile")) c.profile = flags.profile;
     if (given("--speed")) c.speed = flags.speed;
@@ -365,7 +517,12 @@ int main(int argc, char** argv) {
     if (given("--out-dir")) c.out_dir = flags.out_dir;
     if (given("--summary")) c.summary_path = flags.summary_path;
     if (given("--grace")) c.grace_s = flags.grace_s;
-    return run(c);
+    for (const std::string& e : rf.expect)
+      c.expectations.push_back(twr::launch::parse_expect_flag(e));
+    if (!rf.junit.empty() && !(test_cmd->parsed() || rf.check)) {
+      throw std::invalid_argument("--junit needs test or run --check");
+    }
+    return run(c, {test_cmd->parsed() || rf.check, rf.junit});
   } catch (const std::exception& e) {
     return twr::cli::error_exit("twr-convoy", e);
   }

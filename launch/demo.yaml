@@ -23,3 +23,9 @@ monitor:
   dashboard: true
 output:
   dir: out/demo
+# What `twr-convoy test launch/demo.yaml` checks: the followers converge, no two robots
+# within 0.3 m (checked while the run goes), no child fails.
+expect:
+  converged_within_s: 20
+  closest_approach_m: {min: 0.3, during: true}
+  no_child_failed: true

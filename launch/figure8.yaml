@@ -24,3 +24,12 @@ monitor:
   dashboard: true
 output:
   dir: out/figure8
+# What `twr-convoy test launch/figure8.yaml` checks (docs/testing-convoys.md): every follower
+# converges onto its true reference and stays within 10 cm of it, no two robots come
+# within 0.3 m (checked while the run goes), the loop latency stays bounded, no child fails.
+expect:
+  converged_within_s: 20
+  max_error_m: 0.1
+  closest_approach_m: {min: 0.3, during: true}
+  loop_p99_us: 50000
+  no_child_failed: true

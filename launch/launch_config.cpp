@@ -35,9 +35,9 @@ constexpr std::array<std::string_view, 5> kTransports{"loopback", "shm", "udp-lo
 constexpr int kMaxDomain = 232;  // Fast DDS's largest domain id on the default port mapping
 constexpr int kMaxFollowers = 110;  // as --followers: a domain's UDP port map holds ~120 participants
 
-constexpr std::array<std::string_view, 11> kTopKeys{
+constexpr std::array<std::string_view, 12> kTopKeys{
     "domain",    "transport", "security", "discovery_server", "world", "leader",
-    "followers", "monitor",   "output",   "grace_s",          "force"};
+    "followers", "monitor",   "output",   "grace_s",          "force", "expect"};
 constexpr std::array<std::string_view, 8> kWorldKeys{"mode",     "rate_hz",        "dt",   "duration_s",
                                                      "scenario", "line_spacing_m", "args", "restart"};
 constexpr std::array<std::string_view, 6> kLeaderKeys{"profile", "speed", "radius", "waypoints", "args", "restart"};
@@ -441,6 +441,10 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
 
   if (const Value* v = top.get("grace_s")) c.grace_s = r.positive(*v);
   if (const Value* v = top.get("force")) c.force = r.boolean(*v);
+  if (const Value* v = top.get("expect")) {
+    std::vector<Expectation> e = read_expectations(v->node, path);
+    c.expectations.insert(c.expectations.end(), e.begin(), e.end());
+  }
   return c;
 }
 
@@ -544,6 +548,9 @@ void validate(const LaunchConfig& c) {
     fail("world.duration_s must be at most 1e+12 steps of " + format(step) + " s (got " + format(c.duration_s) + ")");
   }
   if (c.out_dir.empty()) fail("output.dir must not be empty");
+  std::vector<int> ids;
+  for (const FollowerSpec& f : followers_of(c)) ids.push_back(f.id);
+  check_expectation_robots(c.expectations, ids);
 }
 
 std::string domain_warning(int domain) {

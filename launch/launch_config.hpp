@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "launch/expect.hpp"
+
 namespace twr::launch {
 
 enum class Restart { kNever, kOnFailure };
@@ -65,6 +67,8 @@ struct LaunchConfig {
   std::string out_dir = "out/convoy";
   std::string summary_path;        ///< JSON summary; empty: <out_dir>/summary.json
   double grace_s = 3.0;            ///< SIGTERM -> SIGKILL [s]
+  // Expectations (`expect:` and --expect): what `twr-convoy test` checks.
+  std::vector<Expectation> expectations;
 };
 
 /// Reads `path` into `base` (keys present in the file replace base's values). Throws

@@ -19,3 +19,8 @@ followers:
   d0: 0
 output:
   dir: out/paper
+# What `twr-convoy test launch/paper.yaml` checks: follower A converges onto B (the paper's
+# point robots meet by design, so there is no closest-approach check), no child fails.
+expect:
+  converged_within_s: 6
+  no_child_failed: true

@@ -26,3 +26,9 @@ followers:
     - {id: 4}
 output:
   dir: out/stop_and_go
+# What `twr-convoy test launch/stop_and_go.yaml` checks: no two robots within 0.3 m
+# (checked while the run goes), every follower converges, no child fails.
+expect:
+  converged_within_s: 20
+  closest_approach_m: {min: 0.3, during: true}
+  no_child_failed: true

@@ -14,3 +14,10 @@ add_executable(twr_summary_test summary_test.cpp)
 target_link_libraries(twr_summary_test PRIVATE twr_launch nlohmann_json::nlohmann_json GTest::gmock_main)
 twr_warnings(twr_summary_test)
 twr_discover_tests(twr_summary_test LABELS "unit;launch" PROPERTIES TIMEOUT 60)
+# Expectations, their JUnit XML (xmllint against junit.xsd) and the during-run gate.
+add_executable(twr_expect_test expect_test.cpp)
+target_link_libraries(twr_expect_test PRIVATE twr_launch GTest::gmock_main)
+target_compile_definitions(twr_expect_test PRIVATE TWR_JUNIT_XSD="${CMAKE_CURRENT_SOURCE_DIR}/junit.xsd"
+  TWR_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
+twr_warnings(twr_expect_test)
+twr_discover_tests(twr_expect_test LABELS "unit;launch" PROPERTIES TIMEOUT 60)
