@@ -111,7 +111,7 @@ void add_loop_flags(CLI::App& app, LoopFlags& f) {
   app.add_option("--rate", f.rate,
                  "run the controller at this rate on the newest states [Hz] (real-time worlds; "
                  "default 0: answer every state)")
-      ->check(CLI::Range(0.0, 10000.0))
+      ->check(CLI::Range(0.0, kMaxLoopRateHz))
       ->capture_default_str()
       ->group(group);
   app.add_option("--executor", f.executor,

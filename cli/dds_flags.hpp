@@ -33,6 +33,9 @@ struct LoopFlags {
   std::string executor = "listener";  ///< listener | thread
 };
 
+/// --rate's largest value [Hz] (twr-convoy checks a follower's rate_hz against it).
+inline constexpr double kMaxLoopRateHz = 10000.0;
+
 /// Adds --rate and --executor.
 void add_loop_flags(CLI::App& app, LoopFlags& flags);
 

@@ -16,7 +16,9 @@
 #include <string_view>
 #include <utility>
 
+#include "cli/dds_flags.hpp"
 #include "comm/transport.hpp"
+#include "sim_world/live_world.hpp"
 
 namespace twr::launch {
 namespace {
@@ -489,6 +491,11 @@ void validate(const LaunchConfig& c) {
     fail("discovery_server must be A.B.C.D:PORT (got " + in_quotes(c.discovery_server) + ")");
   }
   positive(c.rate_hz, "world.rate_hz");
+  // The children's own ranges, so that a bad value stops the launch before any child starts.
+  if (!c.lockstep && (c.rate_hz < sim::kMinRateHz || c.rate_hz > sim::kMaxRateHz)) {
+    fail("world.rate_hz must be in " + format(sim::kMinRateHz) + ".." + format(sim::kMaxRateHz) +
+         " Hz, twr-sim's --rate range (got " + format(c.rate_hz) + ")");
+  }
   positive(c.dt, "world.dt");
   positive(c.duration_s, "world.duration_s");
   if (!is_one_of(c.scenario, kScenarios)) {
@@ -517,6 +524,10 @@ void validate(const LaunchConfig& c) {
     if (f.d0) non_negative(*f.d0, name + ".d0");
     if (f.rate_hz && (!std::isfinite(*f.rate_hz) || *f.rate_hz <= 0)) {
       fail(name + ".rate_hz must be > 0 (got " + format(*f.rate_hz) + ")");
+    }
+    if (f.rate_hz && *f.rate_hz > cli::kMaxLoopRateHz) {
+      fail(name + ".rate_hz must be at most " + format(cli::kMaxLoopRateHz) + " Hz, twr-follower's --rate range (got " +
+           format(*f.rate_hz) + ")");
     }
   }
   if (const auto p = check_followers(c.follower_specs)) fail(p->message);

@@ -83,6 +83,9 @@ LiveSummary run_lockstep_world(const LiveConfig& config);
 /// Runs the real-time world (see above). Throws std::runtime_error naming what failed.
 LiveSummary run_realtime_world(const LiveConfig& config);
 
+/// twr-sim --rate's range [Hz] (twr-convoy checks a launch file's world.rate_hz against it).
+inline constexpr double kMinRateHz = 1.0, kMaxRateHz = 10000.0;
+
 /// The real-time recording's columns: the offline runner's, then per robot and step the
 /// state seq its applied command answered (empty before any command), whether that
 /// command was late (1) and whether the robot was braking for a stale command (1).

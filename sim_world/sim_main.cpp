@@ -226,7 +226,7 @@ int main(int argc, char** argv) {
                "without it (and without --offline) the world runs in real time at --rate")
       ->excludes(offline);
   app.add_option("--rate", f.rate, "real time: world steps per second [Hz]")
-      ->check(CLI::Range(1.0, 10000.0))
+      ->check(CLI::Range(twr::sim::kMinRateHz, twr::sim::kMaxRateHz))
       ->capture_default_str();
   app.add_option("--remove-after", f.remove_after,
                  "real time: a robot whose commands stop for this long leaves the world (the robots "

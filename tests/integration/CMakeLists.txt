@@ -13,6 +13,7 @@ target_link_libraries(twr_integration_test PRIVATE twr_launch twr_plot twr_versi
 target_compile_definitions(twr_integration_test PRIVATE
   TWR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
   TWR_LAUNCH_DIR="${PROJECT_SOURCE_DIR}/launch"
+  TWR_JUNIT_XSD="${PROJECT_SOURCE_DIR}/tests/launch/junit.xsd"
 )
 if(TWR_MAN_PAGES)
   target_compile_definitions(twr_integration_test PRIVATE TWR_MAN_DIR="${PROJECT_BINARY_DIR}/man")
@@ -85,6 +86,10 @@ twr_integration_test_case(launcher.busy_domain Launcher.RefusesABusyDomainUnless
 twr_integration_test_case(launcher.twr_domain
   Launcher.TwrDomainPicksTheDomainAndAHighOneIsWarnedAbout 158 120)
 twr_integration_test_case(launcher.no_overwrite Launcher.AnEarlierRunIsNotOverwrittenUnlessForced 159 180)
+twr_integration_test_case(launcher.test_pass_junit Launcher.TestOfAPassingFileExitsZeroAndWritesValidJunit 165 240)
+twr_integration_test_case(launcher.test_expectation_fails
+  Launcher.ABrokenExpectationExitsThreeNamingCheckRobotAndValue 166 150)
+twr_integration_test_case(launcher.test_during_gate Launcher.ADuringRunGateStopsTheRunEarly 167 150)
 
 twr_integration_test_case(impairment.lockstep_equals_offline
   Impairment.LockstepWithDelayJitterAndLossEqualsOfflineByteForByte 134 180)

@@ -1,5 +1,7 @@
-// Every shipped launch file, run in lockstep: the convoy never runs into itself.
-// (Long files are cut short with --duration; the stop-and-go file runs whole.)
+// Every shipped launch file, run in lockstep with `twr-convoy test`: the file's own
+// expectations (launch/*.yaml expect:, e.g. no two robots within 0.3 m, checked during the
+// run) must all hold. (Long files are cut short with --duration; the stop-and-go file
+// runs whole.)
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -13,38 +15,33 @@ using namespace std::chrono_literals;
 
 class LaunchFiles : public ConvoyTest {
  protected:
-  // Runs launch/<name>.yaml in lockstep on this test's domain; returns its summary.
+  // Tests launch/<name>.yaml in lockstep on this test's domain: exit 0 (every expectation
+  // holds); returns its summary.
   nlohmann::json run(const std::string& name, const std::string& duration = "") {
     const auto dir = test_dir("launch_file_" + name);
     ProcessGroup g(dir / "proc");
-    std::vector<std::string> argv{TWR_CONVOY_BIN,
-                                  "run",
-                                  std::string(TWR_LAUNCH_DIR) + "/" + name + ".yaml",
-                                  "--lockstep",
-                                  "--no-dashboard",
-                                  "--domain",
-                                  test_domain(),
-                                  "--out-dir",
-                                  (dir / "out").string()};
+    std::vector<std::string> argv{
+        TWR_CONVOY_BIN, "test",           std::string(TWR_LAUNCH_DIR) + "/" + name + ".yaml",
+        "--lockstep",   "--no-dashboard", "--domain",
+        test_domain(),  "--out-dir",      (dir / "out").string()};
     if (!duration.empty()) argv.insert(argv.end(), {"--duration", duration});
     g.start("convoy", argv);
     EXPECT_TRUE(g.wait_all(280s)) << g.report();
-    EXPECT_EQ(g.exit_code("convoy"), 0) << g.report();  // a collision exits 3
+    // 3: an expectation failed (the table in the report says which, robot and figure).
+    EXPECT_EQ(g.exit_code("convoy"), 0) << g.report();
+    EXPECT_NE(g.log("convoy").find(" expectations hold\n"), std::string::npos) << g.report();
+    EXPECT_EQ(g.log("convoy").find("FAIL"), std::string::npos) << g.report();
     return nlohmann::json::parse(read_file(dir / "out" / "summary.json"));
-  }
-  static void expect_clear(const nlohmann::json& summary, double radius = 0.15) {
-    ASSERT_TRUE(summary.contains("min_distance_m")) << summary.dump();
-    EXPECT_GE(summary["min_distance_m"].get<double>(), 2.0 * radius) << summary.dump();
   }
 };
 
-TEST_F(LaunchFiles, StopAndGo) { expect_clear(run("stop_and_go")); }
-TEST_F(LaunchFiles, FigureEight) { expect_clear(run("figure8")); }
-TEST_F(LaunchFiles, Demo) { expect_clear(run("demo", "40")); }
-TEST_F(LaunchFiles, ChainOfTwenty) { expect_clear(run("chain20", "10")); }
-// The paper's point robots converge onto each other by design (radius 0): the run must
-// complete; its closest approach is the tracking error itself.
-TEST_F(LaunchFiles, Paper) { EXPECT_TRUE(run("paper").contains("min_distance_m")); }
+TEST_F(LaunchFiles, StopAndGo) { run("stop_and_go"); }
+TEST_F(LaunchFiles, FigureEight) { run("figure8"); }
+TEST_F(LaunchFiles, Demo) { run("demo", "40"); }
+TEST_F(LaunchFiles, ChainOfTwenty) { run("chain20", "10"); }
+// The paper's point robots converge onto each other by design (radius 0): its file checks
+// convergence, not the closest approach.
+TEST_F(LaunchFiles, Paper) { run("paper"); }
 
 }  // namespace
 }  // namespace twr::test

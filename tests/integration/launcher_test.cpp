@@ -286,5 +286,80 @@ TEST_F(Launcher, AnEarlierRunIsNotOverwrittenUnlessForced) {
   EXPECT_EQ(live_children(), 0);
 }
 
+// `twr-convoy test` on a passing file: exit 0, the table, and JUnit XML that xmllint
+// validates against the JUnit schema (tests/launch/junit.xsd).
+TEST_F(Launcher, TestOfAPassingFileExitsZeroAndWritesValidJunit) {
+  const auto dir = test_dir("launch_test_pass");
+  const auto yaml = write(dir, R"(world: {mode: lockstep, duration_s: 8}
+leader: {profile: circle, radius: 3, speed: 1}
+followers: {count: 2, controller: 2c, gap_s: 1, d0: 0.5}
+expect:
+  converged_within_s: 7
+  max_error_m: 0.05
+  closest_approach_m: {min: 0.3, during: true}
+  dropped_samples: 0
+  no_child_failed: true
+)");
+  const auto junit = dir / "results.xml";
+  ProcessGroup g(dir / "proc");
+  g.start("convoy", {TWR_CONVOY_BIN, "test", yaml.string(), "--domain", test_domain(), "--out-dir",
+                     (dir / "out").string(), "--junit", junit.string(), "--expect", "state_hop_p99_us<=1e6"});
+  ASSERT_TRUE(g.wait_all(180s)) << g.report();
+  const std::string out = g.log("convoy");
+  ASSERT_EQ(g.exit_code("convoy"), 0) << g.report();
+  EXPECT_NE(out.find("expectation "), std::string::npos) << out;
+  EXPECT_NE(out.find("14 of 14 expectations hold"), std::string::npos) << out;
+  const std::string xml = read_file(junit);
+  EXPECT_NE(xml.find("tests=\"14\" failures=\"0\""), std::string::npos) << xml;
+  const std::string cmd = "xmllint --noout --schema '" + std::string(TWR_JUNIT_XSD) + "' '" + junit.string() + "'";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << xml;
+  EXPECT_EQ(live_children(), 0);
+}
+
+// An expectation that does not hold: exit 3 (not 1: the run itself went fine), the table
+// and the JUnit failure name the check, the robot and the figure.
+TEST_F(Launcher, ABrokenExpectationExitsThreeNamingCheckRobotAndValue) {
+  const auto dir = test_dir("launch_test_fail");
+  const auto junit = dir / "results.xml";
+  ProcessGroup g(dir / "proc");
+  g.start("convoy", {TWR_CONVOY_BIN, "run", "--check", "--lockstep", "--followers", "1", "--duration", "2",
+                     "--domain", test_domain(), "--out-dir", (dir / "out").string(), "--junit", junit.string(),
+                     "--expect", "closest_approach_m[1]>=5", "--expect", "no_child_failed=true"});
+  ASSERT_TRUE(g.wait_all(120s)) << g.report();
+  const std::string out = g.log("convoy");
+  EXPECT_EQ(g.exit_code("convoy"), 3) << g.report();
+  EXPECT_NE(out.find("closest_approach_m >= 5"), std::string::npos) << out;
+  EXPECT_NE(out.find("FAIL"), std::string::npos) << out;
+  EXPECT_NE(out.find("robot 1: closest_approach_m 0.5"), std::string::npos) << out;
+  EXPECT_NE(out.find("1 of 2 expectations hold, 1 failed"), std::string::npos) << out;
+  const std::string xml = read_file(junit);
+  EXPECT_NE(xml.find("name=\"closest_approach_m &gt;= 5 [robot 1]\""), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<failure message=\"robot 1: closest_approach_m 0.5"), std::string::npos) << xml;
+  EXPECT_EQ(live_children(), 0);
+}
+
+// A during-run gate: the launcher follows the world's recording and stops a 600 s run at
+// the first step where the gate fails, naming the sim time and the robots.
+TEST_F(Launcher, ADuringRunGateStopsTheRunEarly) {
+  const auto dir = test_dir("launch_test_gate");
+  ProcessGroup g(dir / "proc");
+  // Follower 1 closes from 0.5 m to 0.3 m behind the leader's path (no time gap).
+  g.start("convoy", {TWR_CONVOY_BIN, "test", "--lockstep", "--followers", "1", "--gap-s", "0", "--d0", "0.3",
+                     "--duration", "600", "--domain", test_domain(), "--out-dir", (dir / "out").string(),
+                     "--expect", "closest_approach_m>=0.45@during"});
+  ASSERT_TRUE(g.wait_all(120s)) << g.report();
+  const std::string out = g.log("convoy");
+  EXPECT_EQ(g.exit_code("convoy"), 3) << g.report();
+  const std::string said = "closest_approach_m >= 0.45 (during) failed during the run: robot ";
+  const auto at = out.find(said);
+  ASSERT_NE(at, std::string::npos) << out;
+  EXPECT_NE(out.find("at sim time ", at), std::string::npos) << out;
+  EXPECT_NE(out.find("; stopping the run", at), std::string::npos) << out;
+  const nlohmann::json j = nlohmann::json::parse(read_file(dir / "out" / "summary.json"));
+  EXPECT_LT(j["sim_time_s"].get<double>(), 60.0) << "the run was not stopped early";
+  EXPECT_LT(j["min_distance_m"].get<double>(), 0.45);
+  EXPECT_EQ(live_children(), 0);
+}
+
 }  // namespace
 }  // namespace twr::test

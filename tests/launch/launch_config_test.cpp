@@ -297,7 +297,7 @@ TEST(LaunchFile, NamesFileLineColumnAndAllowedValues) {
        "args, restart)"},
       {"domian: 3\n",
        "1:1: unknown key 'domian' at the top level (allowed: domain, transport, security, discovery_server, "
-       "world, leader, followers, monitor, output, grace_s, force)"},
+       "world, leader, followers, monitor, output, grace_s, force, expect)"},
       // "discovery_server: " is 18 characters
       {"discovery_server: 10.0.0.1\n", "1:19: discovery_server must be A.B.C.D:PORT (got '10.0.0.1')"},
       // "  mode: " is 8 characters: the value starts at column 9
@@ -444,6 +444,14 @@ TEST(Validate, NamesTheFieldAndTheValue) {
       {"transport must be one of loopback, shm, udp-loopback, lossy-udp:<pct>, udp:<interface> (got 'tcp')",
        [](LaunchConfig& c) { c.transport = "tcp"; }},
       {"world.rate_hz must be > 0 (got -1)", [](LaunchConfig& c) { c.rate_hz = -1; }},
+      // The children's ranges: twr-sim --rate, twr-follower --rate.
+      {"world.rate_hz must be in 1..10000 Hz, twr-sim's --rate range (got 20000)",
+       [](LaunchConfig& c) { c.rate_hz = 20000; }},
+      {"followers.list[0].rate_hz must be at most 10000 Hz, twr-follower's --rate range (got 20000)",
+       [](LaunchConfig& c) {
+         c.follower_specs = {spec(1)};
+         c.follower_specs[0].rate_hz = 20000;
+       }},
       {"world.dt must be > 0 (got 0)", [](LaunchConfig& c) { c.dt = 0; }},
       {"world.duration_s must be > 0 (got 0)", [](LaunchConfig& c) { c.duration_s = 0; }},
       {"world.scenario must be one of line, paper (got 'ring')", [](LaunchConfig& c) { c.scenario = "ring"; }},
