@@ -90,6 +90,8 @@ twr_integration_test_case(launcher.test_pass_junit Launcher.TestOfAPassingFileEx
 twr_integration_test_case(launcher.test_expectation_fails
   Launcher.ABrokenExpectationExitsThreeNamingCheckRobotAndValue 166 150)
 twr_integration_test_case(launcher.test_during_gate Launcher.ADuringRunGateStopsTheRunEarly 167 150)
+twr_integration_test_case(launcher.test_frozen_follower
+  Launcher.AFrozenFollowerFailsItsMaxErrorExpectation 168 180 realtime)
 
 twr_integration_test_case(impairment.lockstep_equals_offline
   Impairment.LockstepWithDelayJitterAndLossEqualsOfflineByteForByte 134 180)

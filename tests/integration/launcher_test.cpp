@@ -361,5 +361,54 @@ TEST_F(Launcher, ADuringRunGateStopsTheRunEarly) {
   EXPECT_EQ(live_children(), 0);
 }
 
+// The summary's errors are to the true reference: a follower frozen for 2 s of sim time
+// (SIGSTOP, then SIGCONT) falls behind while the world brakes it, and an expectation on
+// its max error after convergence fails with the figure (the command-carried error the
+// summary used to report stayed below 5 cm). Synchronised on the world's recording.
+TEST_F(Launcher, AFrozenFollowerFailsItsMaxErrorExpectation) {
+  const auto dir = test_dir("launch_test_frozen");
+  const auto csv = dir / "out" / "world.csv";
+  ProcessGroup g(dir / "proc");
+  g.start("convoy", {TWR_CONVOY_BIN, "test", "--followers", "1", "--rate", "100", "--duration", "14", "--profile",
+                     "circle", "--domain", test_domain(), "--out-dir", (dir / "out").string(), "--expect",
+                     "max_error_m<=0.3"});
+  // The sim time of the recording's last complete row.
+  const auto sim_time = [&] {
+    const std::string text = read_file(csv);
+    const auto end = text.rfind('\n');
+    if (end == std::string::npos || end == 0) return -1.0;
+    const auto start = text.rfind('\n', end - 1);
+    if (start == std::string::npos) return -1.0;
+    try {
+      return std::stod(text.substr(start + 1, end - start - 1));
+    } catch (const std::exception&) {
+      return -1.0;
+    }
+  };
+  const auto wait_sim = [&](double t) {
+    const auto end = std::chrono::steady_clock::now() + 90s;
+    while (std::chrono::steady_clock::now() < end && sim_time() < t) std::this_thread::sleep_for(20ms);
+    return sim_time() >= t;
+  };
+  const std::string follower = "'twr-follower --id 1 .*--domain " + test_domain() + "( |$)'";
+  ASSERT_TRUE(wait_sim(6.0)) << g.report();
+  ASSERT_EQ(std::system(("pkill -STOP -f -- " + follower).c_str()), 0) << g.report();
+  const bool advanced = wait_sim(sim_time() + 2.0);
+  ASSERT_EQ(std::system(("pkill -CONT -f -- " + follower).c_str()), 0) << g.report();
+  ASSERT_TRUE(advanced) << g.report();
+  ASSERT_TRUE(g.wait_all(120s)) << g.report();
+  const std::string out = g.log("convoy");
+  EXPECT_EQ(g.exit_code("convoy"), 3) << out;
+  EXPECT_NE(out.find("robot 1: max_error_m "), std::string::npos) << out;
+  const nlohmann::json j = nlohmann::json::parse(read_file(dir / "out" / "summary.json"));
+  const auto& f = j["robots"][1];
+  SCOPED_TRACE(f.dump());
+  ASSERT_TRUE(f["max_error_after_m"].is_number());
+  EXPECT_GT(f["max_error_after_m"].get<double>(), 0.3);
+  ASSERT_GE(f["braked"].size(), 1u);  // the world braked the silent follower
+  EXPECT_GT(f["braked_s"].get<double>(), 1.0);
+  EXPECT_EQ(live_children(), 0);
+}
+
 }  // namespace
 }  // namespace twr::test
