@@ -16,7 +16,9 @@
 #include <string_view>
 #include <utility>
 
+#include "cli/dds_flags.hpp"
 #include "comm/transport.hpp"
+#include "sim_world/live_world.hpp"
 
 namespace twr::launch {
 namespace {
@@ -35,9 +37,9 @@ constexpr std::array<std::string_view, 5> kTransports{"loopback", "shm", "udp-lo
 constexpr int kMaxDomain = 232;  // Fast DDS's largest domain id on the default port mapping
 constexpr int kMaxFollowers = 110;  // as --followers: a domain's UDP port map holds ~120 participants
 
-constexpr std::array<std::string_view, 11> kTopKeys{
+constexpr std::array<std::string_view, 12> kTopKeys{
     "domain",    "transport", "security", "discovery_server", "world", "leader",
-    "followers", "monitor",   "output",   "grace_s",          "force"};
+    "followers", "monitor",   "output",   "grace_s",          "force", "expect"};
 constexpr std::array<std::string_view, 8> kWorldKeys{"mode",     "rate_hz",        "dt",   "duration_s",
                                                      "scenario", "line_spacing_m", "args", "restart"};
 constexpr std::array<std::string_view, 6> kLeaderKeys{"profile", "speed", "radius", "waypoints", "args", "restart"};
@@ -441,6 +443,10 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
 
   if (const Value* v = top.get("grace_s")) c.grace_s = r.positive(*v);
   if (const Value* v = top.get("force")) c.force = r.boolean(*v);
+  if (const Value* v = top.get("expect")) {
+    std::vector<Expectation> e = read_expectations(v->node, path);
+    c.expectations.insert(c.expectations.end(), e.begin(), e.end());
+  }
   return c;
 }
 
@@ -485,6 +491,11 @@ void validate(const LaunchConfig& c) {
     fail("discovery_server must be A.B.C.D:PORT (got " + in_quotes(c.discovery_server) + ")");
   }
   positive(c.rate_hz, "world.rate_hz");
+  // The children's own ranges, so that a bad value stops the launch before any child starts.
+  if (!c.lockstep && (c.rate_hz < sim::kMinRateHz || c.rate_hz > sim::kMaxRateHz)) {
+    fail("world.rate_hz must be in " + format(sim::kMinRateHz) + ".." + format(sim::kMaxRateHz) +
+         " Hz, twr-sim's --rate range (got " + format(c.rate_hz) + ")");
+  }
   positive(c.dt, "world.dt");
   positive(c.duration_s, "world.duration_s");
   if (!is_one_of(c.scenario, kScenarios)) {
@@ -513,6 +524,10 @@ void validate(const LaunchConfig& c) {
     if (f.d0) non_negative(*f.d0, name + ".d0");
     if (f.rate_hz && (!std::isfinite(*f.rate_hz) || *f.rate_hz <= 0)) {
       fail(name + ".rate_hz must be > 0 (got " + format(*f.rate_hz) + ")");
+    }
+    if (f.rate_hz && *f.rate_hz > cli::kMaxLoopRateHz) {
+      fail(name + ".rate_hz must be at most " + format(cli::kMaxLoopRateHz) + " Hz, twr-follower's --rate range (got " +
+           format(*f.rate_hz) + ")");
     }
   }
   if (const auto p = check_followers(c.follower_specs)) fail(p->message);
@@ -544,6 +559,9 @@ void validate(const LaunchConfig& c) {
     fail("world.duration_s must be at most 1e+12 steps of " + format(step) + " s (got " + format(c.duration_s) + ")");
   }
   if (c.out_dir.empty()) fail("output.dir must not be empty");
+  std::vector<int> ids;
+  for (const FollowerSpec& f : followers_of(c)) ids.push_back(f.id);
+  check_expectation_robots(c.expectations, ids);
 }
 
 std::string domain_warning(int domain) {

@@ -286,5 +286,129 @@ TEST_F(Launcher, AnEarlierRunIsNotOverwrittenUnlessForced) {
   EXPECT_EQ(live_children(), 0);
 }
 
+// `twr-convoy test` on a passing file: exit 0, the table, and JUnit XML that xmllint
+// validates against the JUnit schema (tests/launch/junit.xsd).
+TEST_F(Launcher, TestOfAPassingFileExitsZeroAndWritesValidJunit) {
+  const auto dir = test_dir("launch_test_pass");
+  const auto yaml = write(dir, R"(world: {mode: lockstep, duration_s: 8}
+leader: {profile: circle, radius: 3, speed: 1}
+followers: {count: 2, controller: 2c, gap_s: 1, d0: 0.5}
+expect:
+  converged_within_s: 7
+  max_error_m: 0.05
+  closest_approach_m: {min: 0.3, during: true}
+  dropped_samples: 0
+  no_child_failed: true
+)");
+  const auto junit = dir / "results.xml";
+  ProcessGroup g(dir / "proc");
+  g.start("convoy", {TWR_CONVOY_BIN, "test", yaml.string(), "--domain", test_domain(), "--out-dir",
+                     (dir / "out").string(), "--junit", junit.string(), "--expect", "state_hop_p99_us<=1e6"});
+  ASSERT_TRUE(g.wait_all(180s)) << g.report();
+  const std::string out = g.log("convoy");
+  ASSERT_EQ(g.exit_code("convoy"), 0) << g.report();
+  EXPECT_NE(out.find("expectation "), std::string::npos) << out;
+  EXPECT_NE(out.find("14 of 14 expectations hold"), std::string::npos) << out;
+  const std::string xml = read_file(junit);
+  EXPECT_NE(xml.find("tests=\"14\" failures=\"0\""), std::string::npos) << xml;
+  const std::string cmd = "xmllint --noout --schema '" + std::string(TWR_JUNIT_XSD) + "' '" + junit.string() + "'";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << xml;
+  EXPECT_EQ(live_children(), 0);
+}
+
+// An expectation that does not hold: exit 3 (not 1: the run itself went fine), the table
+// and the JUnit failure name the check, the robot and the figure.
+TEST_F(Launcher, ABrokenExpectationExitsThreeNamingCheckRobotAndValue) {
+  const auto dir = test_dir("launch_test_fail");
+  const auto junit = dir / "results.xml";
+  ProcessGroup g(dir / "proc");
+  g.start("convoy", {TWR_CONVOY_BIN, "run", "--check", "--lockstep", "--followers", "1", "--duration", "2",
+                     "--domain", test_domain(), "--out-dir", (dir / "out").string(), "--junit", junit.string(),
+                     "--expect", "closest_approach_m[1]>=5", "--expect", "no_child_failed=true"});
+  ASSERT_TRUE(g.wait_all(120s)) << g.report();
+  const std::string out = g.log("convoy");
+  EXPECT_EQ(g.exit_code("convoy"), 3) << g.report();
+  EXPECT_NE(out.find("closest_approach_m >= 5"), std::string::npos) << out;
+  EXPECT_NE(out.find("FAIL"), std::string::npos) << out;
+  EXPECT_NE(out.find("robot 1: closest_approach_m 0.5"), std::string::npos) << out;
+  EXPECT_NE(out.find("1 of 2 expectations hold, 1 failed"), std::string::npos) << out;
+  const std::string xml = read_file(junit);
+  EXPECT_NE(xml.find("name=\"closest_approach_m &gt;= 5 [robot 1]\""), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<failure message=\"robot 1: closest_approach_m 0.5"), std::string::npos) << xml;
+  EXPECT_EQ(live_children(), 0);
+}
+
+// A during-run gate: the launcher follows the world's recording and stops a 600 s run at
+// the first step where the gate fails, naming the sim time and the robots.
+TEST_F(Launcher, ADuringRunGateStopsTheRunEarly) {
+  const auto dir = test_dir("launch_test_gate");
+  ProcessGroup g(dir / "proc");
+  // Follower 1 closes from 0.5 m to 0.3 m behind the leader's path (no time gap).
+  g.start("convoy", {TWR_CONVOY_BIN, "test", "--lockstep", "--followers", "1", "--gap-s", "0", "--d0", "0.3",
+                     "--duration", "600", "--domain", test_domain(), "--out-dir", (dir / "out").string(),
+                     "--expect", "closest_approach_m>=0.45@during"});
+  ASSERT_TRUE(g.wait_all(120s)) << g.report();
+  const std::string out = g.log("convoy");
+  EXPECT_EQ(g.exit_code("convoy"), 3) << g.report();
+  const std::string said = "closest_approach_m >= 0.45 (during) failed during the run: robot ";
+  const auto at = out.find(said);
+  ASSERT_NE(at, std::string::npos) << out;
+  EXPECT_NE(out.find("at sim time ", at), std::string::npos) << out;
+  EXPECT_NE(out.find("; stopping the run", at), std::string::npos) << out;
+  const nlohmann::json j = nlohmann::json::parse(read_file(dir / "out" / "summary.json"));
+  EXPECT_LT(j["sim_time_s"].get<double>(), 60.0) << "the run was not stopped early";
+  EXPECT_LT(j["min_distance_m"].get<double>(), 0.45);
+  EXPECT_EQ(live_children(), 0);
+}
+
+// The summary's errors are to the true reference: a follower frozen for 2 s of sim time
+// (SIGSTOP, then SIGCONT) falls behind while the world brakes it, and an expectation on
+// its max error after convergence fails with the figure (the command-carried error the
+// summary used to report stayed below 5 cm). Synchronised on the world's recording.
+TEST_F(Launcher, AFrozenFollowerFailsItsMaxErrorExpectation) {
+  const auto dir = test_dir("launch_test_frozen");
+  const auto csv = dir / "out" / "world.csv";
+  ProcessGroup g(dir / "proc");
+  g.start("convoy", {TWR_CONVOY_BIN, "test", "--followers", "1", "--rate", "100", "--duration", "14", "--profile",
+                     "circle", "--domain", test_domain(), "--out-dir", (dir / "out").string(), "--expect",
+                     "max_error_m<=0.3"});
+  // The sim time of the recording's last complete row.
+  const auto sim_time = [&] {
+    const std::string text = read_file(csv);
+    const auto end = text.rfind('\n');
+    if (end == std::string::npos || end == 0) return -1.0;
+    const auto start = text.rfind('\n', end - 1);
+    if (start == std::string::npos) return -1.0;
+    try {
+      return std::stod(text.substr(start + 1, end - start - 1));
+    } catch (const std::exception&) {
+      return -1.0;
+    }
+  };
+  const auto wait_sim = [&](double t) {
+    const auto end = std::chrono::steady_clock::now() + 90s;
+    while (std::chrono::steady_clock::now() < end && sim_time() < t) std::this_thread::sleep_for(20ms);
+    return sim_time() >= t;
+  };
+  const std::string follower = "'twr-follower --id 1 .*--domain " + test_domain() + "( |$)'";
+  ASSERT_TRUE(wait_sim(6.0)) << g.report();
+  ASSERT_EQ(std::system(("pkill -STOP -f -- " + follower).c_str()), 0) << g.report();
+  const bool advanced = wait_sim(sim_time() + 2.0);
+  ASSERT_EQ(std::system(("pkill -CONT -f -- " + follower).c_str()), 0) << g.report();
+  ASSERT_TRUE(advanced) << g.report();
+  ASSERT_TRUE(g.wait_all(120s)) << g.report();
+  const std::string out = g.log("convoy");
+  EXPECT_EQ(g.exit_code("convoy"), 3) << out;
+  EXPECT_NE(out.find("robot 1: max_error_m "), std::string::npos) << out;
+  const nlohmann::json j = nlohmann::json::parse(read_file(dir / "out" / "summary.json"));
+  const auto& f = j["robots"][1];
+  SCOPED_TRACE(f.dump());
+  ASSERT_TRUE(f["max_error_after_m"].is_number());
+  EXPECT_GT(f["max_error_after_m"].get<double>(), 0.3);
+  ASSERT_GE(f["braked"].size(), 1u);  // the world braked the silent follower
+  EXPECT_GT(f["braked_s"].get<double>(), 1.0);
+  EXPECT_EQ(live_children(), 0);
+}
+
 }  // namespace
 }  // namespace twr::test
