@@ -12,7 +12,6 @@ if(NOT TWR_BUILD_DDS)
   return()  # the core alone
 endif()
 add_subdirectory(guard)
-add_subdirectory(protocol)
 add_subdirectory(sim_world)
 add_subdirectory(comm)
 add_subdirectory(integration)
