@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "cli/rt_flags.hpp"
 #include "comm/transport.hpp"
 
 namespace twr::cli {
@@ -16,10 +17,13 @@ struct DdsFlags {
   std::string discovery_server;  ///< "IPv4:PORT" of a Fast DDS Discovery Server; empty: none
   std::string secure;            ///< DDS Security directory (scripts/make-pki); empty: off
   std::string identity;          ///< identity in `secure`; empty: the process's own
+  RtFlags rt;                    ///< --rt-prio, --cpus, --mlockall (apply_rt_flags)
 };
 
 /// Adds --domain (0..232), --transport, --max-peers, --multicast, --discovery-server,
-/// --secure and --identity. The domain defaults to $TWR_DOMAIN when set.
+/// --secure and --identity, and the real-time knobs (cli/rt_flags.hpp: the program applies
+/// them with apply_rt_flags before its first participant). The domain defaults to
+/// $TWR_DOMAIN when set.
 void add_dds_flags(CLI::App& app, DdsFlags& flags);
 
 /// The participant's transport from the flags; `own_identity` is the identity --secure

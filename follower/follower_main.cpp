@@ -127,6 +127,7 @@ int main(int argc, char** argv) {
     FollowerProcess follower(make_link());
     twr::robot::NodeConfig node =
         twr::robot::node_config(node_flags, "twr-follower-" + std::to_string(id), id);
+    twr::cli::apply_rt_flags(node_flags.dds.rt);
     node.target = tracked;
     node.controller = follower.link().follower().tracker().name();
     node.silent_after_s = silent_after;

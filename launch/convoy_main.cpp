@@ -19,6 +19,7 @@
 #include "launch/grants.hpp"
 #include "comm/version.hpp"
 #include "launch/launch_config.hpp"
+#include "launch/port_room.hpp"
 #include "launch/programs.hpp"
 #include "launch/shm_cleanup.hpp"
 #include "launch/summary.hpp"
@@ -41,8 +42,8 @@ std::string num(double v) {
 // nothing), so it sees the participants of the same PKI only.
 void check_domain_free(const LaunchConfig& c) {
   twr::comm::Transport transport = twr::comm::parse_transport(c.transport);
-  transport.max_initial_peers = static_cast<unsigned>(
-      std::min<std::size_t>(120, std::max<std::size_t>(32, twr::launch::followers_of(c).size() + 6)));
+  transport.max_initial_peers =
+      static_cast<unsigned>(twr::launch::peer_range(twr::launch::followers_of(c).size()));
   transport.discovery_server = c.discovery_server;
   if (!c.security.empty()) transport.security = {c.security, "monitor"};
   twr::comm::Participant probe(c.domain, "twr-convoy-probe", transport);
@@ -88,7 +89,7 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
   const std::string monitor_bin = twr::launch::find_program("twr-monitor", TWR_MONITOR_BIN);
   const auto followers = twr::launch::followers_of(c);
   // UDP discovery probes this many participant ids per host: every process, + a margin.
-  const std::size_t peers = std::min<std::size_t>(120, std::max<std::size_t>(32, followers.size() + 6));
+  const std::size_t peers = twr::launch::peer_range(followers.size());
   std::vector<std::string> dds{"--domain",    std::to_string(c.domain), "--transport", c.transport,
                                "--max-peers", std::to_string(peers)};
   if (!c.discovery_server.empty())
@@ -171,6 +172,7 @@ void check_grants(const LaunchConfig& c) {
 
 int run(const LaunchConfig& c) {
   twr::launch::validate(c);
+  twr::launch::check_port_room(c);
   check_grants(c);
   // A run never overwrites an earlier one unless forced (a configuration error: exit 2).
   if (const std::string earlier = twr::launch::earlier_run_in(c.out_dir);

@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
     twr::monitor::Model model(th);
     std::optional<twr::monitor::SampleLog> log;
     if (!csv_path.empty()) log.emplace(csv_path);
+    twr::cli::apply_rt_flags(dds.rt);
     twr::monitor::Link link(dds.domain, twr::cli::transport(dds, "monitor"), model,
                             log ? &*log : nullptr);
     const std::int64_t start = twr::comm::monotonic_ns();

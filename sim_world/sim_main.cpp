@@ -151,6 +151,7 @@ int run_live_command(const Flags& f, const twr::sim::Scenario& scenario) {
   twr::sim::LiveConfig c;
   c.domain = f.dds.domain;
   c.transport = twr::cli::transport(f.dds, "world");
+  twr::cli::apply_rt_flags(f.dds.rt);
   c.robots = scenario.robots;
   c.limits = scenario.limits;
   c.robot_radius = scenario.robot_radius;

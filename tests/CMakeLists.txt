@@ -11,6 +11,7 @@ if(NOT TWR_BUILD_DDS)
   return()  # the core alone
 endif()
 add_subdirectory(guard)
+add_subdirectory(cli)
 add_subdirectory(sim_world)
 add_subdirectory(comm)
 add_subdirectory(integration)

@@ -200,6 +200,15 @@ TEST(CommandLine, BadDiscoveryAndSecurityFlagsAreNamedAndExitWithTwo) {
       {{TWR_FOLLOWER_BIN, "--id", "1", "--multicast"},
        "--multicast needs --transport udp:<interface>"},
       {{TWR_LEADER_BIN, "--identity", "world"}, "--identity world needs --secure DIR"},
+      // Ports past 65535: refused before Fast DDS starts (it would fail inside).
+      {{TWR_SIM_BIN, "--domain", "232", "--max-peers", "106"},
+       "--max-peers 106 on --domain 232: participant ids up to 105 need UDP port 65621, past "
+       "65535; domain 232 holds at most 63 ids, and the largest domain for 106 is 231"},
+      {{TWR_CONVOY_BIN, "run", "--followers", "100", "--domain", "232", "--lockstep", "--out-dir",
+        std::string(TWR_TEST_TMP) + "/cli_ports"},
+       "domain 232 has no room for 100 followers: their 106 UDP discovery ids need ports up to "
+       "65621, past 65535; the largest domain for this convoy is 231, and domain 232 holds at "
+       "most 57 followers"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.needle);

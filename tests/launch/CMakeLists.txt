@@ -9,3 +9,8 @@ add_executable(twr_supervisor_test supervisor_test.cpp)
 target_link_libraries(twr_supervisor_test PRIVATE twr_launch nlohmann_json::nlohmann_json GTest::gmock_main)
 twr_warnings(twr_supervisor_test)
 twr_discover_tests(twr_supervisor_test LABELS "unit;launch" PROPERTIES TIMEOUT 60)
+# The RTPS port room of a domain and the launcher's check of it.
+add_executable(twr_port_room_test port_room_test.cpp)
+target_link_libraries(twr_port_room_test PRIVATE twr_launch GTest::gmock_main)
+twr_warnings(twr_port_room_test)
+twr_discover_tests(twr_port_room_test LABELS "unit;launch" PROPERTIES TIMEOUT 60)

@@ -1,0 +1,5 @@
+# The programs' shared flag groups (twr_cli) that need no DDS.
+add_executable(twr_rt_flags_test rt_flags_test.cpp)
+target_link_libraries(twr_rt_flags_test PRIVATE twr_cli GTest::gmock_main)
+twr_warnings(twr_rt_flags_test)
+twr_discover_tests(twr_rt_flags_test LABELS "unit;cli" PROPERTIES TIMEOUT 60)
