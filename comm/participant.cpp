@@ -162,6 +162,17 @@ void apply_multicast(int domain_id, fdds::DomainParticipantQos& qos) {
   wire.builtin.initialPeersList.push_back(group);
 }
 
+// Whether `prefix` is a Discovery Server's default one: the server id 0 prefix with any id
+// in byte 2 (fast-discovery-server -i ID).
+bool is_server_prefix(const frtps::GuidPrefix_t& prefix) {
+  frtps::GuidPrefix_t server;
+  eprosima::fastdds::rtps::get_server_client_default_guidPrefix(0, server);
+  for (std::size_t i = 0; i < frtps::GuidPrefix_t::size; ++i) {
+    if (i != 2 && prefix.value[i] != server.value[i]) return false;
+  }
+  return true;
+}
+
 // Client of the Discovery Server at transport.discovery_server (server id 0, the
 // guid prefix `fast-discovery-server -i 0` takes).
 void apply_discovery_server(const Transport& transport, fdds::DomainParticipantQos& qos) {
@@ -296,6 +307,7 @@ void ParticipantCore::on_participant_discovery(fdds::DomainParticipant* /*partic
       info.status == Status::CHANGED_QOS_PARTICIPANT) {
     PeerInfo peer;
     peer.name = info.info.m_participantName.to_string();
+    peer.discovery_server = is_server_prefix(info.info.m_guid.guidPrefix);
     for (const auto& l : info.info.metatraffic_locators.unicast)
       peer.metatraffic_locators.push_back(to_text(l));
     for (const auto& l : info.info.metatraffic_locators.multicast)

@@ -29,6 +29,9 @@ struct PeerInfo {
   std::string name;
   std::vector<std::string> metatraffic_locators;  // discovery (unicast and multicast)
   std::vector<std::string> user_locators;         // user data (unicast and multicast)
+  // A Fast DDS Discovery Server (its GUID prefix is a server's default, 44.53.<id>.5f...):
+  // infrastructure, not a member of a convoy.
+  bool discovery_server = false;
 };
 
 // A remote DataWriter or DataReader as discovered (EDP): what it announced, which is

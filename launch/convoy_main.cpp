@@ -16,6 +16,7 @@
 #include "cli/version.hpp"
 #include "comm/participant.hpp"
 #include "comm/transport.hpp"
+#include "launch/discovery.hpp"
 #include "launch/grants.hpp"
 #include "comm/version.hpp"
 #include "launch/launch_config.hpp"
@@ -24,11 +25,15 @@
 #include "launch/shm_cleanup.hpp"
 #include "launch/summary.hpp"
 #include "launch/supervisor.hpp"
+#include "sim_world/live_world.hpp"
 
 namespace {
 
 using twr::launch::LaunchConfig;
 namespace fs = std::filesystem;
+
+// The world's recording (either mode) is longer than this only once it holds a step.
+constexpr std::size_t kLongestRecordingHeader = std::char_traits<char>::length(twr::sim::kRealtimeCsvHeader) + 1;
 
 std::string num(double v) {
   std::ostringstream s;
@@ -47,8 +52,19 @@ void check_domain_free(const LaunchConfig& c) {
   transport.discovery_server = c.discovery_server;
   if (!c.security.empty()) transport.security = {c.security, "monitor"};
   twr::comm::Participant probe(c.domain, "twr-convoy-probe", transport);
+  // A Discovery Server is infrastructure, not a convoy: through one, the others follow it.
+  auto members = [&probe] {
+    std::vector<twr::comm::PeerInfo> out;
+    for (auto& p : probe.peers()) {
+      if (!p.discovery_server) out.push_back(std::move(p));
+    }
+    return out;
+  };
   probe.wait_for_peers(1, std::chrono::milliseconds(1500));
-  const auto peers = probe.peers();
+  if (members().empty() && probe.peer_count() > 0) {
+    probe.wait_for_peers(probe.peer_count() + 1, std::chrono::milliseconds(1500));
+  }
+  const auto peers = members();
   if (peers.empty()) return;
   std::string names;
   for (const auto& p : peers) names += (names.empty() ? "" : ", ") + p.name;
@@ -80,7 +96,8 @@ std::vector<std::string> dds_of(const LaunchConfig& c, const std::vector<std::st
   return out;
 }
 
-std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::path& dir) {
+std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::path& dir,
+                                             const std::string& discovery_at) {
   using twr::launch::ChildSpec;
   // Next to this executable, else (from the build tree) the build's, else in PATH.
   const std::string sim_bin = twr::launch::find_program("twr-sim", TWR_SIM_BIN);
@@ -92,8 +109,7 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
   const std::size_t peers = twr::launch::peer_range(followers.size());
   std::vector<std::string> dds{"--domain",    std::to_string(c.domain), "--transport", c.transport,
                                "--max-peers", std::to_string(peers)};
-  if (!c.discovery_server.empty())
-    dds.insert(dds.end(), {"--discovery-server", c.discovery_server});
+  if (!discovery_at.empty()) dds.insert(dds.end(), {"--discovery-server", discovery_at});
   std::vector<ChildSpec> out;
 
   ChildSpec world{"world", {sim_bin}, c.world_restart, false};
@@ -191,19 +207,39 @@ int run(const LaunchConfig& c) {
     fs::remove(dir / stale);  // an earlier run's, with --force
   }
   twr::cli::install_shutdown_handlers();
-  const auto specs = children(c, dir);
+  const twr::launch::DiscoveryPlan discovery =
+      twr::launch::plan_discovery(c, c.discovery_server.empty() ? twr::launch::free_udp_port() : 0);
+  const auto specs = children(c, dir, discovery.server);
   const auto shm_before = twr::launch::fastdds_shm_entries();
   std::printf("twr-convoy: %zu processes on domain %d (%s, %s); logs in %s\n", specs.size(), c.domain,
               c.lockstep ? "lockstep" : "real time", c.source.c_str(), (dir / "logs").c_str());
   std::fflush(stdout);
+  std::printf("twr-convoy: discovery by %s\n", discovery.why.c_str());
+  std::fflush(stdout);
   twr::launch::Supervisor sup((dir / "logs").string(), !c.dashboard);
+  const auto launched = std::chrono::steady_clock::now();
+  if (discovery.start_server) {
+    const int port = std::stoi(discovery.server.substr(discovery.server.find(':') + 1));
+    sup.start(twr::launch::discovery_server_child(port));
+    twr::launch::wait_for_server(sup, port, 10'000, (dir / "logs/discovery-server.log").string());
+  }
   for (const auto& s : specs) sup.start(s);
 
   const auto grace = std::chrono::milliseconds(static_cast<long>(c.grace_s * 1000));
   std::string failure;
+  // The world's recording holds its header until the first step: its first row is the
+  // first step (the recording is flushed every 100 ms, so this is good to 0.2 s).
+  double first_step_s = -1.0;
+  const fs::path recording = dir / "world.csv";
   bool world_done = false;
   auto world_end = std::chrono::steady_clock::now();
   for (;;) {
+    if (first_step_s < 0.0) {
+      std::error_code ec;
+      if (fs::file_size(recording, ec) > kLongestRecordingHeader && !ec) {
+        first_step_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - launched).count();
+      }
+    }
     for (const std::string& name : sup.poll(100)) {
       const auto& e = sup.exit_of(name);
       if (name == "world") {
@@ -244,7 +280,10 @@ int run(const LaunchConfig& c) {
   std::fflush(stdout);
   if (fs::exists(dir / "world.csv") && fs::file_size(dir / "world.csv") > 100) {
     try {
-      const auto summary = twr::launch::summarize({(dir / "world.csv").string(), (dir / "monitor.json").string()});
+      twr::launch::SummaryInputs inputs{(dir / "world.csv").string(), (dir / "monitor.json").string()};
+      inputs.discovery = discovery.why;
+      inputs.launch_to_first_step_s = first_step_s;
+      const auto summary = twr::launch::summarize(inputs);
       std::printf("\n%s", summary.table.c_str());
       const std::string path = c.summary_path.empty() ? (dir / "summary.json").string() : c.summary_path;
       std::ofstream(path) << summary.json << "\n";
@@ -270,6 +309,7 @@ int main(int argc, char** argv) {
   CLI::App* run_cmd = app.add_subcommand("run", "start the convoy, supervise it, print a summary");
   std::string file;
   LaunchConfig flags;
+  std::string discovery_mode = "auto";
   run_cmd->add_option("file", file, "launch file (YAML; see launch/*.yaml)")->check(CLI::ExistingFile);
   run_cmd->add_option("--followers", flags.followers,
                       "followers in the chain (up to 110: a domain's UDP port map holds ~120 participants)")
@@ -306,6 +346,12 @@ int main(int argc, char** argv) {
           "DDS Security: the directory scripts/make-pki wrote; each process gets only its own "
           "bundle from it")
       ->check(CLI::ExistingDirectory);
+  run_cmd->add_option("--discovery", discovery_mode,
+                      "how the processes discover each other: auto (SIMPLE discovery up to " +
+                          std::to_string(twr::launch::kSimpleDiscoveryMaxFollowers) +
+                          " followers, else a Fast DDS Discovery Server the launcher starts on "
+                          "127.0.0.1 and stops), simple, or server")
+      ->check(CLI::IsMember({"auto", "simple", "server"}));
   run_cmd->add_option("--discovery-server", flags.discovery_server,
                       "IPv4:PORT of a Fast DDS Discovery Server every process discovers through");
   run_cmd->add_flag("--force", flags.force,
@@ -363,6 +409,7 @@ int main(int argc, char** argv) {
     if (given("--transport")) c.transport = flags.transport;
     if (given("--secure")) c.security = fs::absolute(flags.security).string();
     if (given("--discovery-server")) c.discovery_server = flags.discovery_server;
+    if (given("--discovery")) c.discovery = discovery_mode;
     if (given("--force")) c.force = true;
     if (given("--out-dir")) c.out_dir = flags.out_dir;
     if (given("--summary")) c.summary_path = flags.summary_path;

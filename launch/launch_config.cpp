@@ -35,9 +35,10 @@ constexpr std::array<std::string_view, 5> kTransports{"loopback", "shm", "udp-lo
 constexpr int kMaxDomain = 232;  // Fast DDS's largest domain id on the default port mapping
 constexpr int kMaxFollowers = 110;  // as --followers: a domain's UDP port map holds ~120 participants
 
-constexpr std::array<std::string_view, 11> kTopKeys{
-    "domain",    "transport", "security", "discovery_server", "world", "leader",
-    "followers", "monitor",   "output",   "grace_s",          "force"};
+constexpr std::array<std::string_view, 12> kTopKeys{
+    "domain",    "transport", "security", "discovery", "discovery_server", "world",
+    "leader",    "followers", "monitor",  "output",    "grace_s",          "force"};
+constexpr std::array<std::string_view, 3> kDiscoveries{"auto", "simple", "server"};
 constexpr std::array<std::string_view, 8> kWorldKeys{"mode",     "rate_hz",        "dt",   "duration_s",
                                                      "scenario", "line_spacing_m", "args", "restart"};
 constexpr std::array<std::string_view, 6> kLeaderKeys{"profile", "speed", "radius", "waypoints", "args", "restart"};
@@ -345,6 +346,7 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
     }
     c.security = p.string();
   }
+  if (const Value* v = top.get("discovery")) c.discovery = std::string(r.choice(*v, kDiscoveries));
   if (const Value* v = top.get("discovery_server")) {
     c.discovery_server = r.text(*v);
     if (!comm::try_parse_ipv4_port(c.discovery_server)) {
@@ -483,6 +485,13 @@ void validate(const LaunchConfig& c) {
   }
   if (!c.discovery_server.empty() && !comm::try_parse_ipv4_port(c.discovery_server)) {
     fail("discovery_server must be A.B.C.D:PORT (got " + in_quotes(c.discovery_server) + ")");
+  }
+  if (!is_one_of(c.discovery, kDiscoveries)) {
+    fail("discovery must be one of " + join(kDiscoveries) + " (got " + in_quotes(c.discovery) + ")");
+  }
+  if (c.transport == "shm" && (c.discovery == "server" || !c.discovery_server.empty())) {
+    fail("a Discovery Server needs a UDP transport (got transport shm with " +
+         (c.discovery_server.empty() ? std::string("discovery server") : "discovery_server " + c.discovery_server) + ")");
   }
   positive(c.rate_hz, "world.rate_hz");
   positive(c.dt, "world.dt");

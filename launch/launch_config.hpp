@@ -37,6 +37,10 @@ struct LaunchConfig {
   std::string transport = "loopback";
   std::string security;          ///< directory scripts/make-pki wrote (with bundles/); empty: off
   std::string discovery_server;  ///< "IPv4:PORT" of a Fast DDS Discovery Server; empty: none
+  /// How the processes discover each other: auto (SIMPLE up to kSimpleDiscoveryMaxFollowers
+  /// followers, else a Discovery Server the launcher starts), simple, or server. A
+  /// discovery_server address overrides it (the user's own server).
+  std::string discovery = "auto";
   // World
   bool lockstep = false;
   double rate_hz = 200.0;        ///< real time [Hz]

@@ -11,6 +11,8 @@ struct SummaryInputs {
   std::string recording;     ///< the world's --record CSV
   std::string monitor_json;  ///< twr-monitor --json; may be missing (then no latency)
   double converged_band_m = 0.05;  ///< "after convergence": from when |e| stays below this
+  std::string discovery = {};       ///< how the processes discovered each other; empty: not said
+  double launch_to_first_step_s = -1.0;  ///< wall time from launch to the world's first step; < 0: unknown
 };
 
 /// Builds the summary as JSON text (pretty) and a human-readable table. Throws

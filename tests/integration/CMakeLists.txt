@@ -8,11 +8,12 @@ twr_warnings(twr-injector)
 
 add_executable(twr_integration_test bad_input_test.cpp cli_test.cpp fault_test.cpp hosts_test.cpp impairment_test.cpp
   launch_files_test.cpp launcher_test.cpp lockstep_test.cpp monitor_test.cpp process_group.cpp realtime_test.cpp
-  secure_test.cpp capture_test.cpp)
+  secure_test.cpp capture_test.cpp discovery_test.cpp)
 target_link_libraries(twr_integration_test PRIVATE twr_launch twr_plot twr_version nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(twr_integration_test PRIVATE
   TWR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
   TWR_LAUNCH_DIR="${PROJECT_SOURCE_DIR}/launch"
+  TWR_DISCOVERY_SERVER_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/discovery-server"
 )
 if(TWR_MAN_PAGES)
   target_compile_definitions(twr_integration_test PRIVATE TWR_MAN_DIR="${PROJECT_BINARY_DIR}/man")
@@ -112,7 +113,7 @@ twr_integration_test_case(fault.sigterm_writes_hold
   Fault.ARobotStoppedBySigtermHoldsAtOnce 145 120 realtime)
 twr_integration_test_case(fault.slow_follower_stops
   Fault.AFollowerAtATenthOfAHertzStopsAtOnce 146 120 realtime)
-# Bad input (issue 9): domains 170-189.
+# Bad input: domains 170-173.
 twr_integration_test_case(bad_input.samples
   BadInput.CraftedSamplesAreDroppedCountedAndMoveNoRobot 170 120)
 twr_integration_test_case(bad_input.duplicate_id_second
@@ -180,3 +181,7 @@ set_tests_properties(hosts.cleanup PROPERTIES FIXTURES_CLEANUP twr_netns TIMEOUT
 
 add_test(NAME cli.command_lines COMMAND twr_integration_test --gtest_filter=CommandLine.*)
 set_tests_properties(cli.command_lines PROPERTIES TIMEOUT 120 LABELS "integration")
+
+# Discovery: the launcher's own Discovery Server, and a user's server on a free domain.
+twr_integration_test_case(discovery.own_server Discovery.TheLauncherStartsItsOwnServerReportsItAndStopsIt 182 150)
+twr_integration_test_case(discovery.users_server Discovery.AUsersServerDoesNotMakeTheDomainLookBusy 183 150)

@@ -14,3 +14,8 @@ add_executable(twr_port_room_test port_room_test.cpp)
 target_link_libraries(twr_port_room_test PRIVATE twr_launch GTest::gmock_main)
 twr_warnings(twr_port_room_test)
 twr_discover_tests(twr_port_room_test LABELS "unit;launch" PROPERTIES TIMEOUT 60)
+# The launcher's choice of discovery (no DDS).
+add_executable(twr_discovery_plan_test discovery_test.cpp)
+target_link_libraries(twr_discovery_plan_test PRIVATE twr_launch GTest::gmock_main)
+twr_warnings(twr_discovery_plan_test)
+twr_discover_tests(twr_discovery_plan_test LABELS "unit;launch" PROPERTIES TIMEOUT 60)

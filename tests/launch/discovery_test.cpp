@@ -1,0 +1,72 @@
+// The launcher's choice of discovery, and its reading of /proc/net/udp.
+#include "launch/discovery.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace twr::launch {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(DiscoveryPlan, AutoIsSimpleForSmallConvoysAndAServerAboveTheLimit) {
+  LaunchConfig c;
+  c.followers = static_cast<int>(kSimpleDiscoveryMaxFollowers);
+  DiscoveryPlan p = plan_discovery(c, 40000);
+  EXPECT_FALSE(p.start_server);
+  EXPECT_EQ(p.server, "");
+  EXPECT_THAT(p.why, HasSubstr("SIMPLE discovery (40 followers, up to 40 under auto)"));
+  c.followers += 1;
+  p = plan_discovery(c, 40000);
+  EXPECT_TRUE(p.start_server);
+  EXPECT_EQ(p.server, "127.0.0.1:40000");
+  EXPECT_THAT(p.why, HasSubstr("more than 40 under auto"));
+}
+
+TEST(DiscoveryPlan, AnExplicitModeOrAUsersServerWins) {
+  LaunchConfig c;
+  c.followers = 100;
+  c.discovery = "simple";
+  EXPECT_FALSE(plan_discovery(c, 40000).start_server);
+  c.followers = 1;
+  c.discovery = "server";
+  EXPECT_TRUE(plan_discovery(c, 40000).start_server);
+  c.discovery_server = "10.1.2.3:11811";
+  const DiscoveryPlan p = plan_discovery(c, 40000);
+  EXPECT_FALSE(p.start_server);
+  EXPECT_EQ(p.server, "10.1.2.3:11811");
+}
+
+TEST(DiscoveryPlan, AServerOverSharedMemoryOnlyIsRefused) {
+  LaunchConfig c;
+  c.transport = "shm";
+  c.discovery = "server";
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  c.discovery = "sometimes";
+  c.transport = "loopback";
+  try {
+    validate(c);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("discovery must be one of auto, simple, server (got 'sometimes')"));
+  }
+}
+
+TEST(UdpTable, FindsALoopbackSocketByPort) {
+  const std::string table =
+      "  sl  local_address rem_address   st tx_queue rx_queue tr tm->when retrnsmt   uid  timeout inode ref pointer drops\n"
+      "  123: 0100007F:2E23 00000000:0000 07 00000000:00000000 00:00000000 00000000     0        0 1 2 0 0\n"
+      "  124: 00000000:1CE8 00000000:0000 07 00000000:00000000 00:00000000 00000000     0        0 1 2 0 0\n";
+  EXPECT_TRUE(udp_port_bound(table, 0x2E23));
+  EXPECT_FALSE(udp_port_bound(table, 0x1CE8));  // bound to 0.0.0.0, not to 127.0.0.1
+  EXPECT_FALSE(udp_port_bound(table, 11812));
+}
+
+TEST(UdpTable, AFreePortIsOneNothingHolds) {
+  const int port = free_udp_port();
+  EXPECT_GT(port, 0);
+  EXPECT_LE(port, 65535);
+}
+
+}  // namespace
+}  // namespace twr::launch
