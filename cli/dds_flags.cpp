@@ -4,7 +4,7 @@
 #include <stdexcept>
 
 #include "cli/exit_codes.hpp"
-#include "cli/rtps_ports.hpp"
+#include "comm/rtps_ports.hpp"
 
 namespace twr::cli {
 
@@ -79,15 +79,15 @@ comm::Transport transport(const DdsFlags& f, const std::string& own_identity) {
   }
   t.max_initial_peers = f.max_peers;
   // Fast DDS refuses a participant whose probed ports pass 65535, deep inside its start.
-  const int ids = f.max_peers == 0 ? kFastDdsPeerRange : static_cast<int>(f.max_peers);
-  if (ids > max_participant_ids(f.domain)) {
+  const int ids = f.max_peers == 0 ? comm::kFastDdsPeerRange : static_cast<int>(f.max_peers);
+  if (ids > comm::max_participant_ids(f.domain)) {
     throw BadFlag("--max-peers " + std::to_string(ids) + " on --domain " + std::to_string(f.domain) +
                   ": participant ids up to " + std::to_string(ids - 1) + " need UDP port " +
-                  std::to_string(highest_rtps_port(f.domain, ids)) + ", past " +
-                  std::to_string(kMaxUdpPort) + "; domain " + std::to_string(f.domain) +
-                  " holds at most " + std::to_string(max_participant_ids(f.domain)) +
+                  std::to_string(comm::highest_rtps_port(f.domain, ids)) + ", past " +
+                  std::to_string(comm::kMaxUdpPort) + "; domain " + std::to_string(f.domain) +
+                  " holds at most " + std::to_string(comm::max_participant_ids(f.domain)) +
                   " ids, and the largest domain for " + std::to_string(ids) + " is " +
-                  std::to_string(max_domain_for(ids)));
+                  std::to_string(comm::max_domain_for(ids)));
   }
   if (f.multicast && t.kind != comm::TransportKind::kUdpInterface) {
     throw BadFlag("--multicast needs --transport udp:<interface> (got --transport " + f.transport +

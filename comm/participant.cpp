@@ -1,5 +1,7 @@
 #include "comm/participant.hpp"
 
+#include "comm/rtps_ports.hpp"
+
 #include <arpa/inet.h>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/reader/ReaderDiscoveryInfo.h>
@@ -249,6 +251,12 @@ ParticipantCore::ParticipantCore(int domain_id, std::string name, Transport tran
     }
     apply_multicast(domain_id_, qos);
   }
+  // A participant whose well-known port is taken moves to the next participant id's, at
+  // most mutation_tries times (Fast DDS's default 100): with more than about a hundred
+  // participants of one domain on a host, the last ones found no port and never
+  // discovered anything. Every id that fits the domain's ports may be tried.
+  qos.wire_protocol().builtin.mutation_tries = static_cast<std::uint32_t>(
+      std::max(max_participant_ids(domain_id_), static_cast<int>(qos.wire_protocol().builtin.mutation_tries)));
   if (!transport_.discovery_server.empty()) apply_discovery_server(transport_, qos);
   if (transport_.security.enabled()) apply_security(transport_.security, qos);
   participant_ = factory->create_participant(domain_id_, qos, this, fdds::StatusMask::none());

@@ -312,8 +312,9 @@ int main(int argc, char** argv) {
   std::string discovery_mode = "auto";
   run_cmd->add_option("file", file, "launch file (YAML; see launch/*.yaml)")->check(CLI::ExistingFile);
   run_cmd->add_option("--followers", flags.followers,
-                      "followers in the chain (up to 110: a domain's UDP port map holds ~120 participants)")
-      ->check(CLI::Range(1, 110));
+                      "followers in the chain (up to 250; SIMPLE discovery reaches 114 of them, a Discovery "
+                      "Server every one)")
+      ->check(CLI::Range(1, 250));
   run_cmd->add_option("--controller", flags.controller, "1a 1b 1c 2a 2b 2c 3a 3b 3c");
   run_cmd->add_option("--gap-s", flags.gap_s, "followers' time gap [s]")->check(CLI::NonNegativeNumber);
   run_cmd->add_option("--d0", flags.d0, "followers' standstill distance [m]")->check(CLI::NonNegativeNumber);

@@ -33,7 +33,7 @@ constexpr std::array<std::string_view, 2> kRestarts{"never", "on-failure"};
 constexpr std::array<std::string_view, 5> kTransports{"loopback", "shm", "udp-loopback", "lossy-udp:<pct>",
                                                       "udp:<interface>"};
 constexpr int kMaxDomain = 232;  // Fast DDS's largest domain id on the default port mapping
-constexpr int kMaxFollowers = 110;  // as --followers: a domain's UDP port map holds ~120 participants
+constexpr int kMaxFollowers = 250;  // as --followers; SIMPLE discovery reaches fewer (port_room.hpp)
 
 constexpr std::array<std::string_view, 12> kTopKeys{
     "domain",    "transport", "security", "discovery", "discovery_server", "world",
@@ -389,7 +389,7 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
     if (const Value* v = s.get("d0")) c.d0 = r.non_negative(*v);
     if (const Value* v = s.get("impairment")) c.impairment = r.impairment(*v, c.impairment);
     const Value* count = s.get("count");
-    if (count) c.followers = r.integer(*count, 1, kMaxFollowers, "in 1..110");
+    if (count) c.followers = r.integer(*count, 1, kMaxFollowers, "in 1..250");
     if (const Value* list = s.get("list")) {
       if (!list->node.IsSequence() || list->node.size() == 0) {
         r.fail(list->mark, "followers.list must be a non-empty list of followers (got " + describe(list->node) + ")");

@@ -1,6 +1,6 @@
 #pragma once
 // How many UDP discovery ids a convoy's processes probe, and whether the convoy's domain
-// has the RTPS ports for them (cli/rtps_ports.hpp).
+// has the RTPS ports for them (comm/rtps_ports.hpp).
 
 #include <cstddef>
 
@@ -11,6 +11,10 @@ namespace twr::launch {
 /// Processes a convoy starts besides its followers: world, leader, monitor, and the
 /// launcher's own domain probe.
 inline constexpr std::size_t kProcessesBesideFollowers = 4;
+/// The most participant ids UDP discovery probes per host (more makes SIMPLE discovery's
+/// announcements flood the host), and so the largest convoy SIMPLE discovery reaches.
+inline constexpr std::size_t kMaxPeerRange = 120;
+inline constexpr std::size_t kMaxSimpleFollowers = kMaxPeerRange - kProcessesBesideFollowers - 2;
 /// The participant ids every child probes (--max-peers): every process plus a margin of
 /// two (a restarted child and a tool watching), at least Fast DDS's default of 32 and at
 /// most 120.

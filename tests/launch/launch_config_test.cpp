@@ -308,9 +308,9 @@ TEST(LaunchFile, NamesFileLineColumnAndAllowedValues) {
       {"world: {duration_s: 0}\n", "1:21: world.duration_s must be a number > 0 (got 0)"},
       // an empty value points at its key
       {"world:\n  rate_hz:\n  dt: 1\n", "2:3: world.rate_hz must be a number > 0 (got nothing)"},
-      {"followers:\n  count: three\n", "2:10: followers.count must be an integer in 1..110 (got 'three')"},
-      {"followers:\n  count: 2.5\n", "2:10: followers.count must be an integer in 1..110 (got 2.5)"},
-      {"followers:\n  count: 0\n", "2:10: followers.count must be an integer in 1..110 (got 0)"},
+      {"followers:\n  count: three\n", "2:10: followers.count must be an integer in 1..250 (got 'three')"},
+      {"followers:\n  count: 2.5\n", "2:10: followers.count must be an integer in 1..250 (got 2.5)"},
+      {"followers:\n  count: 0\n", "2:10: followers.count must be an integer in 1..250 (got 0)"},
       {"followers: {gap_s: -1}\n", "1:20: followers.gap_s must be a number >= 0 (got -1)"},
       {"followers: {controller: 4a}\n",
        "1:25: followers.controller must be one of 1a, 1b, 1c, 2a, 2b, 2c, 3a, 3b, 3c (got '4a')"},
@@ -338,8 +338,8 @@ TEST(LaunchFile, NamesFileLineColumnAndAllowedValues) {
       {"monitor: {dashboard: maybe}\n", "1:22: monitor.dashboard must be true or false (got 'maybe')"},
       {"force: 3\n", "1:8: force must be true or false (got 3)"},
       {"grace_s: 0\n", "1:10: grace_s must be a number > 0 (got 0)"},
-      // A follower count past what a domain holds (the flag's bound, --followers 1..110).
-      {"followers: {count: 100000}\n", "1:20: followers.count must be an integer in 1..110 (got 100000)"},
+      // A follower count past what a domain holds (the flag's bound, --followers 1..250).
+      {"followers: {count: 100000}\n", "1:20: followers.count must be an integer in 1..250 (got 100000)"},
       {"output: {dir: ''}\n", "1:15: output.dir must be a non-empty string (got '')"},
       {"world: 5\n", "1:8: world must be a map of keys (got 5)"},
       {"- domain\n", "1:1: the launch file must be a map of keys (got a list)"},

@@ -5,7 +5,7 @@
 // is too high"), and UDP discovery probes the metatraffic port of every participant id
 // below its peers range (--max-peers), so the range itself must fit.
 
-namespace twr::cli {
+namespace twr::comm {
 
 inline constexpr int kRtpsPortBase = 7400;
 inline constexpr int kRtpsDomainGain = 250;
@@ -41,4 +41,4 @@ static_assert(highest_rtps_port(0, 1) == 7411, "participant 0 of domain 0: user 
 static_assert(max_participant_ids(232) == 63, "domain 232 leaves room for 63 participant ids");
 static_assert(max_domain_for(63) == 232 && max_domain_for(64) == 231);
 
-}  // namespace twr::cli
+}  // namespace twr::comm
