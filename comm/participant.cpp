@@ -1,5 +1,7 @@
 #include "comm/participant.hpp"
 
+#include "comm/rtps_ports.hpp"
+
 #include <arpa/inet.h>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/reader/ReaderDiscoveryInfo.h>
@@ -162,6 +164,17 @@ void apply_multicast(int domain_id, fdds::DomainParticipantQos& qos) {
   wire.builtin.initialPeersList.push_back(group);
 }
 
+// Whether `prefix` is a Discovery Server's default one: the server id 0 prefix with any id
+// in byte 2 (fast-discovery-server -i ID).
+bool is_server_prefix(const frtps::GuidPrefix_t& prefix) {
+  frtps::GuidPrefix_t server;
+  eprosima::fastdds::rtps::get_server_client_default_guidPrefix(0, server);
+  for (std::size_t i = 0; i < frtps::GuidPrefix_t::size; ++i) {
+    if (i != 2 && prefix.value[i] != server.value[i]) return false;
+  }
+  return true;
+}
+
 // Client of the Discovery Server at transport.discovery_server (server id 0, the
 // guid prefix `fast-discovery-server -i 0` takes).
 void apply_discovery_server(const Transport& transport, fdds::DomainParticipantQos& qos) {
@@ -238,6 +251,12 @@ ParticipantCore::ParticipantCore(int domain_id, std::string name, Transport tran
     }
     apply_multicast(domain_id_, qos);
   }
+  // A participant whose well-known port is taken moves to the next participant id's, at
+  // most mutation_tries times (Fast DDS's default 100): with more than about a hundred
+  // participants of one domain on a host, the last ones found no port and never
+  // discovered anything. Every id that fits the domain's ports may be tried.
+  qos.wire_protocol().builtin.mutation_tries = static_cast<std::uint32_t>(
+      std::max(max_participant_ids(domain_id_), static_cast<int>(qos.wire_protocol().builtin.mutation_tries)));
   if (!transport_.discovery_server.empty()) apply_discovery_server(transport_, qos);
   if (transport_.security.enabled()) apply_security(transport_.security, qos);
   participant_ = factory->create_participant(domain_id_, qos, this, fdds::StatusMask::none());
@@ -296,6 +315,7 @@ void ParticipantCore::on_participant_discovery(fdds::DomainParticipant* /*partic
       info.status == Status::CHANGED_QOS_PARTICIPANT) {
     PeerInfo peer;
     peer.name = info.info.m_participantName.to_string();
+    peer.discovery_server = is_server_prefix(info.info.m_guid.guidPrefix);
     for (const auto& l : info.info.metatraffic_locators.unicast)
       peer.metatraffic_locators.push_back(to_text(l));
     for (const auto& l : info.info.metatraffic_locators.multicast)

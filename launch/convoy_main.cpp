@@ -16,20 +16,27 @@
 #include "cli/version.hpp"
 #include "comm/participant.hpp"
 #include "comm/transport.hpp"
+#include "launch/discovery.hpp"
+#include "launch/grants.hpp"
 #include "comm/version.hpp"
 #include "launch/expect.hpp"
 #include "launch/gate.hpp"
 #include "launch/grants.hpp"
 #include "launch/launch_config.hpp"
+#include "launch/port_room.hpp"
 #include "launch/programs.hpp"
 #include "launch/shm_cleanup.hpp"
 #include "launch/summary.hpp"
 #include "launch/supervisor.hpp"
+#include "sim_world/live_world.hpp"
 
 namespace {
 
 using twr::launch::LaunchConfig;
 namespace fs = std::filesystem;
+
+// The world's recording (either mode) is longer than this only once it holds a step.
+constexpr std::size_t kLongestRecordingHeader = std::char_traits<char>::length(twr::sim::kRealtimeCsvHeader) + 1;
 
 std::string num(double v) {
   std::ostringstream s;
@@ -43,13 +50,24 @@ std::string num(double v) {
 // nothing), so it sees the participants of the same PKI only.
 void check_domain_free(const LaunchConfig& c) {
   twr::comm::Transport transport = twr::comm::parse_transport(c.transport);
-  transport.max_initial_peers = static_cast<unsigned>(std::min<std::size_t>(
-      120, std::max<std::size_t>(32, twr::launch::followers_of(c).size() + 6)));
+  transport.max_initial_peers =
+      static_cast<unsigned>(twr::launch::peer_range(twr::launch::followers_of(c).size()));
   transport.discovery_server = c.discovery_server;
   if (!c.security.empty()) transport.security = {c.security, "monitor"};
   twr::comm::Participant probe(c.domain, "twr-convoy-probe", transport);
+  // A Discovery Server is infrastructure, not a convoy: through one, the others follow it.
+  auto members = [&probe] {
+    std::vector<twr::comm::PeerInfo> out;
+    for (auto& p : probe.peers()) {
+      if (!p.discovery_server) out.push_back(std::move(p));
+    }
+    return out;
+  };
   probe.wait_for_peers(1, std::chrono::milliseconds(1500));
-  const auto peers = probe.peers();
+  if (members().empty() && probe.peer_count() > 0) {
+    probe.wait_for_peers(probe.peer_count() + 1, std::chrono::milliseconds(1500));
+  }
+  const auto peers = members();
   if (peers.empty()) return;
   std::string names;
   for (const auto& p : peers) names += (names.empty() ? "" : ", ") + p.name;
@@ -82,7 +100,8 @@ std::vector<std::string> dds_of(const LaunchConfig& c, const std::vector<std::st
   return out;
 }
 
-std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::path& dir) {
+std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::path& dir,
+                                             const std::string& discovery_at) {
   using twr::launch::ChildSpec;
   // Next to this executable, else (from the build tree) the build's, else in PATH.
   const std::string sim_bin = twr::launch::find_program("twr-sim", TWR_SIM_BIN);
@@ -91,12 +110,10 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
   const std::string monitor_bin = twr::launch::find_program("twr-monitor", TWR_MONITOR_BIN);
   const auto followers = twr::launch::followers_of(c);
   // UDP discovery probes this many participant ids per host: every process, + a margin.
-  const std::size_t peers =
-      std::min<std::size_t>(120, std::max<std::size_t>(32, followers.size() + 6));
+  const std::size_t peers = twr::launch::peer_range(followers.size());
   std::vector<std::string> dds{"--domain",    std::to_string(c.domain), "--transport", c.transport,
                                "--max-peers", std::to_string(peers)};
-  if (!c.discovery_server.empty())
-    dds.insert(dds.end(), {"--discovery-server", c.discovery_server});
+  if (!discovery_at.empty()) dds.insert(dds.end(), {"--discovery-server", discovery_at});
   std::vector<ChildSpec> out;
 
   ChildSpec world{"world", {sim_bin}, c.world_restart, false};
@@ -190,6 +207,7 @@ int run(const LaunchConfig& c, const Judging& judging) {
     throw std::invalid_argument(
         c.source + ": nothing to check: give an expect: section or --expect KEY<OP>VALUE");
   }
+  twr::launch::check_port_room(c);
   check_grants(c);
   // A run never overwrites an earlier one unless forced (a configuration error: exit 2).
   if (const std::string earlier = twr::launch::earlier_run_in(c.out_dir);
@@ -208,13 +226,23 @@ int run(const LaunchConfig& c, const Judging& judging) {
     fs::remove(dir / stale);  // an earlier run's, with --force
   }
   twr::cli::install_shutdown_handlers();
-  const auto specs = children(c, dir);
+  const twr::launch::DiscoveryPlan discovery =
+      twr::launch::plan_discovery(c, c.discovery_server.empty() ? twr::launch::free_udp_port() : 0);
+  const auto specs = children(c, dir, discovery.server);
   const auto shm_before = twr::launch::fastdds_shm_entries();
   std::printf("twr-convoy: %zu processes on domain %d (%s, %s); logs in %s\n", specs.size(),
               c.domain, c.lockstep ? "lockstep" : "real time", c.source.c_str(),
               (dir / "logs").c_str());
   std::fflush(stdout);
+  std::printf("twr-convoy: discovery by %s\n", discovery.why.c_str());
+  std::fflush(stdout);
   twr::launch::Supervisor sup((dir / "logs").string(), !c.dashboard);
+  const auto launched = std::chrono::steady_clock::now();
+  if (discovery.start_server) {
+    const int port = std::stoi(discovery.server.substr(discovery.server.find(':') + 1));
+    sup.start(twr::launch::discovery_server_child(port));
+    twr::launch::wait_for_server(sup, port, 10'000, (dir / "logs/discovery-server.log").string());
+  }
   for (const auto& s : specs) sup.start(s);
 
   const auto grace = std::chrono::milliseconds(static_cast<long>(c.grace_s * 1000));
@@ -226,9 +254,19 @@ int run(const LaunchConfig& c, const Judging& judging) {
   std::string failure;
   std::vector<std::string> failed_children;
   bool world_failed = false;
+  // The world's recording holds its header until the first step: its first row is the
+  // first step (the recording is flushed every 100 ms, so this is good to 0.2 s).
+  double first_step_s = -1.0;
+  const fs::path recording = dir / "world.csv";
   bool world_done = false;
   auto world_end = std::chrono::steady_clock::now();
   for (;;) {
+    if (first_step_s < 0.0) {
+      std::error_code ec;
+      if (fs::file_size(recording, ec) > kLongestRecordingHeader && !ec) {
+        first_step_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - launched).count();
+      }
+    }
     for (const std::string& name : sup.poll(100)) {
       const auto& e = sup.exit_of(name);
       if (name == "world") {
@@ -302,6 +340,8 @@ int run(const LaunchConfig& c, const Judging& judging) {
         }
         return twr::core::Spacing{c.gap_s, c.d0};
       };
+      in.discovery = discovery.why;
+      in.launch_to_first_step_s = first_step_s;
       summary = twr::launch::summarize(in);
       std::printf("\n%s", summary->table.c_str());
       const std::string path =
@@ -376,8 +416,9 @@ void add_run_options(CLI::App* cmd, RunFlags& f) {
       ->check(CLI::ExistingFile);
   cmd->add_option(
          "--followers", f.flags.followers,
-         "followers in the chain (up to 110: a domain's UDP port map holds ~120 participants)")
-      ->check(CLI::Range(1, 110));
+         "followers in the chain (up to 250; SIMPLE discovery reaches 114 of them, a Discovery "
+         "Server every one)")
+      ->check(CLI::Range(1, 250));
   cmd->add_option("--controller", f.flags.controller, "1a 1b 1c 2a 2b 2c 3a 3b 3c");
   cmd->add_option("--gap-s", f.flags.gap_s, "followers' time gap [s]")
       ->check(CLI::NonNegativeNumber);
@@ -417,6 +458,12 @@ void add_run_options(CLI::App* cmd, RunFlags& f) {
          "DDS Security: the directory scripts/make-pki wrote; each process gets only its own "
          "bundle from it")
       ->check(CLI::ExistingDirectory);
+  cmd->add_option("--discovery", f.flags.discovery,
+                  "how the processes discover each other: auto (SIMPLE discovery up to " +
+                      std::to_string(twr::launch::kSimpleDiscoveryMaxFollowers) +
+                      " followers, else a Fast DDS Discovery Server the launcher starts on "
+                      "127.0.0.1 and stops), simple, or server")
+      ->check(CLI::IsMember({"auto", "simple", "server"}));
   cmd->add_option("--discovery-server", f.flags.discovery_server,
                   "IPv4:PORT of a Fast DDS Discovery Server every process discovers through");
   cmd->add_flag("--force", f.flags.force,
@@ -513,6 +560,7 @@ int main(int argc, char** argv) {
     if (given("--transport")) c.transport = flags.transport;
     if (given("--secure")) c.security = fs::absolute(flags.security).string();
     if (given("--discovery-server")) c.discovery_server = flags.discovery_server;
+    if (given("--discovery")) c.discovery = flags.discovery;
     if (given("--force")) c.force = true;
     if (given("--out-dir")) c.out_dir = flags.out_dir;
     if (given("--summary")) c.summary_path = flags.summary_path;

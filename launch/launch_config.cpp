@@ -35,11 +35,12 @@ constexpr std::array<std::string_view, 2> kRestarts{"never", "on-failure"};
 constexpr std::array<std::string_view, 5> kTransports{"loopback", "shm", "udp-loopback", "lossy-udp:<pct>",
                                                       "udp:<interface>"};
 constexpr int kMaxDomain = 232;  // Fast DDS's largest domain id on the default port mapping
-constexpr int kMaxFollowers = 110;  // as --followers: a domain's UDP port map holds ~120 participants
+constexpr int kMaxFollowers = 250;  // as --followers; SIMPLE discovery reaches fewer (port_room.hpp)
 
 constexpr std::array<std::string_view, 12> kTopKeys{
-    "domain",    "transport", "security", "discovery_server", "world", "leader",
-    "followers", "monitor",   "output",   "grace_s",          "force", "expect"};
+    "domain",    "transport", "security", "discovery", "discovery_server", "world",
+    "leader",    "followers", "monitor",  "output",    "grace_s",          "force", "expect"};
+constexpr std::array<std::string_view, 3> kDiscoveries{"auto", "simple", "server"};
 constexpr std::array<std::string_view, 8> kWorldKeys{"mode",     "rate_hz",        "dt",   "duration_s",
                                                      "scenario", "line_spacing_m", "args", "restart"};
 constexpr std::array<std::string_view, 6> kLeaderKeys{"profile", "speed", "radius", "waypoints", "args", "restart"};
@@ -347,6 +348,7 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
     }
     c.security = p.string();
   }
+  if (const Value* v = top.get("discovery")) c.discovery = std::string(r.choice(*v, kDiscoveries));
   if (const Value* v = top.get("discovery_server")) {
     c.discovery_server = r.text(*v);
     if (!comm::try_parse_ipv4_port(c.discovery_server)) {
@@ -389,7 +391,7 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
     if (const Value* v = s.get("d0")) c.d0 = r.non_negative(*v);
     if (const Value* v = s.get("impairment")) c.impairment = r.impairment(*v, c.impairment);
     const Value* count = s.get("count");
-    if (count) c.followers = r.integer(*count, 1, kMaxFollowers, "in 1..110");
+    if (count) c.followers = r.integer(*count, 1, kMaxFollowers, "in 1..250");
     if (const Value* list = s.get("list")) {
       if (!list->node.IsSequence() || list->node.size() == 0) {
         r.fail(list->mark, "followers.list must be a non-empty list of followers (got " + describe(list->node) + ")");
@@ -489,6 +491,13 @@ void validate(const LaunchConfig& c) {
   }
   if (!c.discovery_server.empty() && !comm::try_parse_ipv4_port(c.discovery_server)) {
     fail("discovery_server must be A.B.C.D:PORT (got " + in_quotes(c.discovery_server) + ")");
+  }
+  if (!is_one_of(c.discovery, kDiscoveries)) {
+    fail("discovery must be one of " + join(kDiscoveries) + " (got " + in_quotes(c.discovery) + ")");
+  }
+  if (c.transport == "shm" && (c.discovery == "server" || !c.discovery_server.empty())) {
+    fail("a Discovery Server needs a UDP transport (got transport shm with " +
+         (c.discovery_server.empty() ? std::string("discovery server") : "discovery_server " + c.discovery_server) + ")");
   }
   positive(c.rate_hz, "world.rate_hz");
   // The children's own ranges, so that a bad value stops the launch before any child starts.

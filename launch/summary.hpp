@@ -21,6 +21,8 @@ struct SummaryInputs {
   double converged_hold_s = 1.0;   ///< ... for this long (or to the end of the run)
   /// Each follower's spacing (its gap_s and d0), for its true reference; empty: core's default.
   std::function<core::Spacing(int)> spacing_of = {};
+  std::string discovery = {};            ///< how the processes discovered each other; empty: not said
+  double launch_to_first_step_s = -1.0;  ///< wall time from launch to the world's first step; < 0: unknown
 };
 
 inline constexpr double kNotMeasured = std::numeric_limits<double>::quiet_NaN();

@@ -12,12 +12,14 @@ twr_warnings(twr-forger)
 
 add_executable(twr_integration_test bad_input_test.cpp cli_test.cpp fault_test.cpp hosts_test.cpp impairment_test.cpp
   launch_files_test.cpp launcher_test.cpp lockstep_test.cpp monitor_test.cpp process_group.cpp realtime_test.cpp
-  secure_test.cpp capture_test.cpp forge_test.cpp world_rules_test.cpp)
+  secure_test.cpp capture_test.cpp forge_test.cpp world_rules_test.cpp
+  discovery_test.cpp)
 target_link_libraries(twr_integration_test PRIVATE twr_launch twr_plot twr_version twr_comm nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(twr_integration_test PRIVATE
   TWR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
   TWR_LAUNCH_DIR="${PROJECT_SOURCE_DIR}/launch"
   TWR_JUNIT_XSD="${PROJECT_SOURCE_DIR}/tests/launch/junit.xsd"
+  TWR_DISCOVERY_SERVER_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/discovery-server"
 )
 if(TWR_MAN_PAGES)
   target_compile_definitions(twr_integration_test PRIVATE TWR_MAN_DIR="${PROJECT_BINARY_DIR}/man")
@@ -132,7 +134,7 @@ twr_integration_test_case(world.two_cmd_writers_reported
   WorldRules.TwoWritersOnOneRobotsCommandsAreReported 162 90 realtime)
 twr_integration_test_case(world.no_stand_in_for_a_missing_follower
   WorldRules.NoReaderOrForeignWriterStandsInForAMissingFollower 163 90)
-# Bad input (issue 9): domains 170-189.
+# Bad input: domains 170-173.
 twr_integration_test_case(bad_input.samples
   BadInput.CraftedSamplesAreDroppedCountedAndMoveNoRobot 170 120)
 twr_integration_test_case(bad_input.duplicate_id_second
@@ -211,3 +213,7 @@ set_tests_properties(hosts.cleanup PROPERTIES FIXTURES_CLEANUP twr_netns TIMEOUT
 
 add_test(NAME cli.command_lines COMMAND twr_integration_test --gtest_filter=CommandLine.*)
 set_tests_properties(cli.command_lines PROPERTIES TIMEOUT 120 LABELS "integration")
+
+# Discovery: the launcher's own Discovery Server, and a user's server on a free domain.
+twr_integration_test_case(discovery.own_server Discovery.TheLauncherStartsItsOwnServerReportsItAndStopsIt 182 150)
+twr_integration_test_case(discovery.users_server Discovery.AUsersServerDoesNotMakeTheDomainLookBusy 183 150)
