@@ -37,7 +37,7 @@ constexpr std::array<std::string_view, 5> kTransports{"loopback", "shm", "udp-lo
 constexpr int kMaxDomain = 232;  // Fast DDS's largest domain id on the default port mapping
 constexpr int kMaxFollowers = 250;  // as --followers; SIMPLE discovery reaches fewer (port_room.hpp)
 
-constexpr std::array<std::string_view, 12> kTopKeys{
+constexpr std::array<std::string_view, 13> kTopKeys{
     "domain",    "transport", "security", "discovery", "discovery_server", "world",
     "leader",    "followers", "monitor",  "output",    "grace_s",          "force", "expect"};
 constexpr std::array<std::string_view, 3> kDiscoveries{"auto", "simple", "server"};

@@ -210,7 +210,15 @@ void Model::on_world(const twr::WorldStatus& w) {
   }
   world_ = w;
   for (const twr::RobotLink& l : w.robots()) {
-    if (RobotView* v = find(l.id())) v->link = l;
+    RobotView* v = find(l.id());
+    if (v == nullptr) continue;
+    // Another writer on a robot's commands: said once each time the count rises above 1.
+    if (l.cmd_writers() > 1 && l.cmd_writers() > (v->link ? v->link->cmd_writers() : 1u)) {
+      alert(comm_now(), "robot " + std::to_string(l.id()) + ": " + std::to_string(l.cmd_writers()) +
+                            " writers on twr/" + std::to_string(l.id()) +
+                            "/cmd (something besides the robot writes its commands)");
+    }
+    v->link = l;
   }
 }
 

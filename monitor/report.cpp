@@ -73,6 +73,7 @@ std::string json_report(const Snapshot& s, int domain, double duration_s) {
     if (v.link) {
       r["late_steps"] = v.link->late_steps();
       r["cmd_drops"] = v.link->cmd_drops();
+      r["cmd_writers"] = v.link->cmd_writers();
     }
     if (std::isfinite(v.string_ratio)) r["string_ratio"] = v.string_ratio;
     if (v.status) {

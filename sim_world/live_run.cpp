@@ -236,6 +236,7 @@ void LiveRun::publish_status_locked(std::int64_t now) {
       r.late_steps(v.late_steps);
       r.braking(v.braking);
       r.cmd_age_ms(v.received_ns ? static_cast<double>(now - v.received_ns) * 1e-6 : -1.0);
+      r.cmd_writers(static_cast<std::uint32_t>(v.writers));
     }
     s.rate_hz(c_.rate_hz);
     s.late_steps(loop_.late_steps());
@@ -244,8 +245,10 @@ void LiveRun::publish_status_locked(std::int64_t now) {
     s.loop_p50_us(loop_hist_.percentile(0.5));
     s.loop_p99_us(loop_hist_.percentile(0.99));
   } else {
-    for (std::size_t i = 0; i < c_.robots.size(); ++i)
+    for (std::size_t i = 0; i < c_.robots.size(); ++i) {
       s.robots()[i].id(static_cast<std::uint32_t>(c_.robots[i].id));
+      s.robots()[i].cmd_writers(static_cast<std::uint32_t>(loop_.robot(i).writers));
+    }
   }
   link_->publish_world_status(s);
 }

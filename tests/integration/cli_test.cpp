@@ -165,7 +165,7 @@ TEST(CommandLine, BadConfigurationIsNamedAndExitsWith2) {
       {{TWR_SIM_BIN, "--robots", self_target}, "robot 1 tracks itself"},
       {{TWR_SIM_BIN, "--robots", fraction_id}, "robots[0].id must be a whole number in 0..1000000 (got 3.7)"},
       {{TWR_CONVOY_BIN, "run", "--grace", "1e300", out}, "grace_s must be at most 3600 s (got 1e+300)"},
-      {{TWR_CONVOY_BIN, "run", convoy_count, out}, "followers.count must be an integer in 1..110 (got 100000)"},
+      {{TWR_CONVOY_BIN, "run", convoy_count, out}, "followers.count must be an integer in 1..250 (got 100000)"},
       {{TWR_CONVOY_BIN, "run", convoy_short, out}, "world.duration_s must be at least one step of 0.01 s"},
       {{TWR_BENCH_BIN, "secure", "--modes", "secure,tcp"}, "secure --modes: unknown mode 'tcp' in 'secure,tcp'"},
       {{TWR_BENCH_BIN, "secure", "--modes", "shm,secure-udp"}, "secure --modes 'shm,secure-udp' must include secure"},

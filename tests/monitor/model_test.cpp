@@ -168,6 +168,30 @@ TEST(MonitorModel, DropsFromStatusWorldAndItsOwnChecksAreCountedAlertedAndReport
   EXPECT_EQ(j["robots"][2]["cmd_drops"], 2);
 }
 
+TEST(MonitorModel, ASecondWriterOnARobotsCommandsIsAlertedOnceAndReported) {
+  Model m;
+  m.on_roster(roster(false));
+  twr::WorldStatus w;
+  w.robots().resize(2);
+  w.robots()[0].id(0);
+  w.robots()[0].cmd_writers(1);
+  w.robots()[1].id(1);
+  w.robots()[1].cmd_writers(2);
+  m.on_world(w);
+  m.on_world(w);  // the same count again: no second alert
+  const Snapshot s = m.snapshot(10 * kMs);
+  int said = 0;
+  std::string alerts;
+  for (const Alert& a : s.alerts) {
+    alerts += a.text + "\n";
+    said += a.text == "robot 1: 2 writers on twr/1/cmd (something besides the robot writes its commands)";
+  }
+  EXPECT_EQ(said, 1) << alerts;
+  EXPECT_EQ(alerts.find("robot 0:"), std::string::npos) << alerts;
+  const nlohmann::json j = nlohmann::json::parse(json_report(s, 7, 1.0));
+  EXPECT_EQ(j["robots"][1]["cmd_writers"], 2);
+}
+
 TEST(MonitorModel, AStatusBelongsToTheRobotOfItsTopicNotToTheIdInsideIt) {
   // Follower 3 (allowed to write twr/3/status only) writes a status claiming to be
   // robot 1: robot 1 keeps its own status, robot 3 counts a bad sample.
