@@ -1,6 +1,7 @@
 # twr_comm: the only code that knows Fast DDS. Participant/transport setup, explicit
 # loading of idl/qos_profiles.xml, typed Writer/Reader helpers, topic names, clocks.
 add_library(twr_comm
+  cdr.cpp
   participant.cpp
   profiles.cpp
   reader.cpp

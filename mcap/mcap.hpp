@@ -133,10 +133,27 @@ struct WriterOptions {
   std::size_t chunk_messages = 0;
   std::string profile{};  // Header profile ("" = none)
   std::string library = "twr-convoy mcap";
+  // write() writes the chunk itself once it is full (false: the caller takes it, see
+  // Writer).
+  bool flush_when_full = true;
 };
 
-// Writes one file. Not thread-safe. Every method throws std::runtime_error naming the
-// file when writing fails.
+// A closed chunk not yet written: the data-section records added since the last one
+// (schemas, channels) and the chunk's messages with their index.
+struct PendingChunk {
+  Bytes records_before;
+  Bytes records;
+  std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> index;
+  std::size_t messages = 0;
+  std::uint64_t start = 0, end = 0;
+};
+
+// Writes one file. Not thread-safe, but split in two sides so that a recorder can compress
+// and write on another thread than the one that adds messages: add_schema(),
+// add_channel(), write() and take_chunk() touch only the open chunk; write_chunk() only the
+// file. Calls on one side must not overlap; the two sides may run at once. close() must
+// not overlap anything. Every method throws std::runtime_error naming the file when
+// writing fails.
 class Writer {
  public:
   // Creates (truncates) `path` and writes the magic and the Header.
@@ -145,19 +162,26 @@ class Writer {
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
-  // Ids count from 1. A channel's schema must have been added.
+  // Ids count from 1. A channel's schema must have been added. The record reaches the
+  // file ahead of the next chunk.
   std::uint16_t add_schema(std::string name, std::string encoding, Bytes data);
   std::uint16_t add_channel(std::uint16_t schema_id, std::string topic,
                             std::string message_encoding,
                             std::map<std::string, std::string> metadata = {});
-  // Appends a message to the open chunk; closes the chunk when it is full. Throws
-  // std::invalid_argument for an unknown channel.
+  // Appends a message to the open chunk (and, with flush_when_full, writes the chunk once
+  // it is full). Throws std::invalid_argument for an unknown channel.
   void write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time,
              std::uint64_t publish_time, std::span<const std::uint8_t> data);
-  // Writes the open chunk (if it holds a message) and its message indexes, and flushes
-  // the file to the operating system.
-  void flush_chunk();
-  std::size_t open_chunk_messages() const { return chunk_messages_; }
+  // True when the open chunk has reached chunk_bytes or chunk_messages.
+  bool chunk_full() const;
+  std::size_t open_chunk_messages() const { return open_.messages; }
+  // Closes the open chunk (it may hold no message) and returns it for write_chunk().
+  PendingChunk take_chunk();
+  // Writes a taken chunk (nothing if it is empty) and its message indexes, and flushes the
+  // file to the operating system.
+  void write_chunk(PendingChunk chunk);
+  // take_chunk() then write_chunk().
+  void flush_chunk() { write_chunk(take_chunk()); }
   // The open chunk, the DataEnd, the summary, the summary offsets, the Footer, the magic.
   void close();
   const std::string& path() const { return path_; }
@@ -166,19 +190,17 @@ class Writer {
   void put(std::span<const std::uint8_t> bytes);
   std::string path_;
   WriterOptions options_;
+  // The file's side.
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_{nullptr, &std::fclose};
   std::uint64_t offset_ = 0;
   std::uint32_t data_crc_ = 0;
   bool in_summary_ = false;
+  std::vector<ChunkIndex> chunk_indexes_;
+  // The open chunk's side.
   std::vector<Schema> schemas_;
   std::vector<Channel> channels_;
-  std::vector<ChunkIndex> chunk_indexes_;
   Statistics stats_;
-  // The open chunk.
-  Bytes chunk_;
-  std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> chunk_index_;
-  std::size_t chunk_messages_ = 0;
-  std::uint64_t chunk_start_ = 0, chunk_end_ = 0;
+  PendingChunk open_;
 };
 
 // A file as read by read_file().

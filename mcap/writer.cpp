@@ -36,7 +36,7 @@ std::uint16_t Writer::add_schema(std::string name, std::string encoding, Bytes d
   Schema s{static_cast<std::uint16_t>(schemas_.size() + 1), std::move(name), std::move(encoding),
            std::move(data)};
   const Bytes r = record::schema(s);
-  put(r);
+  open_.records_before.insert(open_.records_before.end(), r.begin(), r.end());
   schemas_.push_back(std::move(s));
   return schemas_.back().id;
 }
@@ -51,7 +51,7 @@ std::uint16_t Writer::add_channel(std::uint16_t schema_id, std::string topic,
   Channel c{static_cast<std::uint16_t>(channels_.size() + 1), schema_id, std::move(topic),
             std::move(message_encoding), std::move(metadata)};
   const Bytes r = record::channel(c);
-  put(r);
+  open_.records_before.insert(open_.records_before.end(), r.begin(), r.end());
   channels_.push_back(std::move(c));
   return channels_.back().id;
 }
@@ -62,17 +62,17 @@ void Writer::write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64
     throw std::invalid_argument("mcap: message on channel " + std::to_string(channel_id) +
                                 ", which was not added");
   }
-  if (chunk_messages_ == 0) {
-    chunk_start_ = chunk_end_ = log_time;
+  if (open_.messages == 0) {
+    open_.start = open_.end = log_time;
   } else {
-    chunk_start_ = std::min(chunk_start_, log_time);
-    chunk_end_ = std::max(chunk_end_, log_time);
+    open_.start = std::min(open_.start, log_time);
+    open_.end = std::max(open_.end, log_time);
   }
-  chunk_index_[channel_id].emplace_back(log_time, chunk_.size());
+  open_.index[channel_id].emplace_back(log_time, open_.records.size());
   const Bytes r = record::message(
       Message{channel_id, sequence, log_time, publish_time, Bytes(data.begin(), data.end())});
-  chunk_.insert(chunk_.end(), r.begin(), r.end());
-  ++chunk_messages_;
+  open_.records.insert(open_.records.end(), r.begin(), r.end());
+  ++open_.messages;
   if (stats_.message_count == 0) {
     stats_.message_start_time = stats_.message_end_time = log_time;
   } else {
@@ -81,38 +81,45 @@ void Writer::write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64
   }
   ++stats_.message_count;
   ++stats_.channel_message_counts[channel_id];
-  if (chunk_.size() >= options_.chunk_bytes ||
-      (options_.chunk_messages != 0 && chunk_messages_ >= options_.chunk_messages)) {
-    flush_chunk();
-  }
+  if (options_.flush_when_full && chunk_full()) flush_chunk();
 }
 
-void Writer::flush_chunk() {
+bool Writer::chunk_full() const {
+  return open_.records.size() >= options_.chunk_bytes ||
+         (options_.chunk_messages != 0 && open_.messages >= options_.chunk_messages);
+}
+
+PendingChunk Writer::take_chunk() {
+  PendingChunk out = std::move(open_);
+  open_ = PendingChunk{};
+  return out;
+}
+
+void Writer::write_chunk(PendingChunk c) {
   if (!file_) throw std::runtime_error("mcap: '" + path_ + "' is closed");
-  if (chunk_messages_ == 0) return;
-  const Bytes body = compress(options_.compression, chunk_);
-  const Bytes r = record::chunk(chunk_start_, chunk_end_, chunk_.size(), crc32(chunk_),
-                                compression_field(options_.compression), body);
-  ChunkIndex ci;
-  ci.message_start_time = chunk_start_;
-  ci.message_end_time = chunk_end_;
-  ci.chunk_start_offset = offset_;
-  ci.chunk_length = r.size();
-  ci.compression = std::string(compression_field(options_.compression));
-  ci.compressed_size = body.size();
-  ci.uncompressed_size = chunk_.size();
-  put(r);
-  const std::uint64_t indexes_start = offset_;
-  for (const auto& [id, entries] : chunk_index_) {
-    const Bytes mi = record::message_index(id, entries);
-    ci.message_index_offsets[id] = offset_;
-    put(mi);
+  put(c.records_before);
+  if (c.messages != 0) {
+    const Bytes body = compress(options_.compression, c.records);
+    const Bytes r = record::chunk(c.start, c.end, c.records.size(), crc32(c.records),
+                                  compression_field(options_.compression), body);
+    ChunkIndex ci;
+    ci.message_start_time = c.start;
+    ci.message_end_time = c.end;
+    ci.chunk_start_offset = offset_;
+    ci.chunk_length = r.size();
+    ci.compression = std::string(compression_field(options_.compression));
+    ci.compressed_size = body.size();
+    ci.uncompressed_size = c.records.size();
+    put(r);
+    const std::uint64_t indexes_start = offset_;
+    for (const auto& [id, entries] : c.index) {
+      const Bytes mi = record::message_index(id, entries);
+      ci.message_index_offsets[id] = offset_;
+      put(mi);
+    }
+    ci.message_index_length = offset_ - indexes_start;
+    chunk_indexes_.push_back(std::move(ci));
   }
-  ci.message_index_length = offset_ - indexes_start;
-  chunk_indexes_.push_back(std::move(ci));
-  chunk_.clear();
-  chunk_index_.clear();
-  chunk_messages_ = 0;
   if (std::fflush(file_.get()) != 0) {
     throw std::runtime_error("mcap: writing '" + path_ + "' failed");
   }
