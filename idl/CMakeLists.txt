@@ -31,3 +31,8 @@ set_target_properties(twr_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The QoS profiles file (one file for every process); comm/ loads it explicitly. Installed
 # by cmake/TwrInstall.cmake.
+
+# twr_idl_text.hpp: the text of twr.idl as a string (kIdlText), for recordings.
+file(READ ${TWR_IDL_SOURCE} TWR_IDL_TEXT)
+configure_file(twr_idl_text.hpp.in ${TWR_IDL_GEN_DIR}/twr_idl_text.hpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${TWR_IDL_SOURCE})

@@ -2,11 +2,24 @@
 
 #include <stdexcept>
 
+#include "comm/cdr.hpp"
 #include "comm/clock.hpp"
 #include "comm/topics.hpp"
 #include "guard/message_check.hpp"
 
 namespace twr::monitor {
+
+namespace {
+// The sample's serialized bytes into the recording (as received: before any check).
+template <class T>
+void record(recording::Recorder* rec, const std::string& topic, const T& sample) {
+  if (rec == nullptr) return;
+  static const std::string type = comm::type_name(comm::TopicTypeOf<T>::kId);
+  std::optional<std::int64_t> publish;
+  if constexpr (requires { sample.stamp_ns(); }) publish = sample.stamp_ns();
+  rec->record(topic, type, comm::serialize(sample), publish);
+}
+}  // namespace
 
 SampleLog::SampleLog(const std::string& path) : path_(path) {
   file_.reset(std::fopen(path.c_str(), "w"));
@@ -55,17 +68,22 @@ void SampleLog::close() {
   }
 }
 
-Link::Link(int domain, const comm::Transport& transport, Model& model, SampleLog* log)
-    : model_(model), log_(log), participant_(domain, "twr-monitor", transport) {
+Link::Link(int domain, const comm::Transport& transport, Model& model, SampleLog* log,
+           recording::Recorder* recorder)
+    : model_(model), log_(log), recorder_(recorder), participant_(domain, "twr-monitor", transport) {
   roster_ = std::make_unique<comm::Reader<twr::Roster>>(participant_, comm::roster_topic(),
                                                         comm::kRosterProfile, comm::ReaderOptions{},
                                                         [this](const twr::Roster& r) {
+                                                          record(recorder_, comm::roster_topic(), r);
                                                           epoch_.store(r.epoch());
                                                           model_.on_roster(r);
                                                         });
   world_ = std::make_unique<comm::Reader<twr::WorldStatus>>(
       participant_, comm::world_status_topic(), comm::kStatusProfile, comm::ReaderOptions{},
-      [this](const twr::WorldStatus& w) { model_.on_world(w); });
+      [this](const twr::WorldStatus& w) {
+        record(recorder_, comm::world_status_topic(), w);
+        model_.on_world(w);
+      });
 }
 
 Link::~Link() { stop(); }
@@ -93,7 +111,8 @@ void Link::sync() {
         RunGuard<guard::CommandGuard>{guard::CommandGuard(id, command_limits)}));
     states_.push_back(std::make_unique<comm::Reader<twr::RobotState>>(
         participant_, comm::state_topic(id), comm::kStateProfile, comm::ReaderOptions{},
-        [this, id, g = state_guards_.back().get()](const twr::RobotState& s) {
+        [this, id, g = state_guards_.back().get(), topic = comm::state_topic(id)](const twr::RobotState& s) {
+          record(recorder_, topic, s);
           const std::int64_t t = comm::monotonic_ns();
           const guard::Verdict v = g->check(s, epoch_.load(), t);
           if (v.kind == guard::Verdict::kDrop) return model_.on_dropped(id, "state", v.reason, t);
@@ -102,7 +121,8 @@ void Link::sync() {
         }));
     commands_.push_back(std::make_unique<comm::Reader<twr::VelocityCommand>>(
         participant_, comm::cmd_topic(id), comm::kCmdProfile, comm::ReaderOptions{},
-        [this, id, g = command_guards_.back().get()](const twr::VelocityCommand& c) {
+        [this, id, g = command_guards_.back().get(), topic = comm::cmd_topic(id)](const twr::VelocityCommand& c) {
+          record(recorder_, topic, c);
           const std::int64_t t = comm::monotonic_ns();
           const guard::Verdict v = g->check(c, epoch_.load(), t);
           if (v.kind == guard::Verdict::kDrop) return model_.on_dropped(id, "command", v.reason, t);
@@ -111,7 +131,8 @@ void Link::sync() {
         }));
     statuses_.push_back(std::make_unique<comm::Reader<twr::TrackerStatus>>(
         participant_, comm::status_topic(id), comm::kStatusProfile, comm::ReaderOptions{},
-        [this, id](const twr::TrackerStatus& s) {
+        [this, id, topic = comm::status_topic(id)](const twr::TrackerStatus& s) {
+          record(recorder_, topic, s);
           if (!guard::status_fault(s, id).empty()) {
             return model_.on_dropped(id, "status", s.id() != id ? twr::DROP_WRONG_ID : twr::DROP_OUT_OF_LIMITS,
                                      comm::monotonic_ns());

@@ -17,6 +17,7 @@
 #include "comm/reader.hpp"
 #include "guard/sample_guard.hpp"
 #include "monitor/model.hpp"
+#include "recording/recorder.hpp"
 
 namespace twr::monitor {
 
@@ -48,7 +49,10 @@ class SampleLog {
 class Link {
  public:
   /// Throws std::runtime_error naming what failed.
-  Link(int domain, const comm::Transport& transport, Model& model, SampleLog* log);
+  /// `recorder`, when set, gets every sample of every topic as received (before the
+  /// guard's checks), serialized again by its type support (comm/cdr.hpp).
+  Link(int domain, const comm::Transport& transport, Model& model, SampleLog* log,
+       recording::Recorder* recorder = nullptr);
   ~Link();
   /// Creates the readers of robots that joined the roster. Call from the main thread.
   void sync();
@@ -59,6 +63,7 @@ class Link {
  private:
   Model& model_;
   SampleLog* log_;
+  recording::Recorder* recorder_;
   comm::Participant participant_;
   std::set<std::uint32_t> subscribed_;
   // A reader's checks, started over when a new world run (roster epoch) begins.

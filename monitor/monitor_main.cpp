@@ -21,6 +21,7 @@
 #include "monitor/link.hpp"
 #include "monitor/model.hpp"
 #include "monitor/report.hpp"
+#include "recording/recorder.hpp"
 
 namespace {
 
@@ -42,7 +43,8 @@ int main(int argc, char** argv) {
   twr::cli::DdsFlags dds;
   bool headless = false, until_finished = false, ascii = false;
   std::optional<double> duration;
-  std::string json_path, csv_path;
+  std::string json_path, csv_path, mcap_path, mcap_compression = "zstd";
+  double mcap_chunk_ms = 100;
   twr::monitor::Thresholds th;
   app.add_flag("--headless", headless, "no dashboard: collect, then report (see --json)");
   app.add_option("--duration", duration, "stop after this many seconds (wall clock)")
@@ -50,6 +52,15 @@ int main(int argc, char** argv) {
   app.add_flag("--until-finished", until_finished, "stop once the world reports the run ended");
   app.add_option("--json", json_path, "write per-robot statistics as JSON at the end");
   app.add_option("--csv", csv_path, "write every state and command with its receive stamp");
+  app.add_option("--mcap", mcap_path,
+                 "record every sample of every twr/* topic (its CDR) into this MCAP file "
+                 "(docs/recording.md)");
+  app.add_option("--mcap-compression", mcap_compression, "chunk compression: none, zstd or lz4")
+      ->capture_default_str();
+  app.add_option("--mcap-chunk-ms", mcap_chunk_ms,
+                 "close a chunk once it is this old: a monitor killed loses at most that [ms]")
+      ->check(CLI::Range(1.0, 60000.0))
+      ->capture_default_str();
   app.add_flag("--ascii", ascii, "ASCII glyphs only (default: Unicode in a UTF-8 locale)");
   app.add_option("--close-distance", th.close_m, "alert when robots are closer than this [m]")
       ->check(CLI::PositiveNumber)
@@ -71,14 +82,30 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "twr-monitor: error: --headless needs --duration S or --until-finished\n");
     return twr::cli::kExitConfig;
   }
+  const auto compression = twr::mcap::parse_compression(mcap_compression);
+  if (!compression) {
+    std::fprintf(stderr,
+                 "twr-monitor: error: --mcap-compression must be none, zstd or lz4 (got '%s')\n",
+                 mcap_compression.c_str());
+    return twr::cli::kExitConfig;
+  }
   try {
     twr::cli::install_shutdown_handlers();
     const bool unicode = !ascii && utf8_terminal();
     twr::monitor::Model model(th);
     std::optional<twr::monitor::SampleLog> log;
     if (!csv_path.empty()) log.emplace(csv_path);
+    std::optional<twr::recording::Recorder> recorder;
+    if (!mcap_path.empty()) {
+      recorder.emplace(mcap_path,
+                       twr::recording::RecorderOptions{
+                           .compression = *compression,
+                           .chunk_ns = static_cast<std::int64_t>(mcap_chunk_ms * 1e6),
+                           .chunk_messages = 2000},
+                       [] { return twr::comm::monotonic_ns(); });
+    }
     twr::monitor::Link link(dds.domain, twr::cli::transport(dds, "monitor"), model,
-                            log ? &*log : nullptr);
+                            log ? &*log : nullptr, recorder ? &*recorder : nullptr);
     const std::int64_t start = twr::comm::monotonic_ns();
     auto elapsed = [&] { return static_cast<double>(twr::comm::monotonic_ns() - start) * 1e-9; };
     std::optional<double> ended_at;
@@ -95,6 +122,7 @@ int main(int argc, char** argv) {
       while (!done()) {
         link.sync();
         model.tick(twr::comm::monotonic_ns());
+        if (recorder) recorder->tick();
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
       }
     } else {
@@ -104,6 +132,7 @@ int main(int argc, char** argv) {
         link.sync();
         const std::int64_t now = twr::comm::monotonic_ns();
         model.tick(now);
+        if (recorder) recorder->tick();
         if (!dash.paused()) shown = model.snapshot(now);
         dash.draw(shown);
         if (!dash.handle_keys(100)) break;
@@ -112,6 +141,7 @@ int main(int argc, char** argv) {
     link.stop();  // no reader writes to the log or the model from here on
     model.tick(twr::comm::monotonic_ns());
     if (log) log->close();
+    if (recorder) recorder->close();
     if (!json_path.empty()) {
       std::ofstream out(json_path);
       out << twr::monitor::json_report(model.snapshot(twr::comm::monotonic_ns()), dds.domain,
