@@ -72,7 +72,8 @@ int main(int argc, char** argv) {
   std::string out_dir;
   std::string gnuplot = "gnuplot";
   app.add_option("recording", recording_path,
-                 "world recording CSV (t,robot,target,x,y,psi,u,r,x_e,y_e,psi_e[,...])")
+                 "world recording CSV (t,robot,target,x,y,psi,u,r,x_e,y_e,psi_e[,...]) or an MCAP "
+                 "recording (twr-monitor --mcap, a convoy's recording.mcap)")
       ->type_name("FILE");
   app.add_option("--latency", latency_path,
                  "monitor CSV (kind,robot,seq,answers_seq,sim_time,stamp_ns,answers_stamp_ns,"
@@ -104,6 +105,10 @@ int main(int argc, char** argv) {
       if (recording->cut_rows > 0) {
         std::fprintf(stderr, "twr-plot: %s: the last row was cut (the writer stopped mid-row): %zu row left out\n",
                      recording_path.c_str(), recording->cut_rows);
+      }
+      if (!recording->cut.empty()) {
+        std::fprintf(stderr, "twr-plot: %s: cut short: %s\n", recording_path.c_str(),
+                     recording->cut.c_str());
       }
     }
     if (!latency_path.empty()) latency = twr::plot::read_latency(latency_path);

@@ -10,6 +10,7 @@
 namespace twr::plot {
 
 Recording read_recording(const std::string& path) {
+  if (is_mcap_file(path)) return read_mcap_recording(path);
   std::ifstream in = open_input(path);
   Recording rec;
   rec.path = path;

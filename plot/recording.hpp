@@ -32,6 +32,7 @@ struct Recording {
   std::vector<std::string> extra_columns;  ///< after psi_e, e.g. answered_seq,late,braking
   std::vector<RobotTrack> robots;          ///< in order of first appearance
   std::size_t cut_rows = 0;  ///< rows left out at the end: the last line had no end of line
+  std::string cut;  ///< an MCAP recording cut short (a recorder killed): what was left out
 };
 
 /// Reads a recording. The header must begin with the columns of twr::sim::kCsvHeader; any
@@ -40,6 +41,13 @@ struct Recording {
 /// header that is not a recording (expected and found), a row whose field count differs
 /// from the header's, a field that is not a number, or a file with no rows. A last line
 /// without its end of line (a writer killed mid-row) is left out and counted in cut_rows.
+/// An MCAP recording (twr-monitor --mcap, a file beginning with the MCAP magic) is read
+/// too: one row per robot per world step (its state, and its command's errors for that
+/// step); one cut short is read to its last whole chunk and `cut` says what was left out.
 Recording read_recording(const std::string& path);
+
+/// The MCAP part of read_recording(). Throws std::runtime_error naming the file.
+bool is_mcap_file(const std::string& path);
+Recording read_mcap_recording(const std::string& path);
 
 }  // namespace twr::plot
