@@ -146,7 +146,8 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
   }
 
   ChildSpec monitor{"monitor",
-                    {monitor_bin, "--json", (dir / "monitor.json").string()},
+                    {monitor_bin, "--json", (dir / "monitor.json").string(), "--mcap",
+                     (dir / "recording.mcap").string()},
                     twr::launch::Restart::kNever,
                     c.dashboard};
   if (!c.dashboard) {
@@ -185,7 +186,8 @@ int run(const LaunchConfig& c) {
   if (!c.force) check_domain_free(c);
   const fs::path dir = c.out_dir;
   fs::create_directories(dir);
-  for (const char* stale : {"world.csv", "monitor.json", "summary.json", "samples.csv"}) {
+  for (const char* stale :
+       {"world.csv", "monitor.json", "summary.json", "samples.csv", "recording.mcap"}) {
     fs::remove(dir / stale);  // an earlier run's, with --force
   }
   twr::cli::install_shutdown_handlers();
@@ -240,9 +242,12 @@ int run(const LaunchConfig& c) {
     if (removed > 0) std::printf("twr-convoy: removed %d shared-memory files left by killed children\n", removed);
   }
   std::fflush(stdout);
-  if (fs::exists(dir / "world.csv") && fs::file_size(dir / "world.csv") > 100) {
+  // The world's CSV, else the monitor's recording.mcap (plot::read_recording reads both).
+  fs::path recording = dir / "world.csv";
+  if (!(fs::exists(recording) && fs::file_size(recording) > 100)) recording = dir / "recording.mcap";
+  if (fs::exists(recording) && fs::file_size(recording) > 100) {
     try {
-      const auto summary = twr::launch::summarize({(dir / "world.csv").string(), (dir / "monitor.json").string()});
+      const auto summary = twr::launch::summarize({recording.string(), (dir / "monitor.json").string()});
       std::printf("\n%s", summary.table.c_str());
       const std::string path = c.summary_path.empty() ? (dir / "summary.json").string() : c.summary_path;
       std::ofstream(path) << summary.json << "\n";
