@@ -8,8 +8,8 @@ twr_warnings(twr-injector)
 
 add_executable(twr_integration_test bad_input_test.cpp cli_test.cpp fault_test.cpp hosts_test.cpp impairment_test.cpp
   launch_files_test.cpp launcher_test.cpp lockstep_test.cpp monitor_test.cpp process_group.cpp realtime_test.cpp
-  secure_test.cpp capture_test.cpp)
-target_link_libraries(twr_integration_test PRIVATE twr_launch twr_plot twr_version nlohmann_json::nlohmann_json GTest::gtest_main)
+  secure_test.cpp capture_test.cpp recording_test.cpp)
+target_link_libraries(twr_integration_test PRIVATE twr_launch twr_plot twr_mcap twr_version nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(twr_integration_test PRIVATE
   TWR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
   TWR_LAUNCH_DIR="${PROJECT_SOURCE_DIR}/launch"
@@ -18,7 +18,7 @@ if(TWR_MAN_PAGES)
   target_compile_definitions(twr_integration_test PRIVATE TWR_MAN_DIR="${PROJECT_BINARY_DIR}/man")
 endif()
 twr_program_paths(twr_integration_test twr-sim twr-leader twr-follower twr-monitor twr-convoy twr-injector
-  twr-plot twr-bench twr-design twr-paper)
+  twr-plot twr-bench twr-design twr-paper twr-replay)
 twr_warnings(twr_integration_test)
 
 # The security tests' intruder: writes one robot's commands with any DDS flags.
@@ -180,3 +180,19 @@ set_tests_properties(hosts.cleanup PROPERTIES FIXTURES_CLEANUP twr_netns TIMEOUT
 
 add_test(NAME cli.command_lines COMMAND twr_integration_test --gtest_filter=CommandLine.*)
 set_tests_properties(cli.command_lines PROPERTIES TIMEOUT 120 LABELS "integration")
+
+# Recordings (MCAP): domains 190-194. The @mcap/core check installs its npm packages into
+# the build tree on first use (skipped, saying why, without node, npm or the registry).
+target_compile_definitions(twr_integration_test PRIVATE
+  TWR_MCAP_JS_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/mcap_js"
+  TWR_MCAP_JS_DIR="${CMAKE_CURRENT_BINARY_DIR}/mcap_js"
+  TWR_IDL_FILE="${PROJECT_SOURCE_DIR}/idl/twr.idl"
+)
+twr_integration_test_case(recording.mcap_core_reads_convoy
+  Recording.LockstepConvoyRecordingIsReadByMcapCoreAndEqualsTheWorld 190 420)
+set_tests_properties(recording.mcap_core_reads_convoy PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+twr_integration_test_case(recording.killed_and_stopped_monitor
+  Recording.AMonitorKilledLeavesAFileReadToItsLastChunkAndSigtermAWholeOne 191 180)
+twr_integration_test_case(recording.replay_into_monitor
+  Recording.ReplayOfALockstepRunIntoTheMonitorReproducesItsFigures 192 300)
+twr_integration_test_case(recording.bad_flags Recording.BadFlagsOfReplayAndMonitorAreNamed 194 60)
