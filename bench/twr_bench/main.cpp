@@ -8,6 +8,7 @@
 //   twr-bench soak     a long real-time run: RSS growth per process, bursts of late steps
 //   twr-bench sweep    tracking error against injected input delay and loss; string stability
 //   twr-bench headway  smallest string-stable headway, measured offline against the analysis
+//   twr-bench record   a real-time convoy with and without twr-monitor --mcap: what recording costs
 //   twr-bench all      floor, hop, scale and lockstep
 //
 // Global: --json FILE, --quick, --logs DIR, --domains A-B (default 80-99).
@@ -24,6 +25,7 @@
 #include "bench/twr_bench/common.hpp"
 #include "bench/twr_bench/convoy.hpp"
 #include "bench/twr_bench/headway.hpp"
+#include "bench/twr_bench/record.hpp"
 #include "core/controllers.hpp"
 #include "bench/twr_bench/floor.hpp"
 #include "bench/twr_bench/soak.hpp"
@@ -200,6 +202,21 @@ int main(int argc, char** argv) {
   headway_cmd->add_option("--duration", headway_o.duration_s, "sim time per run [s]")
       ->check(CLI::Range(1.0, 3600.0))->capture_default_str();
 
+  RecordOptions record_o;
+  auto* record_cmd = app.add_subcommand(
+      "record", "a real-time convoy with the monitor recording (--mcap) and without, interleaved: "
+                "monitor CPU, MB per minute per robot, loop latency, own state hop");
+  record_cmd->add_option("--followers", record_o.followers, "followers")
+      ->check(CLI::Range(1, 50))->capture_default_str();
+  record_cmd->add_option("--rate", record_o.rate_hz, "world rate [Hz]")
+      ->check(CLI::Range(1.0, 2000.0))->capture_default_str();
+  record_cmd->add_option("--duration", record_o.duration_s, "sim time per run [s]")
+      ->check(CLI::Range(1.0, 3600.0))->capture_default_str();
+  record_cmd->add_option("--reps", record_o.reps, "repetitions of each")
+      ->check(CLI::Range(1, 100))->capture_default_str();
+  record_cmd->add_option("--compression", record_o.compression, "chunk compression")
+      ->check(CLI::IsMember({"none", "zstd", "lz4"}))->capture_default_str();
+
   int peer_domain = 0, peer_samples = 0, peer_warmup = 0;
   double peer_rate = 100;
   auto* peer_cmd = app.add_subcommand("floor-peer", "");  // hidden: the floor's writer process
@@ -209,7 +226,7 @@ int main(int argc, char** argv) {
   peer_cmd->add_option("--samples", peer_samples)->required();
   peer_cmd->add_option("--warmup", peer_warmup)->required();
 
-  for (auto* sc : {floor_cmd, hop_cmd, scale_cmd, lock_cmd, secure_cmd, all_cmd, sweep_cmd, soak_cmd}) sc->fallthrough();
+  for (auto* sc : {floor_cmd, hop_cmd, scale_cmd, lock_cmd, secure_cmd, all_cmd, sweep_cmd, soak_cmd, record_cmd}) sc->fallthrough();
 
   try {
     app.parse(argc, argv);
@@ -287,6 +304,13 @@ int main(int argc, char** argv) {
     if (soak_cmd->parsed()) {
       if (soak_o.warmup_s >= soak_o.minutes * 60.0) throw std::invalid_argument("--warmup must be shorter than the run");
       out["soak"] = run_soak(ctx, soak_o);
+    }
+    if (record_cmd->parsed()) {
+      if (quick) {
+        record_o.reps = 1;
+        record_o.duration_s = std::min(record_o.duration_s, 5.0);
+      }
+      out["record"] = run_record(ctx, record_o);
     }
     if (headway_cmd->parsed()) {
       if (headway_delays) headway_o.delays_ms = parse_number_list("--delays", *headway_delays, 0, 1000);
