@@ -52,6 +52,7 @@ RecordRun run_once(Context& ctx, const RecordOptions& o, bool mcap, int rep) {
   s.with_monitor = true;
   s.followers = o.followers;
   s.timeout_s = o.duration_s + 60.0;
+  s.collision_ok = true;  // robots of the line meeting on the circle: a result, not a failure
   {
     Convoy convoy(ctx, s);
     Child& monitor = convoy.children().back();

@@ -126,8 +126,9 @@ TEST_F(Recording, LockstepConvoyRecordingIsReadByMcapCoreAndEqualsTheWorld) {
   if (!fs::exists(js / "node_modules" / "@mcap" / "core" / "package.json")) {
     js = fs::path(TWR_MCAP_JS_DIR);
     fs::create_directories(js);
-    for (const char* f : {"package.json", "check_recording.mjs"}) {
-      fs::copy_file(fs::path(TWR_MCAP_JS_SOURCE) / f, js / f, fs::copy_options::overwrite_existing);
+    for (const char* name : {"package.json", "check_recording.mjs"}) {
+      fs::copy_file(fs::path(TWR_MCAP_JS_SOURCE) / name, js / name,
+                    fs::copy_options::overwrite_existing);
     }
   }
   if (!fs::exists(js / "node_modules" / "@mcap" / "core" / "package.json") &&
