@@ -4,7 +4,7 @@
 include(GNUInstallDirs)
 
 set(TWR_PROGRAMS twr-sim twr-leader twr-follower twr-monitor twr-convoy twr-plot twr-bench
-  twr-design twr-paper)
+  twr-design twr-paper twr-replay)
 # One line each for the man pages' NAME section.
 set(TWR_SUMMARY_twr-sim "the convoy's world: physics of every robot, over DDS or offline")
 set(TWR_SUMMARY_twr-leader "the convoy's leader robot, driving a velocity profile")
@@ -14,6 +14,7 @@ set(TWR_SUMMARY_twr-convoy "launch and supervise a multi-process convoy from a Y
 set(TWR_SUMMARY_twr-plot "figures of a convoy recording and of monitor latencies (gnuplot)")
 set(TWR_SUMMARY_twr-bench "latency, scaling, lockstep and impairment benchmarks of the convoy")
 set(TWR_SUMMARY_twr-design "region of attraction and controller design for the trackers")
+set(TWR_SUMMARY_twr-replay "publish an MCAP recording of a convoy onto a DDS domain")
 set(TWR_SUMMARY_twr-paper "the paper's scenario for every controller, its table and figures")
 
 # Man pages from each program's --help and --version (help2man), made by the default build.
