@@ -26,8 +26,10 @@
 
 namespace {
 
-// Publishes one recorded message; `delta` [ns] shifts its stamps (0: as recorded).
-using Publish = std::function<bool(std::span<const std::uint8_t>, std::int64_t delta)>;
+// Maps a recorded stamp to the replay's clock; empty: stamps as recorded.
+using Restamp = std::function<std::int64_t(std::int64_t)>;
+// Publishes one recorded message with its stamps mapped by `restamp`.
+using Publish = std::function<bool(std::span<const std::uint8_t>, const Restamp& restamp)>;
 
 struct Output {
   Publish publish;
@@ -44,12 +46,12 @@ Output make_output(const twr::comm::Participant& p, const std::string& topic, co
   o.acknowledged = [writer](std::chrono::milliseconds t) {
     return writer->wait_for_acknowledgments(t);
   };
-  o.publish = [writer, sample](std::span<const std::uint8_t> bytes, std::int64_t delta) {
+  o.publish = [writer, sample](std::span<const std::uint8_t> bytes, const Restamp& restamp) {
     if (!twr::comm::deserialize(bytes, *sample)) return false;
-    if (delta != 0) {
-      if constexpr (requires { sample->stamp_ns(); }) sample->stamp_ns(sample->stamp_ns() + delta);
+    if (restamp) {
+      if constexpr (requires { sample->stamp_ns(); }) sample->stamp_ns(restamp(sample->stamp_ns()));
       if constexpr (requires { sample->state_stamp_ns(); }) {
-        sample->state_stamp_ns(sample->state_stamp_ns() + delta);
+        sample->state_stamp_ns(restamp(sample->state_stamp_ns()));
       }
     }
     return writer->write(*sample);
@@ -100,8 +102,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 600.0))
       ->capture_default_str();
   app.add_flag("--keep-stamps", keep_stamps,
-               "publish the stamps as recorded (default: shifted so that each sample is as old "
-               "when published as it was when recorded)");
+               "publish the stamps as recorded (default: mapped to the replay's clock as the "
+               "log times are, so a sample is as old when published as when recorded, / --rate)");
   twr::cli::add_dds_flags(app, dds);
   try {
     app.parse(argc, argv);
@@ -158,7 +160,7 @@ int main(int argc, char** argv) {
     std::size_t primed = plan.size();
     for (std::size_t i = 0; i < plan.size(); ++i) {
       if (file.channels.at(plan[i]->channel_id).topic == twr::comm::roster_topic()) {
-        outputs.at(plan[i]->channel_id).publish(plan[i]->data, 0);
+        outputs.at(plan[i]->channel_id).publish(plan[i]->data, Restamp{});
         primed = i;
         break;
       }
@@ -178,6 +180,14 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
     const std::int64_t t0 = static_cast<std::int64_t>(plan.front()->log_time);
     const std::int64_t start = twr::comm::monotonic_ns();
+    // A stamp goes through the replay's clock as the log times do (a pure function of the
+    // stamp: a sample sent twice stays the same sample); it stays before its publish time.
+    Restamp restamp;
+    if (!keep_stamps) {
+      restamp = [&](std::int64_t stamp) {
+        return start + static_cast<std::int64_t>(static_cast<double>(stamp - t0) / rate);
+      };
+    }
     std::size_t sent = 0, failed = 0;
     for (std::size_t i = 0; i < plan.size() && !twr::cli::shutdown_requested(); ++i) {
       if (i == primed) continue;
@@ -187,9 +197,7 @@ int main(int argc, char** argv) {
                       static_cast<double>(static_cast<std::int64_t>(m.log_time) - t0) / rate);
       const std::int64_t now = twr::comm::monotonic_ns();
       if (due > now) std::this_thread::sleep_for(std::chrono::nanoseconds(due - now));
-      const std::int64_t delta =
-          keep_stamps ? 0 : twr::comm::monotonic_ns() - static_cast<std::int64_t>(m.log_time);
-      if (outputs.at(m.channel_id).publish(m.data, delta)) {
+      if (outputs.at(m.channel_id).publish(m.data, restamp)) {
         ++sent;
       } else {
         ++failed;
