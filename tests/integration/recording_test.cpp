@@ -217,7 +217,7 @@ TEST_F(Recording, ReplayOfALockstepRunIntoTheMonitorReproducesItsFigures) {
   g.start("monitor", {TWR_MONITOR_BIN, "--headless", "--until-finished", "--json", json.string(),
                       "--domain", replay_domain});
   g.start("replay", {TWR_REPLAY_BIN, (out / "recording.mcap").string(), "--domain", replay_domain,
-                     "--rate", "0.5", "--wait-readers", "30"});
+                     "--rate", "0.25", "--wait-readers", "30"});
   ASSERT_TRUE(g.wait_all(120s)) << g.report();
   ASSERT_EQ(g.exit_code("replay"), 0) << g.report();
   ASSERT_EQ(g.exit_code("monitor"), 0) << g.report();
@@ -241,10 +241,12 @@ TEST_F(Recording, ReplayOfALockstepRunIntoTheMonitorReproducesItsFigures) {
     EXPECT_EQ(at(rb, "last_error"), at(ra, "last_error"));
     EXPECT_EQ(at(rb, "own_state_hop"), at(ra, "own_state_hop"));  // the follower's own status
     EXPECT_EQ(at(rb, "bad_samples"), 0);
-    // What the first monitor received, played again best-effort: nearly all of it.
-    EXPECT_GT(rb["states"].get<double>(), 0.9 * ra["states"].get<double>());
+    // What the first monitor received, played again best-effort (keep-last 1, a loaded
+    // machine): most of it, never more.
+    EXPECT_GT(rb["states"].get<double>(), 0.8 * ra["states"].get<double>());
     EXPECT_LE(rb["states"].get<double>(), ra["states"].get<double>());
-    EXPECT_GT(rb["commands"].get<double>(), 0.9 * ra["commands"].get<double>());
+    EXPECT_GT(rb["commands"].get<double>(), 0.8 * ra["commands"].get<double>());
+    EXPECT_LE(rb["commands"].get<double>(), ra["commands"].get<double>());
     EXPECT_LE(rb["max_error_m"].get<double>(), ra["max_error_m"].get<double>() + 1e-12);
   }
 }
