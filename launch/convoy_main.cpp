@@ -170,7 +170,8 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
   }
 
   ChildSpec monitor{"monitor",
-                    {monitor_bin, "--json", (dir / "monitor.json").string()},
+                    {monitor_bin, "--json", (dir / "monitor.json").string(), "--mcap",
+                     (dir / "recording.mcap").string()},
                     twr::launch::Restart::kNever,
                     c.dashboard};
   if (!c.dashboard) {
@@ -222,7 +223,8 @@ int run(const LaunchConfig& c, const Judging& judging) {
   if (!c.force) check_domain_free(c);
   const fs::path dir = c.out_dir;
   fs::create_directories(dir);
-  for (const char* stale : {"world.csv", "monitor.json", "summary.json", "samples.csv"}) {
+  for (const char* stale :
+       {"world.csv", "monitor.json", "summary.json", "samples.csv", "recording.mcap"}) {
     fs::remove(dir / stale);  // an earlier run's, with --force
   }
   twr::cli::install_shutdown_handlers();
@@ -330,10 +332,13 @@ int run(const LaunchConfig& c, const Judging& judging) {
   }
   std::fflush(stdout);
   std::optional<twr::launch::Summary> summary;
-  if (fs::exists(dir / "world.csv") && fs::file_size(dir / "world.csv") > 100) {
+  // The world's CSV, else the monitor's recording.mcap (plot::read_recording reads both).
+  fs::path summary_from = dir / "world.csv";
+  if (!(fs::exists(summary_from) && fs::file_size(summary_from) > 100)) summary_from = dir / "recording.mcap";
+  if (fs::exists(summary_from) && fs::file_size(summary_from) > 100) {
     try {
       const auto followers = twr::launch::followers_of(c);
-      twr::launch::SummaryInputs in{(dir / "world.csv").string(), (dir / "monitor.json").string()};
+      twr::launch::SummaryInputs in{summary_from.string(), (dir / "monitor.json").string()};
       in.spacing_of = [&](int id) {
         for (const auto& f : followers) {
           if (f.id == id) return twr::core::Spacing{f.gap_s.value_or(c.gap_s), f.d0.value_or(c.d0)};
