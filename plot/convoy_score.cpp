@@ -56,23 +56,19 @@ FollowerScore score_one(const RobotTrack& own, const RobotTrack& target,
 
 std::vector<core::PostureError> true_errors(const RobotTrack& own, const RobotTrack& target,
                                             const core::Spacing& spacing, core::DriveLimits drive) {
-  if (own.samples.size() != target.samples.size()) {
-    throw std::invalid_argument("robot " + std::to_string(own.id) + " has " +
-                                std::to_string(own.samples.size()) + " rows, its target " +
-                                std::to_string(target.id) + " " +
-                                std::to_string(target.samples.size()));
-  }
-  core::SpacingReference reference(spacing, drive, own.samples.size() + 2);
+  // The target's samples up to each own sample's time go to the reference first. In the
+  // world's recording both have a row at every step (each own row meets the target's row
+  // of its own step); a recording of received samples (MCAP, best effort) may miss some.
+  core::SpacingReference reference(spacing, drive, target.samples.size() + 2);
   std::vector<core::PostureError> out(own.samples.size(), core::PostureError{kNaN, kNaN, kNaN});
+  std::size_t j = 0;
   for (std::size_t k = 0; k < own.samples.size(); ++k) {
     const Sample& a = own.samples[k];
-    const Sample& b = target.samples[k];
-    if (a.t != b.t) {
-      throw std::invalid_argument("robot " + std::to_string(own.id) + " row " + std::to_string(k) +
-                                  " is at t = " + std::to_string(a.t) +
-                                  ", its target's at t = " + std::to_string(b.t));
+    for (; j < target.samples.size() && target.samples[j].t <= a.t; ++j) {
+      const Sample& b = target.samples[j];
+      reference.observe({b.t, {b.x, b.y, b.psi}, {b.u, b.r}});
     }
-    reference.observe({b.t, {b.x, b.y, b.psi}, {b.u, b.r}});
+    if (j == 0) continue;  // nothing of the target yet
     const core::Posture pose{a.x, a.y, a.psi};
     const auto ref = reference.at(pose);
     if (!ref || !core::is_finite(pose)) continue;

@@ -42,8 +42,9 @@ struct ConvoyScore {
 
 /// The body-frame error (eq. 8) of follower `own` to its true reference, rebuilt from
 /// `target`'s recorded states with `spacing` and `drive`, at each of own's rows; NaN in all
-/// three where there is no reference yet or a state is not a number. Throws
-/// std::invalid_argument when the rows do not line up with the target's (count or times).
+/// three where there is no reference yet or a state is not a number. At each own row the
+/// reference has seen every target row up to that row's time, so a recording of received
+/// samples (MCAP, where best-effort samples may be missing) scores as the world's does.
 std::vector<core::PostureError> true_errors(const RobotTrack& own, const RobotTrack& target,
                                             const core::Spacing& spacing, core::DriveLimits drive);
 

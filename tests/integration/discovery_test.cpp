@@ -45,7 +45,10 @@ TEST_F(Discovery, TheLauncherStartsItsOwnServerReportsItAndStopsIt) {
   EXPECT_EQ(j["steps"], 2001);
   EXPECT_NE(j["discovery"].get<std::string>().find("Discovery Server of its own"), std::string::npos);
   EXPECT_GT(j["launch_to_first_step_s"].get<double>(), 0.0);
-  for (const auto& r : j["robots"]) EXPECT_GT(r["commands_received"].get<int>(), 0) << r.dump();
+  // Through the server the monitor saw the convoy (states; the world waits for its
+  // readers). Its command readers can match seconds later (docs/scale.md), so a 2 s run
+  // proves nothing about them.
+  for (const auto& r : j["robots"]) EXPECT_GT(r["states_received"].get<int>(), 0) << r.dump();
 }
 
 TEST_F(Discovery, AUsersServerDoesNotMakeTheDomainLookBusy) {
