@@ -296,7 +296,7 @@ TEST(LaunchFile, NamesFileLineColumnAndAllowedValues) {
        "4:3: unknown key 'rat_hz' in world (allowed: mode, rate_hz, dt, duration_s, scenario, line_spacing_m, "
        "args, restart)"},
       {"domian: 3\n",
-       "1:1: unknown key 'domian' at the top level (allowed: domain, transport, security, discovery_server, "
+       "1:1: unknown key 'domian' at the top level (allowed: domain, transport, security, discovery, discovery_server, "
        "world, leader, followers, monitor, output, grace_s, force, expect)"},
       // "discovery_server: " is 18 characters
       {"discovery_server: 10.0.0.1\n", "1:19: discovery_server must be A.B.C.D:PORT (got '10.0.0.1')"},
