@@ -171,7 +171,7 @@ set_tests_properties(secure.capture_plain secure.capture_secure PROPERTIES SKIP_
 # An on-path attacker replaying and forging robot 1's commands (raw socket on lo, root
 # only: GTEST_SKIP with the reason). Domains 195-196.
 twr_integration_test_case(secure.forge_plain
-  Forge.WithoutSecurityTheWorldAppliesForgedCommands 195 120 realtime)
+  Forge.WithoutSecurityForgedCommandsReachTheWorldWhoseRulesRefuseThem 195 120 realtime)
 twr_integration_test_case(secure.forge_secure
   Forge.WithSecurityForgedAndReplayedDatagramsAreRefused 196 120 realtime)
 set_tests_properties(secure.forge_plain secure.forge_secure PROPERTIES

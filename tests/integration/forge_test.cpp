@@ -84,6 +84,15 @@ class Forge : public ConvoyTest {
     g.signal("forger", SIGTERM);  // it has seen the whole run
     EXPECT_TRUE(g.wait_all(30s)) << g.report();
     std::printf("%s", g.log("forger").c_str());
+    // Commands the world received but its rules refused (a forged state_seq answers no
+    // state it published): the forgeries that reached the world's application.
+    world_drops_ = 0;
+    const std::string world = g.log("world");
+    const std::string said = "commands dropped by the sample checks and the world's rules";
+    if (const auto at = world.find(said); at != std::string::npos) {
+      const auto start = world.rfind("twr-sim: ", at);
+      if (start != std::string::npos) world_drops_ = std::stoll(world.substr(start + 9));
+    }
     return {parse_record(read_file(dir / "live.csv")), parse_forger(g.log("forger"))};
   }
 
@@ -95,18 +104,24 @@ class Forge : public ConvoyTest {
   }
 
   std::string skipped_;
+  long long world_drops_ = 0;
 };
 
-TEST_F(Forge, WithoutSecurityTheWorldAppliesForgedCommands) {
+TEST_F(Forge, WithoutSecurityForgedCommandsReachTheWorldWhoseRulesRefuseThem) {
   const auto [rec, f] =
       run("forge_plain", [](const std::string&) { return std::vector<std::string>{}; });
   if (!skipped_.empty()) GTEST_SKIP() << skipped_;
   ASSERT_GT(f.plain, 0) << "the forger found no plain command of robot 1 to forge";
   ASSERT_EQ(rec.robots.count(1), 1u);
   const std::size_t n = forged_steps(rec);
-  std::printf("plain: %ld forged commands sent, robot 1 applied a forged one at %zu of %zu steps\n",
-              f.plain, n, rec.robots.at(1).size());
-  EXPECT_GT(n, 0u) << "the world took none of the forged commands: the check below could not fail";
+  std::printf(
+      "plain: %ld forged commands sent, the world received and refused %lld, robot 1 applied a "
+      "forged one at %zu of %zu steps\n",
+      f.plain, world_drops_, n, rec.robots.at(1).size());
+  // Without security the forgeries reach the world's application; only its acceptance rule
+  // (no answer to a state it has not published) keeps them from the wheels.
+  EXPECT_GT(world_drops_, 0) << "no forged command reached the world: the check below could not fail";
+  EXPECT_EQ(n, 0u) << "the world applied a forged command of robot 1";
 }
 
 TEST_F(Forge, WithSecurityForgedAndReplayedDatagramsAreRefused) {
@@ -128,6 +143,8 @@ TEST_F(Forge, WithSecurityForgedAndReplayedDatagramsAreRefused) {
       "steps\n",
       f.protected_, n, r.size());
   EXPECT_EQ(n, 0u) << "the world applied a forged command of robot 1";
+  // Under security none even reached the world's application.
+  EXPECT_EQ(world_drops_, 0) << "forged commands reached the world under --secure";
   // Robot 1 ran on its follower's genuine commands: each applied command answers a step
   // the world had published by then, and the robot moved. (How closely it tracks under a
   // loaded machine is the real-time tests' matter: here its commands can come late.)
