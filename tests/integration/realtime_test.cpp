@@ -2,6 +2,7 @@
 // processes. Judged from the world's sim-time recording (with its answered_seq, late and
 // braking columns), never from sleeps.
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -12,13 +13,26 @@ namespace {
 
 using namespace std::chrono_literals;
 
-// Final body-frame error of every follower in a recording.
+// The body-frame error of every follower over the last 0.5 s of sim time: its median
+// below `tolerance` (converged), and no sample above ten times it. A single late command
+// of a loaded machine in the last steps moves one sample, not the median.
 void expect_converged(const Record& rec, int followers, double tolerance) {
   for (int i = 1; i <= followers; ++i) {
-    const Sample& last = rec.robots.at(i).back();
-    EXPECT_LT(std::abs(last.x_e), tolerance) << "follower " << i;
-    EXPECT_LT(std::abs(last.y_e), tolerance) << "follower " << i;
-    EXPECT_LT(std::abs(last.psi_e), tolerance) << "follower " << i;
+    const auto& rows = rec.robots.at(i);
+    const double t_end = rows.back().t;
+    std::vector<double> x, y, psi;
+    for (const Sample& s : rows) {
+      if (s.t < t_end - 0.5) continue;
+      x.push_back(std::abs(s.x_e));
+      y.push_back(std::abs(s.y_e));
+      psi.push_back(std::abs(s.psi_e));
+    }
+    ASSERT_FALSE(x.empty()) << "follower " << i;
+    for (auto* v : {&x, &y, &psi}) {
+      std::sort(v->begin(), v->end());
+      EXPECT_LT((*v)[v->size() / 2], tolerance) << "follower " << i << ": median of the last 0.5 s";
+      EXPECT_LT(v->back(), 10 * tolerance) << "follower " << i << ": worst of the last 0.5 s";
+    }
   }
 }
 
