@@ -8,7 +8,7 @@ src=$1
 commands=(
   cmake cpack ctest c++ git pkg-config ninja fastddsgen java fastdds fast-discovery-server
   gnuplot tmux pgrep pkill ip ss unshare mount openssl help2man dpkg-shlibdeps file
-  dpkg-deb clang++ sh bash xmllint
+  dpkg-deb clang++ sh bash xmllint idlc cc
 )
 listed=$(sed -n '/^packages=(/,/^)/p' "$src/scripts/install-deps" | sed -e 's/#.*//' -e 's/packages=(//' -e 's/)//' |
   tr -s ' \t' '\n' | sed '/^$/d')

@@ -134,6 +134,22 @@ twr_integration_test_case(world.two_cmd_writers_reported
   WorldRules.TwoWritersOnOneRobotsCommandsAreReported 162 90 realtime)
 twr_integration_test_case(world.no_stand_in_for_a_missing_follower
   WorldRules.NoReaderOrForeignWriterStandsInForAMissingFollower 163 90)
+# The same hijack by a foreign DDS implementation: a Cyclone DDS writer built from
+# idl/twr.idl (tests/integration/cyclone). Without Cyclone DDS (scripts/install-deps
+# installs it) the test is still registered and skips, saying why. Domain 184.
+find_package(CycloneDDS QUIET)
+if(CycloneDDS_FOUND)
+  add_subdirectory(cyclone)
+  target_compile_definitions(twr_integration_test PRIVATE
+    TWR_CYCLONE_CMD_WRITER_BIN="$<TARGET_FILE:twr_cyclone_cmd_writer>")
+  add_dependencies(twr_integration_test twr_cyclone_cmd_writer)
+else()
+  message(STATUS "Cyclone DDS not found: fault.cyclone_cmd_writer_locks_nothing will skip")
+endif()
+twr_integration_test_case(fault.cyclone_cmd_writer_locks_nothing
+  WorldRules.ACycloneDdsWriterOnARobotsCommandsLocksNothingOnceItStops 184 120 realtime)
+set_tests_properties(fault.cyclone_cmd_writer_locks_nothing PROPERTIES
+  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 # Bad input: domains 170-173.
 twr_integration_test_case(bad_input.samples
   BadInput.CraftedSamplesAreDroppedCountedAndMoveNoRobot 170 120)
