@@ -159,7 +159,7 @@ TEST_F(WorldRules, ACycloneDdsWriterOnARobotsCommandsLocksNothingOnceItStops) {
     ProcessGroup g(dir);
     start_convoy(
         g,
-        joined({"--scenario", "line", "--followers", "1", "--rate", "200", "--duration", "9",
+        joined({"--scenario", "line", "--followers", "1", "--rate", "200", "--duration", "10",
                 "--line-spacing", "1", "--cmd-timeout", "0.5", "--record", record.string()},
                kUdp),
         joined({"--profile", "circle", "--radius", "3"}, kUdp),
@@ -202,15 +202,16 @@ TEST_F(WorldRules, ACycloneDdsWriterOnARobotsCommandsLocksNothingOnceItStops) {
     const auto& r1 = rec.robots.at(1);
     ASSERT_LT(t_end + 2.0, r1.back().t) << "the Cyclone writer stopped too late to judge";
     std::size_t braked_during = 0, braked_after = 0;
+    double first_braked_after = -1.0;
     for (const Sample& s : r1) {
       ASSERT_LT(s.answered_seq, 1'000'000) << "a forged command was applied at t = " << s.t;
       if (s.t >= t_start && s.t <= t_end + 0.5) braked_during += s.braking;
-      if (s.t > t_end + 0.5) {  // the hijack's end plus the command timeout
-        braked_after += s.braking;
-        EXPECT_FALSE(s.braking) << "robot 1 braked at t = " << s.t << " (Cyclone writer gone at "
-                                << t_end << ")";
+      if (s.t > t_end + 0.5 && s.braking) {  // after the hijack's end plus the command timeout
+        if (braked_after++ == 0) first_braked_after = s.t;
       }
     }
+    EXPECT_EQ(braked_after, 0u) << "robot 1 braked from sim t = " << first_braked_after
+                                << " (the Cyclone writer gone at " << t_end << ")";
     // Converged at the end: robot 1's error over the last 0.5 s of sim time, its median
     // under 1 mm and its worst under 1 cm (as the real-time tests judge convergence).
     std::vector<double> err;
