@@ -138,13 +138,14 @@ twr_integration_test_case(world.no_stand_in_for_a_missing_follower
 # idl/twr.idl (tests/integration/cyclone). Without Cyclone DDS (scripts/install-deps
 # installs it) the test is still registered and skips, saying why. Domain 184.
 find_package(CycloneDDS QUIET)
-if(CycloneDDS_FOUND)
+find_program(CYCLONE_IDLC idlc)  # cyclonedds-tools
+if(CycloneDDS_FOUND AND CYCLONE_IDLC)
   add_subdirectory(cyclone)
   target_compile_definitions(twr_integration_test PRIVATE
     TWR_CYCLONE_CMD_WRITER_BIN="$<TARGET_FILE:twr_cyclone_cmd_writer>")
   add_dependencies(twr_integration_test twr_cyclone_cmd_writer)
 else()
-  message(STATUS "Cyclone DDS not found: fault.cyclone_cmd_writer_locks_nothing will skip")
+  message(STATUS "Cyclone DDS (its library or idlc) not found: fault.cyclone_cmd_writer_locks_nothing will skip")
 endif()
 twr_integration_test_case(fault.cyclone_cmd_writer_locks_nothing
   WorldRules.ACycloneDdsWriterOnARobotsCommandsLocksNothingOnceItStops 184 120 realtime)

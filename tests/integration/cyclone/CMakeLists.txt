@@ -2,9 +2,9 @@
 # cyclonedds-tools), for fault.cyclone_cmd_writer_locks_nothing. Its C types and type
 # support come from idlc run on idl/twr.idl at build time (nothing generated is
 # committed); no Fast DDS code is linked. Types are final (-x final, idlc's current
-# default spelled out): their wire form is XCDR1, as fastddsgen's are.
+# default spelled out): their wire form is XCDR1, as fastddsgen's are. CYCLONE_IDLC: the
+# parent directory found idlc.
 enable_language(C)
-find_program(CYCLONE_IDLC idlc REQUIRED)
 
 set(TWR_CYCLONE_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen)
 add_custom_command(
