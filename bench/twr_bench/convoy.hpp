@@ -55,6 +55,16 @@ struct ScaleOptions {
   std::vector<int> sizes{1, 4, 16, 32, 64, 100};
   double rate_hz = 100.0;
   double duration_s = 10.0;
+  bool lockstep = false;             // the world steps once every robot answered
+  std::string discovery = "auto";    // auto (server above 40 followers) | simple | server
+  double stagger_s = 0.0;            // between follower starts
+  std::optional<double> start_timeout_s;  // every child's --start-timeout (default 60 + 2 N)
+  std::vector<std::string> rt;       // --rt-prio / --cpus / --mlockall for every child
+  // Compare, per size and in one invocation: no knob, each of rt_prio, cpus and mlockall
+  // alone, and all three.
+  bool knobs = false;
+  int rt_prio = 50;
+  std::string cpus = "1";
 };
 nlohmann::json run_scale(Context& ctx, const ScaleOptions& o);
 

@@ -39,6 +39,8 @@ struct ConvoySpec {
   bool with_monitor = false;
   double timeout_s = 120.0;  // the world must end within this
   bool collision_ok = false;  // world exit 3 (a collision) is a result, not a failure
+  double stagger_s = 0.0;     // between one follower's start and the next's
+  std::function<void(int)> on_follower_started;  // called after each follower's spawn
 };
 
 class Convoy {
@@ -55,6 +57,11 @@ class Convoy {
       std::vector<std::string> a{"--id", std::to_string(i)};
       a.insert(a.end(), s.follower.begin(), s.follower.end());
       start("follower-" + std::to_string(i), ctx.bin.follower, a);
+      if (s.on_follower_started) s.on_follower_started(i);
+      if (s.stagger_s > 0.0 && i < s.followers) {
+        check_interrupt();
+        std::this_thread::sleep_for(std::chrono::duration<double>(s.stagger_s));
+      }
     }
     if (s.with_monitor) start("monitor", ctx.bin.monitor, s.monitor);
     started_ = SteadyClock::now();

@@ -2,7 +2,7 @@
 //
 //   twr-bench floor    raw RobotState writer -> reader in two processes: the latency floor
 //   twr-bench hop      the follower's own state hop against the floor, interleaved
-//   twr-bench scale    real-time convoys of 1 .. 100 followers: loop latency, misses, CPU, PSS
+//   twr-bench scale    convoys of 1 .. 250 followers: start-up, loop latency, late steps, CPU, PSS
 //   twr-bench lockstep steps/s of a lockstep convoy
 //   twr-bench secure   the hop convoy with and without DDS Security: the latency cost
 //   twr-bench soak     a long real-time run: RSS growth per process, bursts of late steps
@@ -106,6 +106,25 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   scale_cmd->add_option("--rate", scale_o.rate_hz, "world rate [Hz]")->check(CLI::Range(1.0, 10000.0))
       ->capture_default_str();
+  scale_cmd->add_option("--followers", scale_sizes, "the same as --sizes (e.g. 16,32,100,250)");
+  scale_cmd->add_flag("--lockstep", scale_o.lockstep, "the world steps once every robot answered (not real time)");
+  scale_cmd->add_option("--discovery", scale_o.discovery,
+                        "auto (a Discovery Server the bench runs above 40 followers, as twr-convoy), simple, server")
+      ->check(CLI::IsMember({"auto", "simple", "server"}))->capture_default_str();
+  scale_cmd->add_option("--stagger", scale_o.stagger_s, "time between one follower's start and the next's [s]")
+      ->check(CLI::Range(0.0, 10.0))->capture_default_str();
+  scale_cmd->add_option("--start-timeout", scale_o.start_timeout_s,
+                        "every child's --start-timeout [s] (default 60 + 2 x followers)")->check(CLI::PositiveNumber);
+  std::optional<int> scale_prio;
+  std::optional<std::string> scale_cpus;
+  bool scale_mlock = false;
+  scale_cmd->add_option("--rt-prio", scale_prio, "every child runs SCHED_FIFO at this priority (1-99)")
+      ->check(CLI::Range(1, 99));
+  scale_cmd->add_option("--cpus", scale_cpus, "every child runs only on these CPUs (1, 0,2-3)");
+  scale_cmd->add_flag("--mlockall", scale_mlock, "every child locks its memory");
+  scale_cmd->add_flag("--knobs", scale_o.knobs,
+                      "per size, interleaved: no knob, --rt-prio, --cpus, --mlockall alone, all three "
+                      "(values from --rt-prio, default 50, and --cpus, default 1)");
 
   LockstepOptions lock_o;
   std::optional<int> lock_steps, lock_reps;
@@ -309,7 +328,18 @@ int main(int argc, char** argv) {
                                   : (quick ? std::vector<int>{1, 4, 16} : scale_o.sizes);
       scale_o.duration_s = scale_duration.value_or(quick ? 5.0 : 10.0);
       for (int n : scale_o.sizes) {
-        if (n > 114) throw std::invalid_argument("--sizes: at most 114 followers (max-peers N + 6 <= 120)");
+        if (n > 250) throw std::invalid_argument("--sizes: at most 250 followers (got " + std::to_string(n) + ")");
+        if (n > 114 && scale_o.discovery == "simple") {
+          throw std::invalid_argument("--sizes: at most 114 followers with --discovery simple (max-peers N + 6 <= 120; got " +
+                                      std::to_string(n) + ")");
+        }
+      }
+      if (scale_prio) scale_o.rt_prio = *scale_prio;
+      if (scale_cpus) scale_o.cpus = *scale_cpus;
+      if (!scale_o.knobs) {
+        if (scale_prio) scale_o.rt = {"--rt-prio", std::to_string(*scale_prio)};
+        if (scale_cpus) scale_o.rt.insert(scale_o.rt.end(), {"--cpus", *scale_cpus});
+        if (scale_mlock) scale_o.rt.push_back("--mlockall");
       }
       out["scale"] = run_scale(ctx, scale_o);
     }
