@@ -64,6 +64,9 @@ struct ScaleOptions {
   // alone, and all three.
   bool knobs = false;
   int rt_prio = 50;
+  // > 0: the world (--rt-prio) and the Discovery Server (every thread) run SCHED_FIFO at
+  // this priority, ahead of the followers.
+  int world_rt_prio = 0;
   std::string cpus = "1";
 };
 nlohmann::json run_scale(Context& ctx, const ScaleOptions& o);

@@ -1,10 +1,15 @@
 // twr-bench scale: convoys of growing size, real time or lockstep, on a circle sized to
 // the chain (bench/README.md, docs/scale.md).
 
+#include <sched.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -80,6 +85,23 @@ std::optional<double> threads_of(pid_t pid) {
     if (line.rfind("Threads:", 0) == 0) return std::stod(line.substr(8));
   }
   return std::nullopt;
+}
+
+// SCHED_FIFO at `prio` for every thread of process `pid`; "" or what failed.
+std::string make_fifo(pid_t pid, int prio) {
+  std::error_code ec;
+  int done = 0;
+  for (const auto& task :
+       std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task", ec)) {
+    const sched_param param{prio};
+    if (sched_setscheduler(static_cast<pid_t>(std::stol(task.path().filename().string())),
+                           SCHED_FIFO, &param) != 0) {
+      return std::string("sched_setscheduler(SCHED_FIFO ") + std::to_string(prio) +
+             ") of the Discovery Server: " + std::strerror(errno);
+    }
+    ++done;
+  }
+  return done > 0 ? "" : "the Discovery Server has no threads in /proc";
 }
 
 // The first child of `pid` (the discovery-server script runs fast-discovery-server as one).
@@ -202,6 +224,17 @@ ScaleRun run_scale_once(Context& ctx, int n, const ScaleOptions& o, const Varian
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     r.discovery = "server 127.0.0.1:" + std::to_string(port);
+    if (o.world_rt_prio > 0) {
+      const auto fds = first_child(server->pid());
+      const std::string failed =
+          fds ? make_fifo(*fds, o.world_rt_prio) : "no fast-discovery-server under the script";
+      if (!failed.empty()) {
+        r.error = failed;
+        r.load_after = loadavg_text();
+        return r;
+      }
+      r.discovery += ", FIFO " + std::to_string(o.world_rt_prio);
+    }
     dds = concat(dds_args(r.domain), {"--discovery-server", "127.0.0.1:" + std::to_string(port)});
   } else {
     const int max_peers = std::min(120, n + 6);
@@ -220,6 +253,8 @@ ScaleRun run_scale_once(Context& ctx, int n, const ScaleOptions& o, const Varian
                    dds);
   s.world =
       o.lockstep ? concat({"--lockstep"}, s.world) : concat({"--rate", num(o.rate_hz)}, s.world);
+  if (o.world_rt_prio > 0)
+    s.world = concat(s.world, {"--rt-prio", std::to_string(o.world_rt_prio)});
   s.leader = concat({"--profile", "circle", "--radius", num(r.radius_m), "--speed", num(kSpeed),
                      "--start-timeout", timeout},
                     dds);
