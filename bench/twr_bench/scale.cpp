@@ -253,6 +253,9 @@ ScaleRun run_scale_once(Context& ctx, int n, const ScaleOptions& o, const Varian
                    dds);
   s.world =
       o.lockstep ? concat({"--lockstep"}, s.world) : concat({"--rate", num(o.rate_hz)}, s.world);
+  // Lockstep: a robot whose endpoints matched last may see its first state late on a
+  // loaded host; it has as long as discovery had (the world's default is 5 s).
+  if (o.lockstep) s.world = concat(s.world, {"--silence-timeout", timeout});
   if (o.world_rt_prio > 0)
     s.world = concat(s.world, {"--rt-prio", std::to_string(o.world_rt_prio)});
   s.leader = concat({"--profile", "circle", "--radius", num(r.radius_m), "--speed", num(kSpeed),
