@@ -55,11 +55,11 @@ struct ScaleOptions {
   std::vector<int> sizes{1, 4, 16, 32, 64, 100};
   double rate_hz = 100.0;
   double duration_s = 10.0;
-  bool lockstep = false;             // the world steps once every robot answered
-  std::string discovery = "auto";    // auto (server above 40 followers) | simple | server
-  double stagger_s = 0.0;            // between follower starts
+  bool lockstep = false;                  // the world steps once every robot answered
+  std::string discovery = "auto";         // auto (server above 40 followers) | simple | server
+  double stagger_s = 0.0;                 // between follower starts
   std::optional<double> start_timeout_s;  // every child's --start-timeout (default 60 + 2 N)
-  std::vector<std::string> rt;       // --rt-prio / --cpus / --mlockall for every child
+  std::vector<std::string> rt;            // --rt-prio / --cpus / --mlockall for every child
   // Compare, per size and in one invocation: no knob, each of rt_prio, cpus and mlockall
   // alone, and all three.
   bool knobs = false;
@@ -67,6 +67,8 @@ struct ScaleOptions {
   // > 0: the world (--rt-prio) and the Discovery Server (every thread) run SCHED_FIFO at
   // this priority, ahead of the followers.
   int world_rt_prio = 0;
+  // Set: the world and the Discovery Server (every thread) run at this nice value.
+  std::optional<int> world_nice;
   std::string cpus = "1";
 };
 nlohmann::json run_scale(Context& ctx, const ScaleOptions& o);

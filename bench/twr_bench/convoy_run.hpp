@@ -41,6 +41,7 @@ struct ConvoySpec {
   bool collision_ok = false;  // world exit 3 (a collision) is a result, not a failure
   double stagger_s = 0.0;     // between one follower's start and the next's
   std::function<void(int)> on_follower_started;  // called after each follower's spawn
+  std::function<void(pid_t)> on_world_started;   // called right after the world's spawn
 };
 
 class Convoy {
@@ -52,6 +53,7 @@ class Convoy {
       children_.emplace_back(name, std::move(args), ctx.log_path(s.tag + "." + name));
     };
     start("world", ctx.bin.sim, s.world);
+    if (s.on_world_started) s.on_world_started(children_.back().pid());
     start("leader", ctx.bin.leader, s.leader);
     for (int i = 1; i <= s.followers; ++i) {
       std::vector<std::string> a{"--id", std::to_string(i)};

@@ -122,6 +122,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 99));
   scale_cmd->add_option("--cpus", scale_cpus, "every child runs only on these CPUs (1, 0,2-3)");
   scale_cmd->add_flag("--mlockall", scale_mlock, "every child locks its memory");
+  scale_cmd->add_option("--world-nice", scale_o.world_nice,
+                        "the world and the Discovery Server (every thread) run at this nice value (-20..19)")
+      ->check(CLI::Range(-20, 19));
   scale_cmd->add_option("--world-rt-prio", scale_o.world_rt_prio,
                         "the world and the Discovery Server (every thread) run SCHED_FIFO at this priority")
       ->check(CLI::Range(1, 99));

@@ -2,6 +2,7 @@
 // the chain (bench/README.md, docs/scale.md).
 
 #include <sched.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -102,6 +103,21 @@ std::string make_fifo(pid_t pid, int prio) {
     ++done;
   }
   return done > 0 ? "" : "the Discovery Server has no threads in /proc";
+}
+
+// Nice value `nice` for every thread of process `pid` (threads started later inherit it
+// from their creator); "" or what failed.
+std::string make_nice(pid_t pid, int nice) {
+  std::error_code ec;
+  for (const auto& task :
+       std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task", ec)) {
+    const auto tid = static_cast<id_t>(std::stol(task.path().filename().string()));
+    if (setpriority(PRIO_PROCESS, tid, nice) != 0) {
+      return "setpriority(" + std::to_string(nice) + ") of process " + std::to_string(pid) + ": " +
+             std::strerror(errno);
+    }
+  }
+  return "";
 }
 
 // The first child of `pid` (the discovery-server script runs fast-discovery-server as one).
@@ -224,6 +240,17 @@ ScaleRun run_scale_once(Context& ctx, int n, const ScaleOptions& o, const Varian
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     r.discovery = "server 127.0.0.1:" + std::to_string(port);
+    if (o.world_nice) {
+      const auto fds = first_child(server->pid());
+      const std::string failed =
+          fds ? make_nice(*fds, *o.world_nice) : "no fast-discovery-server under the script";
+      if (!failed.empty()) {
+        r.error = failed;
+        r.load_after = loadavg_text();
+        return r;
+      }
+      r.discovery += ", nice " + std::to_string(*o.world_nice);
+    }
     if (o.world_rt_prio > 0) {
       const auto fds = first_child(server->pid());
       const std::string failed =
@@ -275,6 +302,10 @@ ScaleRun run_scale_once(Context& ctx, int n, const ScaleOptions& o, const Varian
       last_progress = SteadyClock::now();
     }
   };
+  std::string nice_error;
+  if (o.world_nice) {
+    s.on_world_started = [&](pid_t pid) { nice_error = make_nice(pid, *o.world_nice); };
+  }
   r.followers.resize(static_cast<std::size_t>(n));
   {
     Convoy convoy(ctx, s);
@@ -339,6 +370,7 @@ ScaleRun run_scale_once(Context& ctx, int n, const ScaleOptions& o, const Varian
       }
     });
     r.collision = convoy.collision();
+    if (!nice_error.empty() && r.error.empty()) r.error = nice_error;
     r.world = parse_world_log(read_text(convoy.world().log()));
   }
   server.reset();
