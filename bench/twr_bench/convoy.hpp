@@ -60,6 +60,7 @@ struct ScaleOptions {
   double stagger_s = 0.0;                 // between follower starts
   std::optional<double> start_timeout_s;  // every child's --start-timeout (default 60 + 2 N)
   std::vector<std::string> rt;            // --rt-prio / --cpus / --mlockall for every child
+  std::vector<std::string> transport;     // --transport T for every child (empty: theirs)
   // Compare, per size and in one invocation: no knob, each of rt_prio, cpus and mlockall
   // alone, and all three.
   bool knobs = false;

@@ -122,6 +122,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 99));
   scale_cmd->add_option("--cpus", scale_cpus, "every child runs only on these CPUs (1, 0,2-3)");
   scale_cmd->add_flag("--mlockall", scale_mlock, "every child locks its memory");
+  std::optional<std::string> scale_transport;
+  scale_cmd->add_option("--transport", scale_transport, "every child's --transport (default: theirs, loopback)");
   scale_cmd->add_option("--world-nice", scale_o.world_nice,
                         "the world and the Discovery Server (every thread) run at this nice value (-20..19)")
       ->check(CLI::Range(-20, 19));
@@ -340,6 +342,7 @@ int main(int argc, char** argv) {
                                       std::to_string(n) + ")");
         }
       }
+      if (scale_transport) scale_o.transport = {"--transport", *scale_transport};
       if (scale_prio) scale_o.rt_prio = *scale_prio;
       if (scale_cpus) scale_o.cpus = *scale_cpus;
       if (!scale_o.knobs) {

@@ -268,7 +268,8 @@ ScaleRun run_scale_once(Context& ctx, int n, const ScaleOptions& o, const Varian
     r.discovery = "SIMPLE, max-peers " + std::to_string(max_peers);
     dds = dds_args(r.domain, max_peers);
   }
-  dds = concat(dds, variant.flags);
+  dds = concat(concat(dds, o.transport), variant.flags);
+  if (!o.transport.empty()) r.discovery += ", " + o.transport.back();
 
   const double start_timeout = o.start_timeout_s.value_or(60.0 + 2.0 * n);
   const std::string timeout = num(start_timeout);
