@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/controllers.hpp"
+#include "core/defaults.hpp"
 
 namespace twr::cli {
 
@@ -18,7 +19,7 @@ struct ControllerFlags {
   std::string schedule = "fixed";
   double u_floor = 0.2;
   double max_wheel_speed = std::numeric_limits<double>::infinity();
-  double track_width = 0.3;
+  double track_width = core::kDefaultTrackWidth;
 };
 
 /// Adds --controller, --tau, --zeta, --omega-n, --u-design, --c0, --c1, --c2, --schedule,

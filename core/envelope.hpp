@@ -3,6 +3,7 @@
 
 #include <limits>
 
+#include "core/defaults.hpp"
 #include "core/unicycle.hpp"
 
 namespace twr::core {
@@ -11,7 +12,7 @@ struct Envelope {
   /// Largest wheel rim speed [m/s]; infinity means no limit. > 0.
   double max_wheel_speed = std::numeric_limits<double>::infinity();
   /// Distance between the wheels' contact points [m]; > 0 when max_wheel_speed is finite.
-  double track_width = 0.3;
+  double track_width = kDefaultTrackWidth;
 
   /// Throws std::invalid_argument naming the field and value when the envelope is unusable.
   void validate() const;

@@ -9,13 +9,14 @@
 #include <vector>
 
 #include "cli/controller_flags.hpp"
+#include "core/defaults.hpp"
 #include "design/closed_loop.hpp"
 #include "design/roa.hpp"
 
 namespace twr::design {
 
 /// Default wheel speed limit of twr-design [m/s]: twr-sim's default for its robots.
-inline constexpr double kDefaultWheelSpeed = 1.5;
+inline constexpr double kDefaultWheelSpeed = core::kDefaultWheelSpeed;
 
 /// A CLI11 check: a finite number > 0 ("must be finite and > 0 (got -1)").
 const CLI::Validator& positive();
@@ -69,7 +70,7 @@ struct TuneFlags {
   int coarse = 4;
   int max_evaluations = 150;
   double max_wheel_speed = kDefaultWheelSpeed;
-  double track_width = 0.3;
+  double track_width = core::kDefaultTrackWidth;
 };
 CLI::App* add_tune_command(CLI::App& app, TuneFlags& flags);
 int run_tune(const TuneFlags& flags);

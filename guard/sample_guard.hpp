@@ -24,10 +24,21 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <tuple>
+#include <type_traits>
+#include <utility>
+
+#include "core/defaults.hpp"
 
 namespace twr::guard {
 
 inline constexpr std::size_t kReasons = 6;             ///< values of twr::DropReason
+static_assert(kReasons == static_cast<std::size_t>(twr::DROP_FUTURE_STAMP) + 1,
+              "kReasons counts the IDL's DropReason values");
+static_assert(std::tuple_size_v<
+                  std::remove_cvref_t<decltype(std::declval<twr::SampleDrops&>().by_reason())>> ==
+                  kReasons,
+              "SampleDrops.by_reason has one element per DropReason");
 inline constexpr double kMaxPlausibleSpeed = 100.0;    ///< [m/s]
 inline constexpr double kMaxPlausibleYawRate = 1.0e4;  ///< [rad/s]
 inline constexpr double kMaxPosition = 1.0e6;          ///< |x|, |y| [m]
@@ -60,7 +71,7 @@ void to_idl(const DropCounts& counts, const char* topic, twr::SampleDrops& out);
 
 struct StateLimits {
   double max_wheel_speed = std::numeric_limits<double>::infinity();  ///< [m/s]; inf: none known
-  double track_width = 0.3;                                          ///< [m]
+  double track_width = core::kDefaultTrackWidth;                     ///< [m]
   double margin = 0.05;                           ///< relative slack over the wheel limit [-]
   bool check_stamps = true;                       ///< false when writers may be on other hosts
   std::int64_t future_tolerance_ns = 50'000'000;  ///< [ns]

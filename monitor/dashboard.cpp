@@ -347,7 +347,7 @@ void Dashboard::draw_detail(const Snapshot& s, int top, int height, int width) {
   if (v.status) {
     const twr::SampleDrops& d = v.status->state_drops();
     std::string l = "states dropped at the robot " + std::to_string(d.total());
-    for (std::size_t i = 0; i < 6; ++i) {
+    for (std::size_t i = 0; i < guard::kReasons; ++i) {
       if (d.by_reason()[i] > 0) l += std::string("  ") + kDropKeys[i] + " " + std::to_string(d.by_reason()[i]);
     }
     if (d.total() > 0) l += "  last: " + d.last_detail().to_string();

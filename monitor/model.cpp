@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 
 #include "guard/message_check.hpp"
 #include "guard/sample_guard.hpp"
@@ -49,8 +50,11 @@ const char* health_name(Health h) {
   return "?";
 }
 
-const char* const kDropKeys[6] = {"non_finite",   "out_of_limits", "wrong_id",
-                                  "seq_repeated", "seq_backwards", "future_stamp"};
+// Unsized here, so that a list of another length than the header's (one per reason) fails to
+// compile.
+const char* const kDropKeys[] = {"non_finite",   "out_of_limits", "wrong_id",
+                                 "seq_repeated", "seq_backwards", "future_stamp"};
+static_assert(std::size(kDropKeys) == guard::kReasons);
 
 Model::Model(Thresholds thresholds) : th_(thresholds) {}
 

@@ -3,6 +3,8 @@
 // the dashboard and the headless report. No DDS and no terminal here: plain data,
 // thread-safe, testable.
 
+#include <twr.h>
+
 #include <cmath>
 #include <cstdint>
 #include <deque>
@@ -14,9 +16,8 @@
 #include <string>
 #include <vector>
 
-#include <twr.h>
-
 #include "core/latency.hpp"
+#include "guard/sample_guard.hpp"
 
 namespace twr::monitor {
 
@@ -25,7 +26,7 @@ const char* health_name(Health h);
 
 /// Drops of one reader as JSON-friendly names: "non_finite", "out_of_limits", "wrong_id",
 /// "seq_repeated", "seq_backwards", "future_stamp" (indexed by twr::DropReason).
-extern const char* const kDropKeys[6];
+extern const char* const kDropKeys[guard::kReasons];
 
 struct Thresholds {
   double stale_periods = 3.0;      ///< no state for this many world periods: STALE

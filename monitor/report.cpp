@@ -13,7 +13,7 @@ nlohmann::json latency(const LatencySummary& h) {
 
 nlohmann::json drops(const twr::SampleDrops& d) {
   nlohmann::json out{{"total", d.total()}};
-  for (std::size_t i = 0; i < 6; ++i) out[kDropKeys[i]] = d.by_reason()[i];
+  for (std::size_t i = 0; i < guard::kReasons; ++i) out[kDropKeys[i]] = d.by_reason()[i];
   out["last"] = d.last_detail().to_string();
   return out;
 }

@@ -39,12 +39,13 @@
 #include <string>
 #include <vector>
 
+#include "core/defaults.hpp"
 #include "core/latency.hpp"
 
 namespace twr::protocol {
 
 /// The status rate of a robot on its answers [Hz of sim time].
-inline constexpr double kStatusRateHz = 10.0;
+inline constexpr double kStatusRateHz = core::kStatusRateHz;
 /// The WAITING status is written again this often before the first answer [ns].
 inline constexpr std::int64_t kWaitingStatusPeriodNs = 500'000'000;
 /// A holding robot writes its zero HOLD command (and its status) this often [ns].

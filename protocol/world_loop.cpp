@@ -215,8 +215,8 @@ void WorldLoop::realtime_offer(const Command& c) {
 
 void WorldLoop::status_if_due() {
   const double t = static_cast<double>(k_) * c_.dt;
-  const auto tick = static_cast<std::int64_t>(std::floor(t * 10.0 + 1e-9));
-  if (tick != status_tick_) {  // 10 Hz of sim time
+  const auto tick = static_cast<std::int64_t>(std::floor(t * core::kStatusRateHz + 1e-9));
+  if (tick != status_tick_) {
     status_tick_ = tick;
     emit(Action::kPublishStatus);
   }

@@ -40,6 +40,7 @@
 #include <string>
 #include <vector>
 
+#include "core/defaults.hpp"
 #include "core/posture.hpp"
 #include "core/unicycle.hpp"
 
@@ -70,7 +71,8 @@ struct WorldLoopConfig {
   double dt = 0.001;                          ///< sim time per step [s] (real time: the period)
   std::int64_t resend_ns = 20'000'000;        ///< lockstep
   std::int64_t silence_ns = 5'000'000'000;    ///< lockstep
-  std::int64_t cmd_timeout_ns = 500'000'000;  ///< real time
+  std::int64_t cmd_timeout_ns =
+      static_cast<std::int64_t>(core::kDefaultCmdTimeoutS * 1e9);  ///< real time
   std::int64_t remove_after_ns = 0;           ///< real time; 0: never
   /// A writer counts as one of a robot's writers while heard within this window.
   std::int64_t writer_window_ns = 1'000'000'000;

@@ -10,6 +10,7 @@
 
 #include "comm/clock.hpp"
 #include "comm/topics.hpp"
+#include "core/defaults.hpp"
 #include "guard/message_check.hpp"
 #include "robot/convert.hpp"
 
@@ -103,8 +104,9 @@ RobotNode::RobotNode(const NodeConfig& config, ControlFn control, InputFn on_inp
       claim_ns_(comm::monotonic_ns()),
       pid_(static_cast<std::uint32_t>(getpid())),
       loop_(loop_config(config, claim_key_), hooks(control_, on_input_, on_new_run_), claim_ns_),
-      own_guard_(config.id, state_limits(config.transport, INFINITY, 0.3)),
-      target_guard_(config.target.value_or(0), state_limits(config.transport, INFINITY, 0.3)) {
+      own_guard_(config.id, state_limits(config.transport, INFINITY, core::kDefaultTrackWidth)),
+      target_guard_(config.target.value_or(0),
+                    state_limits(config.transport, INFINITY, core::kDefaultTrackWidth)) {
   next_tick_ns_ = loop_.next_tick_ns(claim_ns_);
   claim_reader_ = std::make_unique<comm::Reader<twr::TrackerStatus>>(
       participant_, comm::status_topic(config.id), comm::kStatusProfile, comm::ReaderOptions{},

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "comm/transport.hpp"
+#include "core/defaults.hpp"
 #include "core/latency.hpp"
 #include "sim_world/offline.hpp"
 
@@ -36,7 +37,8 @@ struct LiveConfig {
   comm::Transport transport;
   std::vector<ScenarioRobot> robots;  ///< the roster; robots[i].target = -1 for a leader
   WheelLimits limits;
-  double robot_radius = 0.15;       ///< collision if two centres are closer than twice this [m]
+  double robot_radius =
+      core::kDefaultRobotRadius;    ///< collision if two centres are closer than twice this [m]
   int monitors = 0;                 ///< step only once this many monitors read every state
   double dt = 0.001;                ///< [s]; real-time: 1 / rate_hz
   std::uint64_t steps = 0;          ///< run states 0..steps; 0 = until SIGINT/SIGTERM
@@ -44,9 +46,10 @@ struct LiveConfig {
   double start_timeout_s = 60.0;    ///< for discovery of every endpoint [s]
   double silence_timeout_s = 5.0;   ///< lockstep: a robot answering nothing this long aborts [s]
   double resend_period_s = 0.02;    ///< lockstep: re-send state k if answers are missing [s]
-  double rate_hz = 200.0;           ///< real-time step rate [Hz]
-  double cmd_timeout_s = 0.5;       ///< real-time: older commands brake the robot; both modes: another
-                                    ///< writer takes over a robot whose writer is silent this long [s]
+  double rate_hz = core::kDefaultWorldRateHz;        ///< real-time step rate [Hz]
+  double cmd_timeout_s = core::kDefaultCmdTimeoutS;  ///< real-time: older commands brake the robot;
+                                                     ///< both modes: another writer takes over a
+                                                     ///< robot whose writer is silent this long [s]
   /// Real time: a robot whose commands have stopped for this long leaves the world
   /// (WorldLink::remove_robot) [s]; 0: never.
   double remove_after_s = 0.0;

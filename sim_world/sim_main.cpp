@@ -42,9 +42,9 @@ struct Flags {
   std::string record;
   double start_timeout = 60.0;
   double silence_timeout = 5.0;
-  double rate = 200.0;
+  double rate = twr::core::kDefaultWorldRateHz;
   int monitors = 0;
-  double cmd_timeout = 0.5;
+  double cmd_timeout = twr::core::kDefaultCmdTimeoutS;
   double remove_after = 0.0;
   double noise_pos = 0.0;
   double noise_psi = 0.0;
@@ -269,9 +269,12 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--forever", f.forever, "live: run until SIGINT/SIGTERM");
   app.add_option("--max-wheel-accel", f.max_wheel_accel,
-                 "wheel acceleration limit [m/s^2] (default: 3; paper: none)")
+                 "wheel acceleration limit [m/s^2] (default: " +
+                     twr::cli::number_text(kDefaultWheelAccel) + "; paper: none)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--robot-radius", f.robot_radius, "for the collision check [m] (default 0.15)")
+  app.add_option("--robot-radius", f.robot_radius,
+                 "for the collision check [m] (default " +
+                     twr::cli::number_text(twr::core::kDefaultRobotRadius) + ")")
       ->check(CLI::PositiveNumber);
   app.add_option("--csv", f.csv, "offline recording ('-' = stdout), columns " +
                                      std::string(twr::sim::kCsvHeader))
@@ -291,11 +294,15 @@ int main(int argc, char** argv) {
   twr::cli::add_safety_flags(app, f.safety, false);
   twr::cli::add_impairment_flags(app, f.impairment);
   app.footer(
-      "Offline, the controller, profile, spacing and input impairment flags configure the in-process leader and "
+      "Offline, the controller, profile, spacing and input impairment flags configure the "
+      "in-process leader and "
       "followers (--max-wheel-speed and --track-width also limit the world). Live, the robots "
       "are separate processes (twr-leader, twr-follower) and only the world flags apply. "
-      "Default limits: 1.5 m/s wheel speed, 3 m/s^2 wheel acceleration, 0.3 m track; the paper "
-      "scenario has none.");
+      "Default limits: " +
+      twr::cli::number_text(kDefaultWheelSpeed) + " m/s wheel speed, " +
+      twr::cli::number_text(kDefaultWheelAccel) + " m/s^2 wheel acceleration, " +
+      twr::cli::number_text(twr::core::kDefaultTrackWidth) +
+      " m track; the paper scenario has none.");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "core/defaults.hpp"
 #include "core/envelope.hpp"
 #include "core/posture.hpp"
 #include "core/unicycle.hpp"
@@ -18,7 +19,7 @@ namespace twr::sim {
 struct WheelLimits {
   double max_wheel_speed = std::numeric_limits<double>::infinity();  ///< [m/s], > 0
   double max_wheel_accel = std::numeric_limits<double>::infinity();  ///< [m/s^2], > 0
-  double track_width = 0.3;                                          ///< [m], > 0
+  double track_width = core::kDefaultTrackWidth;                     ///< [m], > 0
 
   /// Throws std::invalid_argument naming the field and value.
   void validate() const;
