@@ -49,9 +49,7 @@ const char* opcode_name(std::uint8_t op) {
 
 Schema parse_schema(wire::In in) {
   Schema s;
-  s.id = in.u16();
-  s.name = in.str();
-  s.encoding = in.str();
+  wire::read_fields(in, s.id, s.name, s.encoding);
   auto d = in.raw(in.u32());
   s.data.assign(d.begin(), d.end());
   return s;
@@ -59,24 +57,13 @@ Schema parse_schema(wire::In in) {
 
 Channel parse_channel(wire::In in) {
   Channel c;
-  c.id = in.u16();
-  c.schema_id = in.u16();
-  c.topic = in.str();
-  c.message_encoding = in.str();
-  wire::In m{in.raw(in.u32())};
-  while (m.pos < m.b.size()) {
-    std::string k = m.str();
-    c.metadata[k] = m.str();
-  }
+  wire::read_fields(in, c.id, c.schema_id, c.topic, c.message_encoding, c.metadata);
   return c;
 }
 
 Message parse_message(wire::In in) {
   Message msg;
-  msg.channel_id = in.u16();
-  msg.sequence = in.u32();
-  msg.log_time = in.u64();
-  msg.publish_time = in.u64();
+  wire::read_fields(in, msg.channel_id, msg.sequence, msg.log_time, msg.publish_time);
   auto d = in.rest();
   msg.data.assign(d.begin(), d.end());
   return msg;
@@ -84,37 +71,17 @@ Message parse_message(wire::In in) {
 
 ChunkIndex parse_chunk_index(wire::In in) {
   ChunkIndex c;
-  c.message_start_time = in.u64();
-  c.message_end_time = in.u64();
-  c.chunk_start_offset = in.u64();
-  c.chunk_length = in.u64();
-  wire::In m{in.raw(in.u32())};
-  while (m.pos < m.b.size()) {
-    const std::uint16_t id = m.u16();
-    c.message_index_offsets[id] = m.u64();
-  }
-  c.message_index_length = in.u64();
-  c.compression = in.str();
-  c.compressed_size = in.u64();
-  c.uncompressed_size = in.u64();
+  wire::read_fields(in, c.message_start_time, c.message_end_time, c.chunk_start_offset,
+                    c.chunk_length, c.message_index_offsets, c.message_index_length, c.compression,
+                    c.compressed_size, c.uncompressed_size);
   return c;
 }
 
 Statistics parse_statistics(wire::In in) {
   Statistics s;
-  s.message_count = in.u64();
-  s.schema_count = in.u16();
-  s.channel_count = in.u32();
-  s.attachment_count = in.u32();
-  s.metadata_count = in.u32();
-  s.chunk_count = in.u32();
-  s.message_start_time = in.u64();
-  s.message_end_time = in.u64();
-  wire::In m{in.raw(in.u32())};
-  while (m.pos < m.b.size()) {
-    const std::uint16_t id = m.u16();
-    s.channel_message_counts[id] = m.u64();
-  }
+  wire::read_fields(in, s.message_count, s.schema_count, s.channel_count, s.attachment_count,
+                    s.metadata_count, s.chunk_count, s.message_start_time, s.message_end_time,
+                    s.channel_message_counts);
   return s;
 }
 

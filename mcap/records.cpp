@@ -109,134 +109,60 @@ Bytes decompress(std::string_view field, std::span<const std::uint8_t> data, std
 
 namespace record {
 
+using Span = std::span<const std::uint8_t>;
+
 Bytes header(std::string_view profile, std::string_view library) {
-  wire::Out o;
-  o.str(profile);
-  o.str(library);
-  return o.record(kHeader);
+  return wire::record(kHeader, profile, library);
 }
 
 Bytes footer(std::uint64_t summary_start, std::uint64_t summary_offset_start,
              std::uint32_t summary_crc) {
-  wire::Out o;
-  o.u64(summary_start);
-  o.u64(summary_offset_start);
-  o.u32(summary_crc);
-  return o.record(kFooter);
+  return wire::record(kFooter, summary_start, summary_offset_start, summary_crc);
 }
 
 Bytes schema(const Schema& s) {
-  wire::Out o;
-  o.u16(s.id);
-  o.str(s.name);
-  o.str(s.encoding);
-  o.u32(static_cast<std::uint32_t>(s.data.size()));
-  o.raw(s.data);
-  return o.record(kSchema);
+  return wire::record(kSchema, s.id, s.name, s.encoding, static_cast<std::uint32_t>(s.data.size()),
+                      Span(s.data));
 }
 
 Bytes channel(const Channel& c) {
-  wire::Out o;
-  o.u16(c.id);
-  o.u16(c.schema_id);
-  o.str(c.topic);
-  o.str(c.message_encoding);
-  wire::Out m;
-  for (const auto& [k, v] : c.metadata) {
-    m.str(k);
-    m.str(v);
-  }
-  o.u32(static_cast<std::uint32_t>(m.bytes.size()));
-  o.raw(m.bytes);
-  return o.record(kChannel);
+  return wire::record(kChannel, c.id, c.schema_id, c.topic, c.message_encoding, c.metadata);
 }
 
 Bytes message(const Message& msg) {
-  wire::Out o;
-  o.u16(msg.channel_id);
-  o.u32(msg.sequence);
-  o.u64(msg.log_time);
-  o.u64(msg.publish_time);
-  o.raw(msg.data);
-  return o.record(kMessage);
+  return wire::record(kMessage, msg.channel_id, msg.sequence, msg.log_time, msg.publish_time,
+                      Span(msg.data));
 }
 
 Bytes chunk(std::uint64_t start_time, std::uint64_t end_time, std::uint64_t uncompressed_size,
-            std::uint32_t uncompressed_crc, std::string_view compression,
-            std::span<const std::uint8_t> records) {
-  wire::Out o;
-  o.u64(start_time);
-  o.u64(end_time);
-  o.u64(uncompressed_size);
-  o.u32(uncompressed_crc);
-  o.str(compression);
-  o.u64(records.size());
-  o.raw(records);
-  return o.record(kChunk);
+            std::uint32_t uncompressed_crc, std::string_view compression, Span records) {
+  return wire::record(kChunk, start_time, end_time, uncompressed_size, uncompressed_crc,
+                      compression, static_cast<std::uint64_t>(records.size()), records);
 }
 
 Bytes message_index(std::uint16_t channel_id,
                     const std::vector<std::pair<std::uint64_t, std::uint64_t>>& entries) {
-  wire::Out o;
-  o.u16(channel_id);
-  o.u32(static_cast<std::uint32_t>(entries.size() * 16));
-  for (const auto& [t, off] : entries) {
-    o.u64(t);
-    o.u64(off);
-  }
-  return o.record(kMessageIndex);
+  return wire::record(kMessageIndex, channel_id, entries);
 }
 
 Bytes chunk_index(const ChunkIndex& c) {
-  wire::Out o;
-  o.u64(c.message_start_time);
-  o.u64(c.message_end_time);
-  o.u64(c.chunk_start_offset);
-  o.u64(c.chunk_length);
-  o.u32(static_cast<std::uint32_t>(c.message_index_offsets.size() * 10));
-  for (const auto& [id, off] : c.message_index_offsets) {
-    o.u16(id);
-    o.u64(off);
-  }
-  o.u64(c.message_index_length);
-  o.str(c.compression);
-  o.u64(c.compressed_size);
-  o.u64(c.uncompressed_size);
-  return o.record(kChunkIndex);
+  return wire::record(kChunkIndex, c.message_start_time, c.message_end_time, c.chunk_start_offset,
+                      c.chunk_length, c.message_index_offsets, c.message_index_length,
+                      c.compression, c.compressed_size, c.uncompressed_size);
 }
 
 Bytes statistics(const Statistics& s) {
-  wire::Out o;
-  o.u64(s.message_count);
-  o.u16(s.schema_count);
-  o.u32(s.channel_count);
-  o.u32(s.attachment_count);
-  o.u32(s.metadata_count);
-  o.u32(s.chunk_count);
-  o.u64(s.message_start_time);
-  o.u64(s.message_end_time);
-  o.u32(static_cast<std::uint32_t>(s.channel_message_counts.size() * 10));
-  for (const auto& [id, n] : s.channel_message_counts) {
-    o.u16(id);
-    o.u64(n);
-  }
-  return o.record(kStatistics);
+  return wire::record(kStatistics, s.message_count, s.schema_count, s.channel_count,
+                      s.attachment_count, s.metadata_count, s.chunk_count, s.message_start_time,
+                      s.message_end_time, s.channel_message_counts);
 }
 
 Bytes summary_offset(std::uint8_t group_opcode, std::uint64_t group_start,
                      std::uint64_t group_length) {
-  wire::Out o;
-  o.u8(group_opcode);
-  o.u64(group_start);
-  o.u64(group_length);
-  return o.record(kSummaryOffset);
+  return wire::record(kSummaryOffset, group_opcode, group_start, group_length);
 }
 
-Bytes data_end(std::uint32_t data_section_crc) {
-  wire::Out o;
-  o.u32(data_section_crc);
-  return o.record(kDataEnd);
-}
+Bytes data_end(std::uint32_t data_section_crc) { return wire::record(kDataEnd, data_section_crc); }
 
 }  // namespace record
 }  // namespace twr::mcap

@@ -1,31 +1,28 @@
 #include "recording/cdr_view.hpp"
 
-#include <cstring>
+#include "mcap/byte_reader.hpp"
 
 namespace twr::recording {
 
 namespace {
 
-// Reads the body after the encapsulation header; `ok` turns false past its end.
+// Reads the body after the encapsulation header, each primitive aligned to its size from
+// the body's start; `ok` turns false past its end.
 struct Body {
-  std::span<const std::uint8_t> b;
-  std::size_t pos = 0;
+  mcap::ByteReader in;
   bool ok = true;
   static std::optional<Body> open(std::span<const std::uint8_t> cdr) {
     if (cdr.size() < 4 || cdr[0] != 0x00 || cdr[1] != 0x01) return std::nullopt;  // CDR_LE
-    return Body{cdr.subspan(4)};
+    return Body{mcap::ByteReader{cdr.subspan(4)}};
   }
   template <class T>
   T get() {
-    pos = (pos + sizeof(T) - 1) / sizeof(T) * sizeof(T);
-    T v{};
-    if (pos + sizeof(T) > b.size()) {
+    in.align(sizeof(T));
+    if (!ok || !in.has(sizeof(T))) {
       ok = false;
-      return v;
+      return T{};
     }
-    std::memcpy(&v, b.data() + pos, sizeof(T));  // the host is little-endian (x86-64, arm64)
-    pos += sizeof(T);
-    return v;
+    return in.get<T>();
   }
 };
 
