@@ -1,5 +1,7 @@
 #include "robot/convert.hpp"
 
+#include <type_traits>
+
 namespace twr::robot {
 
 // The loop's enums are the IDL's, value for value.
@@ -19,56 +21,70 @@ static_assert(static_cast<int>(protocol::RunState::kFinished) == twr::RUN_FINISH
 static_assert(static_cast<int>(protocol::RunState::kAborted) == twr::RUN_ABORTED);
 static_assert(protocol::kRunStates == static_cast<std::size_t>(twr::RUN_ABORTED) + 1);
 
+namespace {
+
+// Each field a plain struct shares with its IDL type, listed once for both directions:
+// op(plain field, IDL field), the IDL side through its accessors (a reference on a mutable
+// sample, a value on a const one).
+template <class P, class I, class Op>
+void state_fields(P& p, I& i, Op op) {
+  op(p.id, i.id());
+  op(p.seq, i.seq());
+  op(p.sim_time, i.sim_time());
+  op(p.stamp_ns, i.stamp_ns());
+  op(p.x, i.x());
+  op(p.y, i.y());
+  op(p.psi, i.psi());
+  op(p.u, i.u());
+  op(p.r, i.r());
+}
+
+template <class P, class I, class Op>
+void command_fields(P& p, I& i, Op op) {
+  op(p.id, i.id());
+  op(p.seq, i.seq());
+  op(p.state_seq, i.state_seq());
+  op(p.state_stamp_ns, i.state_stamp_ns());
+  op(p.stamp_ns, i.stamp_ns());
+  op(p.u, i.u());
+  op(p.r, i.r());
+  op(p.mode, i.mode());  // the enums are tied above
+  op(p.has_error, i.has_error());
+  op(p.x_e, i.x_e());
+  op(p.y_e, i.y_e());
+  op(p.psi_e, i.psi_e());
+}
+
+constexpr auto kToIdl = [](const auto& plain, auto& idl) {
+  idl = static_cast<std::remove_reference_t<decltype(idl)>>(plain);
+};
+constexpr auto kFromIdl = [](auto& plain, const auto& idl) {
+  plain = static_cast<std::remove_reference_t<decltype(plain)>>(idl);
+};
+
+}  // namespace
+
 protocol::State from_idl(const twr::RobotState& s) {
-  return protocol::State{s.id(), s.seq(), s.sim_time(), s.stamp_ns(), s.x(),
-                         s.y(),  s.psi(), s.u(),        s.r()};
+  protocol::State o;
+  state_fields(o, s, kFromIdl);
+  return o;
 }
 
 twr::RobotState to_idl(const protocol::State& s) {
   twr::RobotState o;
-  o.id(s.id);
-  o.seq(s.seq);
-  o.sim_time(s.sim_time);
-  o.stamp_ns(s.stamp_ns);
-  o.x(s.x);
-  o.y(s.y);
-  o.psi(s.psi);
-  o.u(s.u);
-  o.r(s.r);
+  state_fields(s, o, kToIdl);
   return o;
 }
 
 twr::VelocityCommand to_idl(const protocol::Command& c) {
   twr::VelocityCommand o;
-  o.id(c.id);
-  o.seq(c.seq);
-  o.state_seq(c.state_seq);
-  o.state_stamp_ns(c.state_stamp_ns);
-  o.stamp_ns(c.stamp_ns);
-  o.u(c.u);
-  o.r(c.r);
-  o.mode(static_cast<twr::CommandMode>(c.mode));
-  o.has_error(c.has_error);
-  o.x_e(c.x_e);
-  o.y_e(c.y_e);
-  o.psi_e(c.psi_e);
+  command_fields(c, o, kToIdl);
   return o;
 }
 
 protocol::Command from_idl(const twr::VelocityCommand& c) {
   protocol::Command o;
-  o.id = c.id();
-  o.seq = c.seq();
-  o.state_seq = c.state_seq();
-  o.state_stamp_ns = c.state_stamp_ns();
-  o.stamp_ns = c.stamp_ns();
-  o.u = c.u();
-  o.r = c.r();
-  o.mode = static_cast<protocol::Mode>(c.mode());
-  o.has_error = c.has_error();
-  o.x_e = c.x_e();
-  o.y_e = c.y_e();
-  o.psi_e = c.psi_e();
+  command_fields(o, c, kFromIdl);
   return o;
 }
 
