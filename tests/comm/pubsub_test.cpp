@@ -56,7 +56,7 @@ TEST(PubSub, StateArrivesBestEffortAndRoundTripsExactly) {
     std::this_thread::sleep_for(1ms);
   }
   ASSERT_TRUE(inbox.wait_for(1, 5s));
-  std::this_thread::sleep_for(100ms);  // let stragglers in
+  inbox.wait_for(kSamples, 1s);  // the rest, as far as they come (best effort: some may not)
   const auto got = inbox.samples();
   EXPECT_LE(got.size(), sent.size());
   for (const auto& s : got) {
@@ -119,9 +119,16 @@ TEST(PubSub, RosterReachesLateJoiner) {
   test::Inbox<twr::Roster> inbox;
   Reader<twr::Roster> reader(late, roster_topic(), kRosterProfile, {}, inbox.callback());
   ASSERT_TRUE(inbox.wait_for(1, 10s));
-  std::this_thread::sleep_for(200ms);  // a second (older) sample would show up by now
-  const auto got = inbox.samples();
-  ASSERT_EQ(got.size(), 1u);
+  // A sample written now arrives after whatever history the reader was given (reliable,
+  // in order): once it is in, an older roster would have shown up before it.
+  twr::Roster newer;
+  newer.epoch(8);
+  ASSERT_TRUE(writer.write(newer));
+  ASSERT_TRUE(inbox.wait_for(2, 10s));
+  auto got = inbox.samples();
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[1].epoch(), 8u);
+  got.pop_back();
   EXPECT_EQ(got[0].epoch(), 7u);
   ASSERT_EQ(got[0].robots().size(), 3u);
   EXPECT_EQ(got[0].robots()[0].role(), twr::LEADER);

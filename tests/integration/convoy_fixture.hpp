@@ -5,11 +5,15 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "launch/shm_cleanup.hpp"
@@ -50,6 +54,40 @@ inline Record parse_record(const std::string& text) {
     ++rec.rows;
   }
   return rec;
+}
+
+/// The sim time of the last complete row of a world recording (CSV, sim time first), or -1
+/// while it has none. Reads only the file's end.
+inline double recorded_sim_time(const std::filesystem::path& csv) {
+  std::ifstream in(csv, std::ios::binary);
+  if (!in) return -1.0;
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  const std::streamoff from = std::max<std::streamoff>(0, size - 4096);
+  in.seekg(from);
+  std::string tail(static_cast<std::size_t>(size - from), '\0');
+  in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
+  const auto end = tail.rfind('\n');
+  if (end == std::string::npos || end == 0) return -1.0;
+  const auto start = tail.rfind('\n', end - 1);
+  if (start == std::string::npos) return -1.0;  // the header only, or a row cut at `from`
+  try {
+    return std::stod(tail.substr(start + 1, end - start - 1));
+  } catch (const std::exception&) {
+    return -1.0;  // the header
+  }
+}
+
+/// Waits until the world's recording `csv` reaches sim time `t` (polled, bounded by
+/// `timeout`). True if it did.
+inline bool wait_for_recorded_time(const std::filesystem::path& csv, double t,
+                                   std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (recorded_sim_time(csv) < t) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
 }
 
 class ConvoyTest : public ::testing::Test {

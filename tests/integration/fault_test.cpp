@@ -1,6 +1,6 @@
 // Process faults in a real-time convoy (200 Hz): a robot process killed mid-run, and one
-// restarted. The kill is triggered once the world reports a sim time; the outcome is judged
-// from the world's recording (sim time, answered_seq, braking), never from sleeps.
+// restarted. The kill is triggered once the world's recording reaches a sim time; the outcome
+// is judged from that recording (sim time, answered_seq, braking), never from sleeps.
 
 #include <signal.h>
 
@@ -21,19 +21,6 @@ using namespace std::chrono_literals;
 constexpr double kDt = 0.005;          // 200 Hz
 constexpr double kCmdTimeout = 0.5;    // the world's default [s]
 constexpr double kD0 = 1.0;            // the followers' standstill distance [m]
-
-// Waits until the world's progress lines ("twr-sim: t = X s, ...") reach sim time t.
-bool wait_for_sim_time(const ProcessGroup& g, double t, std::chrono::seconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    const std::string log = g.log("world");
-    for (std::size_t at = log.find("t = "); at != std::string::npos; at = log.find("t = ", at + 1)) {
-      if (std::atof(log.c_str() + at + 4) >= t) return true;
-    }
-    std::this_thread::sleep_for(50ms);
-  }
-  return false;
-}
 
 // The step at which robot r's last command was first applied (its process went away).
 std::size_t last_command_step(const std::vector<Sample>& r) {
@@ -79,7 +66,7 @@ TEST_F(Fault, LeaderKilledTheConvoyStopsBehindItSafely) {
   start_convoy(g, {"--scenario", "line", "--followers", "2", "--rate", "200", "--duration", "10", "--line-spacing",
                    "1", "--record", record.string()},
                {"--profile", "circle", "--radius", "3"}, {"--controller", "2c", "--d0", "1"}, 2);
-  ASSERT_TRUE(wait_for_sim_time(g, 4.0, 60s)) << g.report();
+  ASSERT_TRUE(wait_for_recorded_time(record, 4.0, 60s)) << g.report();
   g.signal("leader", SIGKILL);
   ASSERT_TRUE(g.wait_all(60s)) << g.report();
   ASSERT_EQ(g.exit_code("world"), 0) << g.report();  // 3 would be a collision
@@ -127,9 +114,9 @@ TEST_F(Fault, FollowerKilledIsBrakedAndARestartResumesTheConvoy) {
   start_convoy(g, {"--scenario", "line", "--followers", "3", "--rate", "200", "--duration", "12", "--line-spacing",
                    "1", "--record", record.string()},
                {"--profile", "circle", "--radius", "4"}, {"--controller", "2c", "--d0", "1"}, 3);
-  ASSERT_TRUE(wait_for_sim_time(g, 3.0, 60s)) << g.report();
+  ASSERT_TRUE(wait_for_recorded_time(record, 3.0, 60s)) << g.report();
   g.signal("follower-2", SIGKILL);
-  ASSERT_TRUE(wait_for_sim_time(g, 6.0, 30s)) << g.report();
+  ASSERT_TRUE(wait_for_recorded_time(record, 6.0, 30s)) << g.report();
   g.start("follower-2-again", with_domain({TWR_FOLLOWER_BIN, "--id", "2", "--controller", "2c", "--d0", "1"}));
   ASSERT_TRUE(g.wait_all(60s)) << g.report();
   ASSERT_EQ(g.exit_code("world"), 0) << g.report();
@@ -170,10 +157,12 @@ TEST_F(Fault, AFollowerFrozenForOneSecondIsBrakedAndRecovers) {
   start_convoy(g, {"--scenario", "line", "--followers", "1", "--rate", "100", "--duration", "10", "--line-spacing",
                    "1", "--record", record.string()},
                {"--profile", "circle", "--radius", "3"}, {"--controller", "2c", "--d0", "1"}, 1);
-  ASSERT_TRUE(wait_for_sim_time(g, 3.0, 60s)) << g.report();
+  ASSERT_TRUE(wait_for_recorded_time(record, 3.0, 60s)) << g.report();
   g.signal("follower-1", SIGSTOP);
-  std::this_thread::sleep_for(1s);  // the trigger only: the outcome is judged from the recording
+  // Frozen for one second of the world's (real-time) clock, as its recording shows.
+  const bool frozen_a_second = wait_for_recorded_time(record, recorded_sim_time(record) + 1.0, 30s);
   g.signal("follower-1", SIGCONT);
+  ASSERT_TRUE(frozen_a_second) << g.report();
   ASSERT_TRUE(g.wait_all(60s)) << g.report();
   ASSERT_EQ(g.exit_code("world"), 0) << g.report();
   EXPECT_EQ(g.exit_code("follower-1"), 0) << g.report();
@@ -217,14 +206,15 @@ TEST_F(Fault, WorldKilledRobotsHoldThenResumeOrStayAsConfigured) {
   const std::vector<std::string> udp{"--transport", "udp-loopback"};
   const std::vector<std::string> world{TWR_SIM_BIN, "--start-timeout", "60", "--scenario", "line", "--followers",
                                        "2", "--rate", "100", "--line-spacing", "1", "--transport", "udp-loopback"};
+  const auto first_record = dir / "first.csv";
   std::vector<std::string> first = world;
-  first.insert(first.end(), {"--duration", "60"});
+  first.insert(first.end(), {"--duration", "60", "--record", first_record.string()});
   g.start("world", with_domain(first));
   g.start("leader", with_domain({TWR_LEADER_BIN, "--profile", "circle", "--radius", "3", udp[0], udp[1]}));
   g.start("follower-1", with_domain({TWR_FOLLOWER_BIN, "--id", "1", "--d0", "1", udp[0], udp[1]}));
   g.start("follower-2",
           with_domain({TWR_FOLLOWER_BIN, "--id", "2", "--d0", "1", "--on-world-restart", "stay", udp[0], udp[1]}));
-  ASSERT_TRUE(wait_for_sim_time(g, 3.0, 60s)) << g.report();
+  ASSERT_TRUE(wait_for_recorded_time(first_record, 3.0, 60s)) << g.report();
   g.signal("world", SIGKILL);
   for (const char* robot : {"leader", "follower-1", "follower-2"}) {
     EXPECT_TRUE(wait_for_log(g, robot, "holding (zero command) until a world runs", 10s)) << g.report();
@@ -233,7 +223,7 @@ TEST_F(Fault, WorldKilledRobotsHoldThenResumeOrStayAsConfigured) {
   second.insert(second.end(), {"--duration", "8", "--record", record.string()});
   g.start("world-2", with_domain(second));
   ASSERT_TRUE(wait_for_log(g, "follower-2", "staying stopped until SIGUSR1", 30s)) << g.report();
-  ASSERT_TRUE(wait_for_log(g, "world-2", "t = 4", 30s)) << g.report();
+  ASSERT_TRUE(wait_for_recorded_time(record, 4.0, 30s)) << g.report();
   g.signal("follower-2", SIGUSR1);
   ASSERT_TRUE(g.wait_all(60s)) << g.report();
   EXPECT_EQ(g.exit_code("world-2"), 0) << g.report();
@@ -277,7 +267,7 @@ TEST_F(Fault, ARobotRemovedFromTheWorldIsReplacedByItsTargetForTheRobotBehind) {
     if (i == 3) f.insert(f.end(), {"--on-target-lost", "retarget"});
     g.start("follower-" + std::to_string(i), with_domain(f));
   }
-  ASSERT_TRUE(wait_for_sim_time(g, 3.0, 60s)) << g.report();
+  ASSERT_TRUE(wait_for_recorded_time(record, 3.0, 60s)) << g.report();
   g.signal("follower-2", SIGKILL);
   ASSERT_TRUE(g.wait_all(60s)) << g.report();
   ASSERT_EQ(g.exit_code("world"), 0) << g.report();
@@ -316,7 +306,7 @@ TEST_F(Fault, AHoldingRobotStaysInTheWorldAndStandsStill) {
   for (int i = 1; i <= 3; ++i) {
     g.start("follower-" + std::to_string(i), with_domain({TWR_FOLLOWER_BIN, "--id", std::to_string(i), "--d0", "1"}));
   }
-  ASSERT_TRUE(wait_for_sim_time(g, 3.0, 60s)) << g.report();
+  ASSERT_TRUE(wait_for_recorded_time(record, 3.0, 60s)) << g.report();
   g.signal("follower-1", SIGKILL);
   ASSERT_TRUE(g.wait_all(60s)) << g.report();
   ASSERT_EQ(g.exit_code("world"), 0) << g.report();
@@ -351,7 +341,7 @@ TEST_F(Fault, ARobotStoppedBySigtermHoldsAtOnce) {
   start_convoy(g, {"--scenario", "line", "--followers", "2", "--rate", "200", "--duration", "8", "--line-spacing", "1", "--cmd-timeout",
                    "3", "--record", record.string()},
                {"--profile", "circle", "--radius", "3"}, {"--d0", "1"}, 2);
-  ASSERT_TRUE(wait_for_sim_time(g, 3.0, 60s)) << g.report();
+  ASSERT_TRUE(wait_for_recorded_time(record, 3.0, 60s)) << g.report();
   g.signal("follower-2", SIGTERM);
   ASSERT_TRUE(g.wait_all(60s)) << g.report();
   ASSERT_EQ(g.exit_code("world"), 0) << g.report();
@@ -382,9 +372,12 @@ TEST_F(Fault, AFollowerAtATenthOfAHertzStopsAtOnce) {
   // must end it well within the launcher's 3 s grace, not at the end of the period.
   const auto dir = test_dir("fault_slow_stop");
   ProcessGroup g(dir);
-  start_convoy(g, {"--scenario", "line", "--followers", "1", "--rate", "100", "--duration", "60"},
+  const auto record = dir / "live.csv";
+  start_convoy(g,
+               {"--scenario", "line", "--followers", "1", "--rate", "100", "--duration", "60",
+                "--record", record.string()},
                {"--profile", "circle", "--radius", "3"}, {"--rate", "0.1"}, 1);
-  ASSERT_TRUE(wait_for_sim_time(g, 2.0, 60s)) << g.report();
+  ASSERT_TRUE(wait_for_recorded_time(record, 2.0, 60s)) << g.report();
   const auto t0 = std::chrono::steady_clock::now();
   g.signal("follower-1", SIGTERM);
   ASSERT_TRUE(g.wait_for("follower-1", 10s)) << g.report();

@@ -12,6 +12,7 @@
 #include <string>
 #include <thread>
 
+#include "comm/participant.hpp"
 #include "convoy_fixture.hpp"
 
 namespace twr::test {
@@ -75,13 +76,9 @@ TEST_F(Launcher, SigintStopsEveryChildAndLeavesNoSegment) {
   ProcessGroup g(dir / "proc");
   g.start("convoy", {TWR_CONVOY_BIN, "run", "--followers", "3", "--duration", "600", "--domain",
                      test_domain(), "--out-dir", (dir / "out").string()});
-  // Wait (bounded) until the world steps, then Ctrl-C the launcher only.
-  const auto end = std::chrono::steady_clock::now() + 60s;
-  while (std::chrono::steady_clock::now() < end &&
-         read_file(dir / "out" / "logs" / "world.log").find("real time at") == std::string::npos) {
-    std::this_thread::sleep_for(100ms);
-  }
-  std::this_thread::sleep_for(2s);
+  // Once the world's recording holds a second of sim time (every child runs), Ctrl-C the
+  // launcher only.
+  ASSERT_TRUE(wait_for_recorded_time(dir / "out" / "world.csv", 1.0, 60s)) << g.report();
   g.signal("convoy", SIGINT);
   ASSERT_TRUE(g.wait_all(60s)) << g.report();
   EXPECT_EQ(g.exit_code("convoy"), 130) << g.report();
@@ -123,13 +120,8 @@ followers:
   ProcessGroup g(dir / "proc");
   g.start("convoy", {TWR_CONVOY_BIN, "run", yaml.string(), "--domain", test_domain(), "--out-dir",
                      (dir / "out").string()});
-  const std::string find = "pgrep -f -- 'twr-follower --id 2 .*--domain " + test_domain() + "( |$)'";
-  const auto end = std::chrono::steady_clock::now() + 60s;
-  while (std::chrono::steady_clock::now() < end &&
-         read_file(dir / "out" / "logs" / "world.log").find("real time at") == std::string::npos) {
-    std::this_thread::sleep_for(100ms);
-  }
-  std::this_thread::sleep_for(2s);
+  // Mid-run: once the world's recording holds two seconds of sim time.
+  ASSERT_TRUE(wait_for_recorded_time(dir / "out" / "world.csv", 2.0, 60s)) << g.report();
   ASSERT_EQ(std::system(("pkill -KILL -f -- 'twr-follower --id 2 .*--domain " + test_domain() +
                          "( |$)'").c_str()), 0);
   ASSERT_TRUE(g.wait_all(120s)) << g.report();
@@ -217,7 +209,20 @@ TEST_F(Launcher, RefusesABusyDomainUnlessForced) {
   const auto dir = test_dir("launch_busy");
   ProcessGroup g(dir / "proc");
   g.start("other", {TWR_MONITOR_BIN, "--headless", "--duration", "20", "--domain", test_domain()});
-  std::this_thread::sleep_for(500ms);
+  {  // Once the monitor's participant is discovered (this probe leaves before the launch).
+    comm::Participant probe(std::stoi(test_domain()), "twr-test-probe");
+    const auto end = std::chrono::steady_clock::now() + 30s;
+    const auto monitor_seen = [&] {
+      for (const auto& p : probe.peers()) {
+        if (p.name == "twr-monitor") return true;
+      }
+      return false;
+    };
+    while (!monitor_seen() && std::chrono::steady_clock::now() < end) {
+      probe.wait_for_peers(probe.peers().size() + 1, 100ms);
+    }
+    ASSERT_TRUE(monitor_seen()) << g.report();
+  }
   g.start("convoy", {TWR_CONVOY_BIN, "run", "--followers", "1", "--domain", test_domain(),
                      "--out-dir", (dir / "out").string()});
   ASSERT_TRUE(g.wait_for("convoy", 30s)) << g.report();
@@ -369,31 +374,13 @@ TEST_F(Launcher, AFrozenFollowerFailsItsMaxErrorExpectation) {
   const auto dir = test_dir("launch_test_frozen");
   const auto csv = dir / "out" / "world.csv";
   ProcessGroup g(dir / "proc");
-  g.start("convoy", {TWR_CONVOY_BIN, "test", "--followers", "1", "--rate", "100", "--duration", "14", "--profile",
-                     "circle", "--domain", test_domain(), "--out-dir", (dir / "out").string(), "--expect",
-                     "max_error_m<=0.3"});
-  // The sim time of the recording's last complete row.
-  const auto sim_time = [&] {
-    const std::string text = read_file(csv);
-    const auto end = text.rfind('\n');
-    if (end == std::string::npos || end == 0) return -1.0;
-    const auto start = text.rfind('\n', end - 1);
-    if (start == std::string::npos) return -1.0;
-    try {
-      return std::stod(text.substr(start + 1, end - start - 1));
-    } catch (const std::exception&) {
-      return -1.0;
-    }
-  };
-  const auto wait_sim = [&](double t) {
-    const auto end = std::chrono::steady_clock::now() + 90s;
-    while (std::chrono::steady_clock::now() < end && sim_time() < t) std::this_thread::sleep_for(20ms);
-    return sim_time() >= t;
-  };
+  g.start("convoy", {TWR_CONVOY_BIN, "test", "--followers", "1", "--rate", "100", "--duration",
+                     "14", "--profile", "circle", "--domain", test_domain(), "--out-dir",
+                     (dir / "out").string(), "--expect", "max_error_m<=0.3"});
   const std::string follower = "'twr-follower --id 1 .*--domain " + test_domain() + "( |$)'";
-  ASSERT_TRUE(wait_sim(6.0)) << g.report();
+  ASSERT_TRUE(wait_for_recorded_time(csv, 6.0, 90s)) << g.report();
   ASSERT_EQ(std::system(("pkill -STOP -f -- " + follower).c_str()), 0) << g.report();
-  const bool advanced = wait_sim(sim_time() + 2.0);
+  const bool advanced = wait_for_recorded_time(csv, recorded_sim_time(csv) + 2.0, 90s);
   ASSERT_EQ(std::system(("pkill -CONT -f -- " + follower).c_str()), 0) << g.report();
   ASSERT_TRUE(advanced) << g.report();
   ASSERT_TRUE(g.wait_all(120s)) << g.report();

@@ -420,18 +420,7 @@ class SecureRetarget : public Secure {
       if (i == 3) f.insert(f.end(), {"--on-target-lost", "retarget"});
       g.start(name, own(f, name));
     }
-    // Synchronise on the world's progress lines ("t = X s").
-    const auto end = std::chrono::steady_clock::now() + 60s;
-    bool reached = false;
-    while (!reached && std::chrono::steady_clock::now() < end) {
-      const std::string log = g.log("world");
-      for (std::size_t at = log.find("t = "); at != std::string::npos && !reached;
-           at = log.find("t = ", at + 1)) {
-        reached = std::atof(log.c_str() + at + 4) >= 3.0;
-      }
-      if (!reached) std::this_thread::sleep_for(50ms);
-    }
-    ASSERT_TRUE(reached) << g.report();
+    ASSERT_TRUE(wait_for_recorded_time(record, 3.0, 60s)) << g.report();
     g.signal("follower-2", SIGKILL);
     ASSERT_TRUE(g.wait_all(60s)) << g.report();
     ASSERT_EQ(g.exit_code("world"), 0) << g.report();

@@ -25,26 +25,6 @@ std::vector<std::string> joined(std::vector<std::string> a, const std::vector<st
   return a;
 }
 
-// Sim time of the last complete row of a recording; -1 when it has none yet.
-double record_time(const std::filesystem::path& path) {
-  const std::string text = std::filesystem::exists(path) ? read_file(path) : std::string();
-  const std::size_t end = text.rfind('\n');
-  if (end == std::string::npos || end == 0) return -1.0;
-  const std::size_t start = text.rfind('\n', end - 1);
-  if (start == std::string::npos) return -1.0;  // the header only
-  return std::atof(text.c_str() + start + 1);
-}
-
-bool wait_for_record_time(const std::filesystem::path& path, double t,
-                          std::chrono::seconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (record_time(path) >= t) return true;
-    std::this_thread::sleep_for(20ms);
-  }
-  return false;
-}
-
 class WorldRules : public ConvoyTest {
  protected:
   void TearDown() override {
@@ -67,12 +47,12 @@ TEST_F(WorldRules, AForeignWriterOnARobotsCommandsLocksNothingOnceItStops) {
                       kUdp),
                joined({"--profile", "circle", "--radius", "3"}, kUdp),
                joined({"--controller", "2c", "--d0", "1"}, kUdp), 1);
-  ASSERT_TRUE(wait_for_record_time(record, 2.0, 60s)) << g.report();
+  ASSERT_TRUE(wait_for_recorded_time(record, 2.0, 60s)) << g.report();
   g.start("foreign", with_domain(joined({TWR_TEST_CMD_WRITER_BIN, "--id", "1", "--duration", "2",
                                          "--forge-from", "1000000", "--u", "0", "--r", "0"},
                                         kUdp)));
   ASSERT_TRUE(g.wait_for("foreign", 30s)) << g.report();
-  const double t_end = record_time(record);  // the world's sim time when it had stopped
+  const double t_end = recorded_sim_time(record);  // the world's sim time when it had stopped
   ASSERT_TRUE(g.wait_all(60s)) << g.report();
   ASSERT_EQ(g.exit_code("world"), 0) << g.report();
   EXPECT_EQ(g.exit_code("foreign"), 0) << g.report();
@@ -117,10 +97,10 @@ TEST_F(WorldRules, LockstepFollowerKilledAndRestartedFinishes) {
              kUdp),
       joined({"--profile", "circle", "--radius", "3"}, kUdp),
       joined({"--controller", "2c", "--d0", "1"}, kUdp), 2);
-  ASSERT_TRUE(wait_for_record_time(record, 2.0, 60s)) << g.report();
+  ASSERT_TRUE(wait_for_recorded_time(record, 2.0, 60s)) << g.report();
   g.signal("follower-1", SIGKILL);
   ASSERT_TRUE(g.wait_for("follower-1", 10s)) << g.report();
-  const double t_kill = record_time(record);
+  const double t_kill = recorded_sim_time(record);
   g.start("follower-1-again",
           with_domain(
               joined({TWR_FOLLOWER_BIN, "--id", "1", "--controller", "2c", "--d0", "1"}, kUdp)));
@@ -146,7 +126,7 @@ TEST_F(WorldRules, TwoWritersOnOneRobotsCommandsAreReported) {
                {"--scenario", "line", "--followers", "1", "--rate", "100", "--duration", "8",
                 "--line-spacing", "1", "--record", record.string()},
                {"--profile", "circle", "--radius", "3"}, {"--controller", "2c", "--d0", "1"}, 1);
-  ASSERT_TRUE(wait_for_record_time(record, 1.0, 60s)) << g.report();
+  ASSERT_TRUE(wait_for_recorded_time(record, 1.0, 60s)) << g.report();
   // 3 s: long enough to match the world's reader on a loaded machine (samples written
   // before the match are lost).
   g.start("second", with_domain({TWR_TEST_CMD_WRITER_BIN, "--id", "1", "--duration", "3"}));
@@ -189,7 +169,7 @@ TEST_F(WorldRules, NoReaderOrForeignWriterStandsInForAMissingFollower) {
       std::string::npos)
       << log;
   EXPECT_EQ(log.find("robot 1 (follower of 0): no"), std::string::npos) << log;
-  EXPECT_LT(record_time(record), 0.0) << "the world stepped";
+  EXPECT_LT(recorded_sim_time(record), 0.0) << "the world stepped";
 }
 
 }  // namespace
