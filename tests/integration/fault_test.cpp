@@ -148,9 +148,9 @@ TEST_F(Fault, FollowerKilledIsBrakedAndARestartResumesTheConvoy) {
 }
 
 TEST_F(Fault, AFollowerFrozenForOneSecondIsBrakedAndRecovers) {
-  // Follower 1 is stopped (SIGSTOP) at about t = 4 s and continued (SIGCONT) 1 s later
-  // (the world runs in real time). Its commands go stale: the world brakes robot 1 after the timeout; once
-  // the process runs again it answers again and robot 1 tracks on to the end.
+  // Follower 1 is stopped (SIGSTOP) at about t = 3 s and continued (SIGCONT) 1 s later
+  // (the world runs in real time). Its commands go stale: the world brakes robot 1 after the
+  // timeout; once the process runs again it answers again and robot 1 tracks on to the end.
   const auto dir = test_dir("fault_frozen");
   const auto record = dir / "live.csv";
   ProcessGroup g(dir);
@@ -299,9 +299,10 @@ TEST_F(Fault, AHoldingRobotStaysInTheWorldAndStandsStill) {
   const auto dir = test_dir("fault_hold_stays");
   const auto record = dir / "live.csv";
   ProcessGroup g(dir);
-  g.start("world", with_domain({TWR_SIM_BIN, "--start-timeout", "60", "--scenario", "line", "--followers", "3",
-                                "--rate", "100", "--duration", "10", "--line-spacing", "1", "--remove-after", "1",
-                                "--record", record.string()}));
+  g.start("world",
+          with_domain({TWR_SIM_BIN, "--start-timeout", "60", "--scenario", "line", "--followers",
+                       "3", "--rate", "100", "--duration", "8", "--line-spacing", "1",
+                       "--remove-after", "1", "--record", record.string()}));
   g.start("leader", with_domain({TWR_LEADER_BIN, "--profile", "circle", "--radius", "4"}));
   for (int i = 1; i <= 3; ++i) {
     g.start("follower-" + std::to_string(i), with_domain({TWR_FOLLOWER_BIN, "--id", std::to_string(i), "--d0", "1"}));
@@ -338,8 +339,9 @@ TEST_F(Fault, ARobotStoppedBySigtermHoldsAtOnce) {
   const auto dir = test_dir("fault_sigterm_hold");
   const auto record = dir / "live.csv";
   ProcessGroup g(dir);
-  start_convoy(g, {"--scenario", "line", "--followers", "2", "--rate", "200", "--duration", "8", "--line-spacing", "1", "--cmd-timeout",
-                   "3", "--record", record.string()},
+  start_convoy(g,
+               {"--scenario", "line", "--followers", "2", "--rate", "200", "--duration", "5",
+                "--line-spacing", "1", "--cmd-timeout", "3", "--record", record.string()},
                {"--profile", "circle", "--radius", "3"}, {"--d0", "1"}, 2);
   ASSERT_TRUE(wait_for_recorded_time(record, 3.0, 60s)) << g.report();
   g.signal("follower-2", SIGTERM);

@@ -1,7 +1,7 @@
 // Every shipped launch file, run in lockstep with `twr-convoy test`: the file's own
 // expectations (launch/*.yaml expect:, e.g. no two robots within 0.3 m, checked during the
-// run) must all hold. (Long files are cut short with --duration; the stop-and-go file
-// runs whole.)
+// run) must all hold. (Long files are cut short with --duration, the figure-eights a few
+// seconds after their last follower's first lobe switch; the stop-and-go file runs whole.)
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -36,8 +36,11 @@ class LaunchFiles : public ConvoyTest {
 };
 
 TEST_F(LaunchFiles, StopAndGo) { run("stop_and_go"); }
-TEST_F(LaunchFiles, FigureEight) { run("figure8"); }
-TEST_F(LaunchFiles, Demo) { run("demo", "40"); }
+// The leader switches lobes at about 20 s (a circle of 3 m at 1 m/s and the start ramp),
+// the fourth follower about 4 s later.
+TEST_F(LaunchFiles, FigureEight) { run("figure8", "28"); }
+// Likewise (2.5 m at 0.8 m/s): the leader at about 20.4 s, the third follower by 24 s.
+TEST_F(LaunchFiles, Demo) { run("demo", "28"); }
 TEST_F(LaunchFiles, ChainOfTwenty) { run("chain20", "10"); }
 // The paper's point robots converge onto each other by design (radius 0): its file checks
 // convergence, not the closest approach.

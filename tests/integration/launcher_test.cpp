@@ -110,7 +110,7 @@ TEST_F(Launcher, AKilledChildIsRestartedAndItsSegmentsRemoved) {
   // launcher restarts it, the run finishes, and the fixture checks that the killed
   // process's shared-memory files are gone.
   const auto dir = test_dir("launch_restart");
-  const auto yaml = write(dir, R"(world: {mode: realtime, rate_hz: 100, duration_s: 10}
+  const auto yaml = write(dir, R"(world: {mode: realtime, rate_hz: 100, duration_s: 7}
 leader: {profile: circle, radius: 3}
 followers:
   list:
@@ -375,7 +375,7 @@ TEST_F(Launcher, AFrozenFollowerFailsItsMaxErrorExpectation) {
   const auto csv = dir / "out" / "world.csv";
   ProcessGroup g(dir / "proc");
   g.start("convoy", {TWR_CONVOY_BIN, "test", "--followers", "1", "--rate", "100", "--duration",
-                     "14", "--profile", "circle", "--domain", test_domain(), "--out-dir",
+                     "10", "--profile", "circle", "--domain", test_domain(), "--out-dir",
                      (dir / "out").string(), "--expect", "max_error_m<=0.3"});
   const std::string follower = "'twr-follower --id 1 .*--domain " + test_domain() + "( |$)'";
   ASSERT_TRUE(wait_for_recorded_time(csv, 6.0, 90s)) << g.report();

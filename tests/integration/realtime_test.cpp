@@ -92,8 +92,9 @@ TEST_F(RealTime, ASilentFollowerIsBrakedWithinTheTimeoutPlusOneStep) {
   const auto dir = test_dir("rt_brake");
   const auto record = dir / "live.csv";
   ProcessGroup g(dir);
-  start_convoy(g, {"--scenario", "line", "--followers", "2", "--rate", "200", "--duration", "8",
-                   "--record", record.string()},
+  start_convoy(g,
+               {"--scenario", "line", "--followers", "2", "--rate", "200", "--duration", "6",
+                "--record", record.string()},
                {"--profile", "circle", "--radius", "3"}, {}, 1);
   g.start("follower-2", with_domain({TWR_FOLLOWER_BIN, "--id", "2", "--silent-after", "4"}));
   ASSERT_TRUE(g.wait_all(60s)) << g.report();
