@@ -154,9 +154,13 @@ TEST_F(Fault, AFollowerFrozenForOneSecondIsBrakedAndRecovers) {
   const auto dir = test_dir("fault_frozen");
   const auto record = dir / "live.csv";
   ProcessGroup g(dir);
+  // UDP: a process stopped while it holds a shared-memory segment's mutex would stall the
+  // world (and Fast DDS 2.9 aborts it once the mutex times out), so the world's clock, on
+  // which the freeze is timed, would depend on the frozen process.
   start_convoy(g, {"--scenario", "line", "--followers", "1", "--rate", "100", "--duration", "10", "--line-spacing",
-                   "1", "--record", record.string()},
-               {"--profile", "circle", "--radius", "3"}, {"--controller", "2c", "--d0", "1"}, 1);
+                   "1", "--record", record.string(), "--transport", "udp-loopback"},
+               {"--profile", "circle", "--radius", "3", "--transport", "udp-loopback"},
+               {"--controller", "2c", "--d0", "1", "--transport", "udp-loopback"}, 1);
   ASSERT_TRUE(wait_for_recorded_time(record, 3.0, 60s)) << g.report();
   g.signal("follower-1", SIGSTOP);
   // Frozen for one second of the world's (real-time) clock, as its recording shows.
