@@ -71,6 +71,7 @@ struct ImpairmentFlags {
   double loss_pct = 0.0;
   std::uint64_t seed = 1;
   bool compensate = false;
+  bool operator==(const ImpairmentFlags&) const = default;
 };
 
 /// Adds --delay, --jitter, --loss (percent), --impair-seed and --compensate: what the

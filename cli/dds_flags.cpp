@@ -32,7 +32,7 @@ void add_dds_flags(CLI::App& app, DdsFlags& f) {
   const std::string group = "DDS";
   app.add_option("--domain", f.domain, "DDS domain id (every process of a convoy uses the same)")
       ->envname("TWR_DOMAIN")
-      ->check(CLI::Range(0, 232))
+      ->check(CLI::Range(0, kMaxDomain))
       ->capture_default_str()
       ->group(group);
   app.add_option("--transport", f.transport,
@@ -68,6 +68,21 @@ void add_dds_flags(CLI::App& app, DdsFlags& f) {
                  "process's own (world, leader, follower-<id>, monitor)")
       ->group(group);
   add_rt_flags(app, f.rt);
+}
+
+std::vector<std::string> dds_args(const DdsFlags& f) {
+  const DdsFlags d;
+  std::vector<std::string> a{"--domain", std::to_string(f.domain)};
+  if (f.transport != d.transport) a.insert(a.end(), {"--transport", f.transport});
+  if (f.max_peers != d.max_peers) a.insert(a.end(), {"--max-peers", std::to_string(f.max_peers)});
+  if (f.multicast) a.push_back("--multicast");
+  if (!f.discovery_server.empty()) a.insert(a.end(), {"--discovery-server", f.discovery_server});
+  if (!f.secure.empty()) a.insert(a.end(), {"--secure", f.secure});
+  if (!f.identity.empty()) a.insert(a.end(), {"--identity", f.identity});
+  if (f.rt.rt_prio != d.rt.rt_prio) a.insert(a.end(), {"--rt-prio", std::to_string(f.rt.rt_prio)});
+  if (!f.rt.cpus.empty()) a.insert(a.end(), {"--cpus", f.rt.cpus});
+  if (f.rt.mlockall) a.push_back("--mlockall");
+  return a;
 }
 
 comm::Transport transport(const DdsFlags& f, const std::string& own_identity) {

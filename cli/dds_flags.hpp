@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 #include "cli/rt_flags.hpp"
 #include "comm/transport.hpp"
@@ -18,13 +19,21 @@ struct DdsFlags {
   std::string secure;            ///< DDS Security directory (scripts/make-pki); empty: off
   std::string identity;          ///< identity in `secure`; empty: the process's own
   RtFlags rt;                    ///< --rt-prio, --cpus, --mlockall (apply_rt_flags)
+  bool operator==(const DdsFlags&) const = default;
 };
+
+/// --domain's largest value (Fast DDS's largest domain id on the default port mapping).
+inline constexpr int kMaxDomain = 232;
 
 /// Adds --domain (0..232), --transport, --max-peers, --multicast, --discovery-server,
 /// --secure and --identity, and the real-time knobs (cli/rt_flags.hpp: the program applies
 /// them with apply_rt_flags before its first participant). The domain defaults to
 /// $TWR_DOMAIN when set.
 void add_dds_flags(CLI::App& app, DdsFlags& flags);
+
+/// The argv that add_dds_flags parses back into `flags` (flags at their default left out,
+/// but --domain, which would otherwise come from $TWR_DOMAIN).
+std::vector<std::string> dds_args(const DdsFlags& flags);
 
 /// The participant's transport from the flags; `own_identity` is the identity --secure
 /// uses unless --identity names another ("world", "leader", "follower-3", "monitor").

@@ -14,6 +14,7 @@ struct RtFlags {
   int rt_prio = 0;       ///< SCHED_FIFO priority 1..99; 0 = the normal scheduler
   std::string cpus;      ///< "0,2-3": the CPUs the process may run on; empty = all
   bool mlockall = false;  ///< lock every current and future page in memory
+  bool operator==(const RtFlags&) const = default;
 };
 
 /// Adds --rt-prio, --cpus and --mlockall (group "Real time").

@@ -13,7 +13,7 @@
 #include "cli/version.hpp"
 #include "comm/version.hpp"
 #include "core/delayed_follower.hpp"
-#include "robot/node_flags.hpp"
+#include "robot/robot_flags.hpp"
 
 namespace {
 
@@ -85,24 +85,16 @@ class FollowerProcess {
 int main(int argc, char** argv) {
   CLI::App app{"twr-follower: one follower of the convoy, tracking the robot ahead of it"};
   twr::cli::add_version_flag(app, "twr-follower", twr::comm::fastdds_version());
-  twr::robot::NodeFlags node_flags;
-  twr::cli::ControllerFlags controller;
-  twr::cli::SpacingFlags spacing;
-  twr::cli::SafetyFlags safety;
-  twr::cli::ImpairmentFlags impair;
-  unsigned id = 1;
-  std::optional<unsigned> target;
-  double silent_after = std::numeric_limits<double>::infinity();
-  app.add_option("--id", id, "robot id (>= 1)")->required()->check(CLI::PositiveNumber);
-  app.add_option("--target", target, "robot to track (default: id - 1)");
-  app.add_option("--silent-after", silent_after,
-                 "fault injection: send no command from this sim time on [s]")
-      ->group("Faults");
-  twr::robot::add_node_flags(app, node_flags);
-  twr::cli::add_controller_flags(app, controller);
-  twr::cli::add_spacing_flags(app, spacing);
-  twr::cli::add_safety_flags(app, safety, true);
-  twr::cli::add_impairment_flags(app, impair);
+  twr::robot::FollowerFlags flags;
+  twr::robot::add_follower_flags(app, flags);
+  const twr::robot::NodeFlags& node_flags = flags.node;
+  const twr::cli::ControllerFlags& controller = flags.controller;
+  const twr::cli::SpacingFlags& spacing = flags.spacing;
+  const twr::cli::SafetyFlags& safety = flags.safety;
+  const twr::cli::ImpairmentFlags& impair = flags.impairment;
+  const unsigned& id = flags.id;
+  const std::optional<unsigned>& target = flags.target;
+  const double& silent_after = flags.silent_after;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -10,21 +10,17 @@
 #include "cli/version.hpp"
 #include "comm/version.hpp"
 #include "core/profile.hpp"
-#include "robot/node_flags.hpp"
+#include "robot/robot_flags.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"twr-leader: drives the convoy's leader along a velocity profile"};
   twr::cli::add_version_flag(app, "twr-leader", twr::comm::fastdds_version());
-  twr::robot::NodeFlags node_flags;
-  twr::cli::ProfileFlags profile;
-  unsigned id = 0;
-  std::optional<double> duration;
-  app.add_option("--id", id, "robot id")->capture_default_str();
-  app.add_option("--duration", duration,
-                 "stop after this much sim time [s] (default: paper 2 pi, others never)")
-      ->check(CLI::NonNegativeNumber);
-  twr::robot::add_node_flags(app, node_flags);
-  twr::cli::add_profile_flags(app, profile);
+  twr::robot::LeaderFlags flags;
+  twr::robot::add_leader_flags(app, flags);
+  const twr::robot::NodeFlags& node_flags = flags.node;
+  const twr::cli::ProfileFlags& profile = flags.profile;
+  const unsigned& id = flags.id;
+  const std::optional<double>& duration = flags.duration;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

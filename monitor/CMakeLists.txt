@@ -9,6 +9,12 @@ target_link_libraries(twr_monitor PUBLIC twr_comm twr_core twr_guard twr_recordi
                       nlohmann_json::nlohmann_json)
 twr_warnings(twr_monitor)
 
+# twr-monitor's flags (the launcher builds its argv with them).
+add_library(twr_monitor_flags monitor_flags.cpp)
+target_include_directories(twr_monitor_flags PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(twr_monitor_flags PUBLIC twr_cli)
+twr_warnings(twr_monitor_flags)
+
 add_executable(twr-monitor monitor_main.cpp)
-target_link_libraries(twr-monitor PRIVATE twr_monitor twr_cli)
+target_link_libraries(twr-monitor PRIVATE twr_monitor twr_monitor_flags twr_cli)
 twr_warnings(twr-monitor)

@@ -20,6 +20,7 @@
 #include "monitor/dashboard.hpp"
 #include "monitor/link.hpp"
 #include "monitor/model.hpp"
+#include "monitor/monitor_flags.hpp"
 #include "monitor/report.hpp"
 #include "recording/recorder.hpp"
 
@@ -40,35 +41,15 @@ bool utf8_terminal() {
 int main(int argc, char** argv) {
   CLI::App app{"twr-monitor: watch a convoy (every robot on the domain); writes nothing to it"};
   twr::cli::add_version_flag(app, "twr-monitor", twr::comm::fastdds_version());
-  twr::cli::DdsFlags dds;
-  bool headless = false, until_finished = false, ascii = false;
-  std::optional<double> duration;
-  std::string json_path, csv_path, mcap_path, mcap_compression = "zstd";
-  double mcap_chunk_ms = 100;
-  twr::monitor::Thresholds th;
-  app.add_flag("--headless", headless, "no dashboard: collect, then report (see --json)");
-  app.add_option("--duration", duration, "stop after this many seconds (wall clock)")
-      ->check(CLI::PositiveNumber);
-  app.add_flag("--until-finished", until_finished, "stop once the world reports the run ended");
-  app.add_option("--json", json_path, "write per-robot statistics as JSON at the end");
-  app.add_option("--csv", csv_path, "write every state and command with its receive stamp");
-  app.add_option("--mcap", mcap_path,
-                 "record every sample of every twr/* topic (its CDR) into this MCAP file "
-                 "(docs/recording.md)");
-  app.add_option("--mcap-compression", mcap_compression, "chunk compression: none, zstd or lz4")
-      ->capture_default_str();
-  app.add_option("--mcap-chunk-ms", mcap_chunk_ms,
-                 "close a chunk once it is this old: a monitor killed loses at most that [ms]")
-      ->check(CLI::Range(1.0, 60000.0))
-      ->capture_default_str();
-  app.add_flag("--ascii", ascii, "ASCII glyphs only (default: Unicode in a UTF-8 locale)");
-  app.add_option("--close-distance", th.close_m, "alert when robots are closer than this [m]")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--lost-after", th.lost_s, "a robot with no state for this long is LOST [s]")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  twr::cli::add_dds_flags(app, dds);
+  twr::monitor::MonitorFlags flags;
+  twr::monitor::add_monitor_flags(app, flags);
+  const twr::cli::DdsFlags& dds = flags.dds;
+  const bool &headless = flags.headless, &until_finished = flags.until_finished, &ascii = flags.ascii;
+  const std::optional<double>& duration = flags.duration;
+  const std::string &json_path = flags.json_path, &csv_path = flags.csv_path, &mcap_path = flags.mcap_path,
+                    &mcap_compression = flags.mcap_compression;
+  const double& mcap_chunk_ms = flags.mcap_chunk_ms;
+  const twr::monitor::Thresholds& th = flags.thresholds;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

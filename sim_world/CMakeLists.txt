@@ -11,8 +11,14 @@ target_include_directories(twr_live_world PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(twr_live_world PUBLIC twr_world twr_protocol twr_comm twr_cli twr_guard yaml-cpp)
 twr_warnings(twr_live_world)
 
+# twr-sim's flags (the launcher builds its argv with them).
+add_library(twr_sim_flags sim_flags.cpp)
+target_include_directories(twr_sim_flags PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(twr_sim_flags PUBLIC twr_cli)
+twr_warnings(twr_sim_flags)
+
 add_executable(twr-sim sim_main.cpp)
-target_link_libraries(twr-sim PRIVATE twr_live_world twr_cli)
+target_link_libraries(twr-sim PRIVATE twr_live_world twr_sim_flags twr_cli)
 twr_warnings(twr-sim)
 
 add_library(twr_paper paper.cpp plots.cpp)
