@@ -27,8 +27,12 @@
 #include "launch/programs.hpp"
 #include "launch/shm_cleanup.hpp"
 #include "launch/summary.hpp"
+#include "launch/schema.hpp"
 #include "launch/supervisor.hpp"
+#include "monitor/monitor_flags.hpp"
+#include "robot/robot_flags.hpp"
 #include "sim_world/live_world.hpp"
+#include "sim_world/sim_flags.hpp"
 
 namespace {
 
@@ -92,12 +96,19 @@ std::string write_world_file(const LaunchConfig& c, const fs::path& dir) {
 }
 
 // A child's DDS flags: the convoy's, and under security only the child's own bundle.
-std::vector<std::string> dds_of(const LaunchConfig& c, const std::vector<std::string>& dds,
-                                const std::string& child) {
-  std::vector<std::string> out = dds;
-  if (!c.security.empty())
-    out.insert(out.end(), {"--secure", twr::launch::security_bundle_of(c, child)});
+twr::cli::DdsFlags dds_of(const LaunchConfig& c, const twr::cli::DdsFlags& dds, const std::string& child) {
+  twr::cli::DdsFlags out = dds;
+  if (!c.security.empty()) out.secure = twr::launch::security_bundle_of(c, child);
   return out;
+}
+
+// A child's argv: its program, the typed options' flags (each child's own builder), then
+// the file's extra args.
+std::vector<std::string> argv_of(const std::string& bin, std::vector<std::string> args,
+                                 const std::vector<std::string>& extra) {
+  args.insert(args.begin(), bin);
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
 }
 
 std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::path& dir,
@@ -109,78 +120,56 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
   const std::string follower_bin = twr::launch::find_program("twr-follower", TWR_FOLLOWER_BIN);
   const std::string monitor_bin = twr::launch::find_program("twr-monitor", TWR_MONITOR_BIN);
   const auto followers = twr::launch::followers_of(c);
+  twr::cli::DdsFlags dds;
+  dds.domain = c.domain;
+  dds.transport = c.transport;
   // UDP discovery probes this many participant ids per host: every process, + a margin.
-  const std::size_t peers = twr::launch::peer_range(followers.size());
-  std::vector<std::string> dds{"--domain",    std::to_string(c.domain), "--transport", c.transport,
-                               "--max-peers", std::to_string(peers)};
-  if (!discovery_at.empty()) dds.insert(dds.end(), {"--discovery-server", discovery_at});
+  dds.max_peers = static_cast<unsigned>(twr::launch::peer_range(followers.size()));
+  dds.discovery_server = discovery_at;
   std::vector<ChildSpec> out;
 
-  ChildSpec world{"world", {sim_bin}, c.world_restart, false};
-  if (c.lockstep) {
-    world.argv.insert(world.argv.end(), {"--lockstep", "--dt", num(c.dt)});
-  } else {
-    world.argv.insert(world.argv.end(), {"--rate", num(c.rate_hz)});
-  }
-  if (c.scenario == "paper") {
-    world.argv.insert(world.argv.end(),
-                      {"--scenario", "paper", "--followers", std::to_string(followers.size())});
-  } else {
-    world.argv.insert(world.argv.end(), {"--robots", write_world_file(c, dir)});
-  }
-  world.argv.insert(world.argv.end(), {"--duration", num(c.duration_s), "--monitors", "1",
-                                       "--record", (dir / "world.csv").string()});
-  const auto world_dds = dds_of(c, dds, "world");
-  world.argv.insert(world.argv.end(), world_dds.begin(), world_dds.end());
-  world.argv.insert(world.argv.end(), c.world_args.begin(), c.world_args.end());
-  out.push_back(world);
+  twr::sim::SimOptions world;
+  world.lockstep = c.lockstep;
+  world.rate = c.rate_hz;
+  world.dt = c.dt;
+  world.scenario = c.scenario;
+  world.followers = static_cast<int>(followers.size());
+  if (c.scenario != "paper") world.robots_file = write_world_file(c, dir);
+  world.duration = c.duration_s;
+  world.monitors = 1;
+  world.record = (dir / "world.csv").string();
+  world.dds = dds_of(c, dds, "world");
+  out.push_back({"world", argv_of(sim_bin, twr::sim::sim_args(world), c.world_args), c.world_restart, false});
 
-  ChildSpec leader{
-      "leader",
-      {leader_bin, "--profile", c.profile, "--speed", num(c.speed), "--radius", num(c.radius)},
-      c.leader_restart,
-      false};
-  if (!c.waypoints_file.empty())
-    leader.argv.insert(leader.argv.end(), {"--waypoints", c.waypoints_file});
-  const auto leader_dds = dds_of(c, dds, "leader");
-  leader.argv.insert(leader.argv.end(), leader_dds.begin(), leader_dds.end());
-  leader.argv.insert(leader.argv.end(), c.leader_args.begin(), c.leader_args.end());
-  out.push_back(leader);
+  twr::robot::LeaderOptions leader{c.profile, c.speed, c.radius, c.waypoints_file, dds_of(c, dds, "leader")};
+  out.push_back(
+      {"leader", argv_of(leader_bin, twr::robot::leader_args(leader), c.leader_args), c.leader_restart, false});
 
   for (const auto& f : followers) {
-    ChildSpec child{"follower-" + std::to_string(f.id),
-                    {follower_bin, "--id", std::to_string(f.id), "--target",
-                     std::to_string(f.target.value_or(f.id - 1)), "--controller",
-                     f.controller.value_or(c.controller), "--gap-s", num(f.gap_s.value_or(c.gap_s)),
-                     "--d0", num(f.d0.value_or(c.d0))},
-                    f.restart,
-                    false};
-    if (f.rate_hz) child.argv.insert(child.argv.end(), {"--rate", num(*f.rate_hz)});
+    const std::string name = "follower-" + std::to_string(f.id);
+    twr::robot::FollowerOptions o;
+    o.id = static_cast<unsigned>(f.id);
+    o.target = static_cast<unsigned>(f.target.value_or(f.id - 1));
+    o.controller = f.controller.value_or(c.controller);
+    o.gap_s = f.gap_s.value_or(c.gap_s);
+    o.d0 = f.d0.value_or(c.d0);
+    o.rate = f.rate_hz.value_or(0.0);
     const twr::launch::ImpairmentSpec& imp = f.impairment.value_or(c.impairment);
-    if (imp.delay_s > 0 || imp.jitter_s > 0 || imp.loss_pct > 0 || imp.compensate) {
-      child.argv.insert(child.argv.end(),
-                        {"--delay", num(imp.delay_s), "--jitter", num(imp.jitter_s), "--loss",
-                         num(imp.loss_pct), "--impair-seed", std::to_string(imp.seed)});
-      if (imp.compensate) child.argv.push_back("--compensate");
-    }
-    const auto follower_dds = dds_of(c, dds, child.name);
-    child.argv.insert(child.argv.end(), follower_dds.begin(), follower_dds.end());
-    child.argv.insert(child.argv.end(), f.extra_args.begin(), f.extra_args.end());
-    out.push_back(child);
+    o.impairment = {imp.delay_s, imp.jitter_s, imp.loss_pct, static_cast<std::uint64_t>(imp.seed), imp.compensate};
+    o.dds = dds_of(c, dds, name);
+    out.push_back({name, argv_of(follower_bin, twr::robot::follower_args(o), f.extra_args), f.restart, false});
   }
 
-  ChildSpec monitor{"monitor",
-                    {monitor_bin, "--json", (dir / "monitor.json").string(), "--mcap",
-                     (dir / "recording.mcap").string()},
-                    twr::launch::Restart::kNever,
-                    c.dashboard};
+  twr::monitor::MonitorOptions monitor;
+  monitor.json_path = (dir / "monitor.json").string();
+  monitor.mcap_path = (dir / "recording.mcap").string();
   if (!c.dashboard) {
-    monitor.argv.insert(monitor.argv.end(), {"--headless", "--until-finished", "--csv",
-                                             (dir / "samples.csv").string()});
+    monitor.headless = monitor.until_finished = true;
+    monitor.csv_path = (dir / "samples.csv").string();
   }
-  const auto monitor_dds = dds_of(c, dds, "monitor");
-  monitor.argv.insert(monitor.argv.end(), monitor_dds.begin(), monitor_dds.end());
-  out.push_back(monitor);
+  monitor.dds = dds_of(c, dds, "monitor");
+  out.push_back({"monitor", argv_of(monitor_bin, twr::monitor::monitor_args(monitor), {}),
+                 twr::launch::Restart::kNever, c.dashboard});
   return out;
 }
 
@@ -416,73 +405,85 @@ struct RunFlags {
   bool check = false;
 };
 
+// A flag's check from its launch key's row: the range, the values or the form.
+CLI::Validator schema_check(const twr::launch::SchemaKey& k) {
+  using twr::launch::KeyType;
+  return CLI::Validator(
+      [&k](std::string& text) -> std::string {
+        bool ok = true;
+        if (k.type == KeyType::kInt || k.type == KeyType::kNumber) {
+          double v = 0;
+          ok = CLI::detail::lexical_cast(text, v) && twr::launch::in_range(k, v);
+        } else if (k.type == KeyType::kChoice) {
+          ok = std::find(k.values.begin(), k.values.end(), text) != k.values.end();
+        } else if (k.valid) {
+          ok = k.valid(text);
+        }
+        if (ok) return "";
+        return "must be " + twr::launch::expected_text(k) + ", as " + std::string(k.path) +
+               " in a launch file (got '" + text + "')";
+      },
+      "", "");
+}
+
 void add_run_options(CLI::App* cmd, RunFlags& f) {
   cmd->add_option("file", f.file, "launch file (YAML; see launch/*.yaml)")
       ->check(CLI::ExistingFile);
-  cmd->add_option(
-         "--followers", f.flags.followers,
-         "followers in the chain (up to 250; SIMPLE discovery reaches 114 of them, a Discovery "
-         "Server every one)")
-      ->check(CLI::Range(1, 250));
-  cmd->add_option("--controller", f.flags.controller, "1a 1b 1c 2a 2b 2c 3a 3b 3c");
-  cmd->add_option("--gap-s", f.flags.gap_s, "followers' time gap [s]")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--d0", f.flags.d0, "followers' standstill distance [m]")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--profile", f.flags.profile,
-                  "leader: paper circle figure8 stop-and-go waypoints");
-  cmd->add_option("--speed", f.flags.speed, "leader speed [m/s]")->check(CLI::PositiveNumber);
-  cmd->add_option("--radius", f.flags.radius, "leader circle / figure-eight radius [m]");
-  cmd->add_option("--duration", f.flags.duration_s, "sim time [s]")->check(CLI::PositiveNumber);
+  // A launch key's flag (its row in launch/schema.cpp): the key's help and check.
+  for (const twr::launch::SchemaKey& k : twr::launch::schema_keys()) {
+    if (k.flag.empty() || k.custom) continue;
+    const std::string flag(k.flag), help = std::string(k.help) + " (" + std::string(k.path) + ")";
+    CLI::Option* o = nullptr;
+    if (k.int_field) o = cmd->add_option(flag, k.int_field(f.flags), help);
+    if (k.number_field) o = cmd->add_option(flag, k.number_field(f.flags), help);
+    if (k.text_field) o = cmd->add_option(flag, k.text_field(f.flags), help);
+    if (k.bool_field) o = cmd->add_flag(flag, k.bool_field(f.flags), help);
+    if (o != nullptr && !k.bool_field && !k.nonzero) o->check(schema_check(k));
+  }
+  cmd->get_option("--domain")->envname("TWR_DOMAIN");
+  // Keys whose flags do more than set them.
+  cmd->add_option("--followers", f.flags.followers,
+                  std::string(twr::launch::schema_key("followers.count").help) +
+                      "; replaces the file's list (followers.count)")
+      ->check(schema_check(twr::launch::schema_key("followers.count")));
   cmd->add_flag("--lockstep", f.flags.lockstep,
-                "lockstep world (deterministic, as fast as it goes)");
-  cmd->add_option("--rate", f.flags.rate_hz, "real-time world rate [Hz]")
-      ->check(CLI::PositiveNumber);
-  cmd->add_flag("--dashboard", f.flags.dashboard, "show the live dashboard (q ends the run)");
+                "lockstep world (deterministic, as fast as it goes) (world.mode)");
   cmd->add_flag("--no-dashboard", f.no_dashboard, "no dashboard even if the file asks for one");
-  cmd->add_option("--domain", f.flags.domain,
-                  "DDS domain id (default: $TWR_DOMAIN, else the file's domain, else 0); above "
-                  "101 its ports reach Linux's ephemeral range (a warning)")
-      ->envname("TWR_DOMAIN")
-      ->check(CLI::Range(0, 232));
-  cmd->add_option("--transport", f.flags.transport,
-                  "loopback shm udp-loopback lossy-udp:<pct> udp:<interface>");
-  cmd->add_option("--delay", f.flags.impairment.delay_s,
-                  "every follower: delay added to its inputs [s]")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--jitter", f.flags.impairment.jitter_s,
-                  "every follower: input jitter, U[0, J) [s]")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--loss", f.flags.impairment.loss_pct,
-                  "every follower: % of input states dropped")
-      ->check(CLI::Range(0.0, 99.999));
-  cmd->add_flag("--compensate", f.flags.impairment.compensate,
-                "every follower: predict by the sample age");
   cmd->add_option(
          "--secure", f.flags.security,
          "DDS Security: the directory scripts/make-pki wrote; each process gets only its own "
-         "bundle from it")
+         "bundle from it (security)")
       ->check(CLI::ExistingDirectory);
-  cmd->add_option("--discovery", f.flags.discovery,
-                  "how the processes discover each other: auto (SIMPLE discovery up to " +
-                      std::to_string(twr::launch::kSimpleDiscoveryMaxFollowers) +
-                      " followers, else a Fast DDS Discovery Server the launcher starts on "
-                      "127.0.0.1 and stops), simple, or server")
-      ->check(CLI::IsMember({"auto", "simple", "server"}));
-  cmd->add_option("--discovery-server", f.flags.discovery_server,
-                  "IPv4:PORT of a Fast DDS Discovery Server every process discovers through");
-  cmd->add_flag("--force", f.flags.force,
-                "start even if the domain is in use, or OUT_DIR holds an earlier run "
-                "(overwritten)");
-  cmd->add_option("--out-dir", f.flags.out_dir, "recordings, logs and summary");
-  cmd->add_option("--summary", f.flags.summary_path,
-                  "summary JSON (default: OUT_DIR/summary.json)");
-  cmd->add_option("--grace", f.flags.grace_s, "SIGTERM to SIGKILL [s]")->check(CLI::PositiveNumber);
   cmd->add_option("--expect", f.expect,
                   "an expectation, repeatable: KEY<=VALUE, KEY>=VALUE, KEY[1,3]<=VALUE, "
                   "closest_approach_m>=0.3@during, no_child_failed=true (docs/testing-convoys.md)");
   cmd->add_option("--junit", f.junit,
                   "with test or --check: write the results as JUnit XML to this file");
+}
+
+// The flags given override the file's keys.
+void apply_flags(CLI::App* cmd, const RunFlags& rf, LaunchConfig& c) {
+  auto given = [&](std::string_view flag) { return cmd->count(std::string(flag)) > 0; };
+  LaunchConfig flags = rf.flags;  // the accessors take a LaunchConfig to write to
+  bool impairment = false;
+  for (const twr::launch::SchemaKey& k : twr::launch::schema_keys()) {
+    if (k.flag.empty() || k.custom || !given(k.flag)) continue;
+    if (k.int_field) k.int_field(c) = k.int_field(flags);
+    if (k.number_field) k.number_field(c) = k.number_field(flags);
+    if (k.text_field) k.text_field(c) = k.text_field(flags);
+    if (k.bool_field) k.bool_field(c) = true;
+    impairment |= k.path.starts_with("followers.impairment.");
+  }
+  if (impairment) {
+    for (twr::launch::FollowerSpec& f : c.follower_specs) f.impairment.reset();  // the flags apply to all
+  }
+  if (given("--followers")) {
+    c.followers = flags.followers;
+    c.follower_specs.clear();
+  }
+  if (given("--lockstep")) c.lockstep = true;
+  if (rf.no_dashboard) c.dashboard = false;
+  if (given("--secure")) c.security = fs::absolute(flags.security).string();
 }
 
 int main(int argc, char** argv) {
@@ -506,6 +507,8 @@ int main(int argc, char** argv) {
       "targets",
       "print each follower's target and re-targeting (what scripts/make-pki --launch reads)");
   std::string targets_file;
+  CLI::App* schema_cmd = app.add_subcommand(
+      "schema", "print the launch file's keys as a Markdown table (docs/launch.md carries it)");
   targets_cmd->add_option("file", targets_file, "launch file (YAML)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -527,49 +530,18 @@ int main(int argc, char** argv) {
       return twr::cli::error_exit("twr-convoy", e);
     }
   }
+  if (schema_cmd->parsed()) {
+    std::printf("%s", twr::launch::schema_markdown().c_str());
+    return 0;
+  }
   if (list_keys) {
     std::printf("%s", twr::launch::keys_markdown().c_str());
     return 0;
   }
   CLI::App* cmd = test_cmd->parsed() ? test_cmd : run_cmd;
-  const LaunchConfig& flags = rf.flags;
-  const bool no_dashboard = rf.no_dashboard;
   try {
     LaunchConfig c = rf.file.empty() ? LaunchConfig{} : twr::launch::read_launch_file(rf.file);
-    // Flags override the file.
-    auto given = [&](const char* f) { return cmd->count(f) > 0; };
-    if (given("--followers")) {
-      c.followers = flags.followers;
-      c.follower_specs.clear();
-    }
-    if (given("--controller")) c.controller = flags.controller;
-    if (given("--gap-s")) c.gap_s = flags.gap_s;
-    if (given("--d0")) c.d0 = flags.d0;
-    if (given("--delay")) c.impairment.delay_s = flags.impairment.delay_s;
-    if (given("--jitter")) c.impairment.jitter_s = flags.impairment.jitter_s;
-    if (given("--loss")) c.impairment.loss_pct = flags.impairment.loss_pct;
-    if (given("--compensate")) c.impairment.compensate = true;
-    if (given("--delay") || given("--jitter") || given("--loss") || given("--compensate")) {
-      for (twr::launch::FollowerSpec& f : c.follower_specs)
-        f.impairment.reset();  // the flags apply to all
-    }
-    if (given("--profile")) c.profile = flags.profile;
-    if (given("--speed")) c.speed = flags.speed;
-    if (given("--radius")) c.radius = flags.radius;
-    if (given("--duration")) c.duration_s = flags.duration_s;
-    if (given("--lockstep")) c.lockstep = true;
-    if (given("--rate")) c.rate_hz = flags.rate_hz;
-    if (given("--dashboard")) c.dashboard = true;
-    if (no_dashboard) c.dashboard = false;
-    if (given("--domain")) c.domain = flags.domain;
-    if (given("--transport")) c.transport = flags.transport;
-    if (given("--secure")) c.security = fs::absolute(flags.security).string();
-    if (given("--discovery-server")) c.discovery_server = flags.discovery_server;
-    if (given("--discovery")) c.discovery = flags.discovery;
-    if (given("--force")) c.force = true;
-    if (given("--out-dir")) c.out_dir = flags.out_dir;
-    if (given("--summary")) c.summary_path = flags.summary_path;
-    if (given("--grace")) c.grace_s = flags.grace_s;
+    apply_flags(cmd, rf, c);
     for (const std::string& e : rf.expect)
       c.expectations.push_back(twr::launch::parse_expect_flag(e));
     if (!rf.junit.empty() && !(test_cmd->parsed() || rf.check)) {

@@ -16,40 +16,13 @@
 #include <string_view>
 #include <utility>
 
-#include "cli/dds_flags.hpp"
 #include "comm/transport.hpp"
-#include "sim_world/live_world.hpp"
+#include "launch/schema.hpp"
 
 namespace twr::launch {
 namespace {
 
 using Names = std::span<const std::string_view>;
-
-constexpr std::array<std::string_view, 9> kControllers{"1a", "1b", "1c", "2a", "2b",
-                                                       "2c", "3a", "3b", "3c"};
-constexpr std::array<std::string_view, 2> kModes{"realtime", "lockstep"};
-constexpr std::array<std::string_view, 2> kScenarios{"line", "paper"};
-constexpr std::array<std::string_view, 5> kProfiles{"paper", "circle", "figure8", "stop-and-go",
-                                                    "waypoints"};
-constexpr std::array<std::string_view, 2> kRestarts{"never", "on-failure"};
-constexpr std::array<std::string_view, 5> kTransports{"loopback", "shm", "udp-loopback", "lossy-udp:<pct>",
-                                                      "udp:<interface>"};
-constexpr int kMaxDomain = 232;  // Fast DDS's largest domain id on the default port mapping
-constexpr int kMaxFollowers = 250;  // as --followers; SIMPLE discovery reaches fewer (port_room.hpp)
-
-constexpr std::array<std::string_view, 13> kTopKeys{
-    "domain",    "transport", "security", "discovery", "discovery_server", "world",
-    "leader",    "followers", "monitor",  "output",    "grace_s",          "force", "expect"};
-constexpr std::array<std::string_view, 3> kDiscoveries{"auto", "simple", "server"};
-constexpr std::array<std::string_view, 8> kWorldKeys{"mode",     "rate_hz",        "dt",   "duration_s",
-                                                     "scenario", "line_spacing_m", "args", "restart"};
-constexpr std::array<std::string_view, 6> kLeaderKeys{"profile", "speed", "radius", "waypoints", "args", "restart"};
-constexpr std::array<std::string_view, 6> kFollowersKeys{"count", "controller", "gap_s", "d0", "impairment", "list"};
-constexpr std::array<std::string_view, 9> kFollowerKeys{"id", "target",  "controller", "gap_s",     "d0",
-                                                        "rate_hz", "impairment", "args", "restart"};
-constexpr std::array<std::string_view, 5> kImpairmentKeys{"delay_s", "jitter_s", "loss_pct", "seed", "compensate"};
-constexpr std::array<std::string_view, 1> kMonitorKeys{"dashboard"};
-constexpr std::array<std::string_view, 2> kOutputKeys{"dir", "summary"};
 
 std::string join(Names names) {
   std::string out;
@@ -65,18 +38,6 @@ bool is_one_of(std::string_view v, Names names) {
     if (v == n) return true;
   }
   return false;
-}
-
-bool valid_transport(std::string_view t) {
-  constexpr std::string_view kUdp = "udp:", kLossy = "lossy-udp:";
-  if (t.substr(0, kLossy.size()) == kLossy) {
-    const std::string_view pct = t.substr(kLossy.size());
-    if (pct.empty() || pct.size() > 2 || pct.find_first_not_of("0123456789") != std::string_view::npos) return false;
-    const int v = std::stoi(std::string(pct));
-    return v >= 1 && v <= 99;
-  }
-  return t == "loopback" || t == "shm" || t == "udp-loopback" ||
-         (t.substr(0, kUdp.size()) == kUdp && t.size() > kUdp.size());
 }
 
 std::string format(double v) {
@@ -147,10 +108,12 @@ class Reader {
     return file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) + ": ";
   }
 
-  /// Checks a map's keys (known, not repeated); a null value is an empty map.
-  Section section(const Value& v, Names allowed) const {
+  /// Checks a map's keys against the schema's keys of `schema` ("" for the top level,
+  /// "world", "followers.list[]"): known, not repeated; a null value is an empty map.
+  Section section(const Value& v, std::string_view schema) const {
     Section s;
     if (v.node.IsNull()) return s;
+    const std::vector<std::string_view> allowed = keys_of(schema);
     const std::string name = v.field.empty() ? "the launch file" : v.field;
     const std::string in = v.field.empty() ? "at the top level" : "in " + v.field;
     if (!v.node.IsMap()) fail(v.mark, name + " must be a map of keys (got " + describe(v.node) + ")");
@@ -170,78 +133,44 @@ class Reader {
     return s;
   }
 
-  double positive(const Value& v) const {
-    const auto x = as_number(v.node);
-    if (!x || !std::isfinite(*x) || *x <= 0) {
-      fail(v.mark, v.field + " must be a number > 0 (got " + describe(v.node) + ")");
+  [[noreturn]] void bad(const Value& v, const SchemaKey& k) const {
+    fail(v.mark, v.field + " must be " + expected_text(k) + " (got " + describe(v.node) + ")");
+  }
+
+  /// A number (kNumber) or an integer (kInt) in the key's range.
+  double number(const Value& v, const SchemaKey& k) const {
+    if (k.type == KeyType::kInt) {
+      const auto x = as_integer(v.node);
+      if (!x || !in_range(k, static_cast<double>(*x))) bad(v, k);
+      return static_cast<double>(*x);
     }
+    const auto x = as_number(v.node);
+    if (!x || !in_range(k, *x)) bad(v, k);
     return *x;
   }
+  int integer(const Value& v, const SchemaKey& k) const { return static_cast<int>(number(v, k)); }
 
-  double non_negative(const Value& v) const {
-    const auto x = as_number(v.node);
-    if (!x || !std::isfinite(*x) || *x < 0) {
-      fail(v.mark, v.field + " must be a number >= 0 (got " + describe(v.node) + ")");
-    }
-    return *x;
+  /// A kChoice's value, or a kText's (non-empty, of its form).
+  std::string text(const Value& v, const SchemaKey& k) const {
+    if (!v.node.IsScalar()) bad(v, k);
+    const std::string& t = v.node.Scalar();
+    if (k.type == KeyType::kChoice ? !is_one_of(t, k.values) : (t.empty() || (k.valid && !k.valid(t)))) bad(v, k);
+    return t;
   }
 
-  double nonzero(const Value& v) const {
-    const auto x = as_number(v.node);
-    if (!x || !std::isfinite(*x) || *x == 0) {
-      fail(v.mark, v.field + " must be a nonzero number (got " + describe(v.node) + ")");
-    }
-    return *x;
-  }
-
-  /// An integer in [lo, hi]; `rule` says so in words (">= 1", "in 0..232").
-  int integer(const Value& v, long long lo, long long hi, const std::string& rule) const {
-    const auto x = as_integer(v.node);
-    if (!x || *x < lo || *x > hi) fail(v.mark, v.field + " must be an integer " + rule + " (got " + describe(v.node) + ")");
-    return static_cast<int>(*x);
-  }
-
-  /// An impairment map; keys not given keep `base`'s values.
-  ImpairmentSpec impairment(const Value& v, ImpairmentSpec base) const {
-    const Section s = section(v, kImpairmentKeys);
-    if (const Value* x = s.get("delay_s")) base.delay_s = non_negative(*x);
-    if (const Value* x = s.get("jitter_s")) base.jitter_s = non_negative(*x);
-    if (const Value* x = s.get("loss_pct")) {
-      base.loss_pct = non_negative(*x);
-      if (base.loss_pct >= 100) fail(x->mark, x->field + " must be below 100 (got " + describe(x->node) + ")");
-    }
-    if (const Value* x = s.get("seed")) base.seed = integer(*x, 0, std::numeric_limits<int>::max(), ">= 0");
-    if (const Value* x = s.get("compensate")) base.compensate = boolean(*x);
-    return base;
-  }
-
-  std::string choice(const Value& v, Names allowed) const {
-    if (!v.node.IsScalar() || !is_one_of(v.node.Scalar(), allowed)) {
-      fail(v.mark, v.field + " must be one of " + join(allowed) + " (got " + describe(v.node) + ")");
-    }
-    return v.node.Scalar();
-  }
-
-  std::string text(const Value& v) const {
-    if (!v.node.IsScalar() || v.node.Scalar().empty()) {
-      fail(v.mark, v.field + " must be a non-empty string (got " + describe(v.node) + ")");
-    }
-    return v.node.Scalar();
-  }
-
-  bool boolean(const Value& v) const {
+  bool boolean(const Value& v, const SchemaKey& k) const {
     try {
       if (v.node.IsScalar()) return v.node.as<bool>();
     } catch (const YAML::Exception&) {
     }
-    fail(v.mark, v.field + " must be true or false (got " + describe(v.node) + ")");
+    bad(v, k);
   }
 
   /// A list of strings; an empty value is an empty list.
-  std::vector<std::string> strings(const Value& v) const {
+  std::vector<std::string> strings(const Value& v, const SchemaKey& k) const {
     std::vector<std::string> out;
     if (v.node.IsNull()) return out;
-    if (!v.node.IsSequence()) fail(v.mark, v.field + " must be a list of strings (got " + describe(v.node) + ")");
+    if (!v.node.IsSequence()) bad(v, k);
     for (std::size_t i = 0; i < v.node.size(); ++i) {
       const YAML::Node e = v.node[i];
       if (!e.IsScalar()) {
@@ -253,8 +182,40 @@ class Reader {
     return out;
   }
 
-  Restart restart(const Value& v) const {
-    return choice(v, kRestarts) == "on-failure" ? Restart::kOnFailure : Restart::kNever;
+  Restart restart(const Value& v, const SchemaKey& k) const {
+    return text(v, k) == "on-failure" ? Restart::kOnFailure : Restart::kNever;
+  }
+
+  /// Reads every key of `s` whose row has a field (and is not custom) into `c`.
+  void fields(const Section& s, std::string_view schema, LaunchConfig& c) const {
+    const std::string prefix = schema.empty() ? "" : std::string(schema) + ".";
+    for (const SchemaKey& k : schema_keys()) {
+      if (k.custom || k.path.substr(0, prefix.size()) != prefix) continue;
+      const std::string_view name = k.path.substr(prefix.size());
+      if (name.find('.') != std::string_view::npos) continue;  // a key of a map inside
+      const Value* v = s.get(std::string(name));
+      if (!v) continue;
+      if (k.int_field) k.int_field(c) = integer(*v, k);
+      if (k.number_field) k.number_field(c) = number(*v, k);
+      if (k.bool_field) k.bool_field(c) = boolean(*v, k);
+      if (k.text_field) k.text_field(c) = text(*v, k);
+      if (k.list_field) k.list_field(c) = strings(*v, k);
+      if (k.restart_field) k.restart_field(c) = restart(*v, k);
+    }
+  }
+
+  /// An impairment map; keys not given keep `base`'s values.
+  ImpairmentSpec impairment(const Value& v, ImpairmentSpec base) const {
+    const Section s = section(v, "followers.impairment");
+    const auto key = [](const char* name) -> const SchemaKey& {
+      return schema_key(std::string("followers.impairment.") + name);
+    };
+    if (const Value* x = s.get("delay_s")) base.delay_s = number(*x, key("delay_s"));
+    if (const Value* x = s.get("jitter_s")) base.jitter_s = number(*x, key("jitter_s"));
+    if (const Value* x = s.get("loss_pct")) base.loss_pct = number(*x, key("loss_pct"));
+    if (const Value* x = s.get("seed")) base.seed = integer(*x, key("seed"));
+    if (const Value* x = s.get("compensate")) base.compensate = boolean(*x, key("compensate"));
+    return base;
   }
 
   const std::string& file() const { return file_; }
@@ -328,18 +289,11 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
   }
   const Reader r(path);
   c.source = path;
-  const Section top = r.section({root, root.Mark(), ""}, kTopKeys);
-
-  if (const Value* v = top.get("domain")) c.domain = r.integer(*v, 0, kMaxDomain, "in 0..232");
-  if (const Value* v = top.get("transport")) {
-    if (!v->node.IsScalar() || !valid_transport(v->node.Scalar())) {
-      r.fail(v->mark, "transport must be one of " + join(kTransports) + " (got " + describe(v->node) + ")");
-    }
-    c.transport = v->node.Scalar();
-  }
+  const Section top = r.section({root, root.Mark(), ""}, "");
+  r.fields(top, "", c);
   if (const Value* v = top.get("security")) {
     // Relative to the launch file, as leader.waypoints.
-    std::filesystem::path p = r.text(*v);
+    std::filesystem::path p = r.text(*v, schema_key("security"));
     if (p.is_relative()) p = (std::filesystem::path(path).parent_path() / p).lexically_normal();
     if (!std::filesystem::is_directory(p / "bundles")) {
       r.fail(v->mark, "security: " + p.string() +
@@ -348,73 +302,57 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
     }
     c.security = p.string();
   }
-  if (const Value* v = top.get("discovery")) c.discovery = std::string(r.choice(*v, kDiscoveries));
-  if (const Value* v = top.get("discovery_server")) {
-    c.discovery_server = r.text(*v);
-    if (!comm::try_parse_ipv4_port(c.discovery_server)) {
-      r.fail(v->mark, "discovery_server must be A.B.C.D:PORT (got " + describe(v->node) + ")");
-    }
-  }
 
   if (const Value* w = top.get("world")) {
-    const Section s = r.section(*w, kWorldKeys);
-    if (const Value* v = s.get("mode")) c.lockstep = r.choice(*v, kModes) == "lockstep";
-    if (const Value* v = s.get("rate_hz")) c.rate_hz = r.positive(*v);
-    if (const Value* v = s.get("dt")) c.dt = r.positive(*v);
-    if (const Value* v = s.get("duration_s")) c.duration_s = r.positive(*v);
-    if (const Value* v = s.get("scenario")) c.scenario = r.choice(*v, kScenarios);
-    if (const Value* v = s.get("line_spacing_m")) c.line_spacing_m = r.positive(*v);
-    if (const Value* v = s.get("args")) c.world_args = r.strings(*v);
-    if (const Value* v = s.get("restart")) c.world_restart = r.restart(*v);
+    const Section s = r.section(*w, "world");
+    r.fields(s, "world", c);
+    if (const Value* v = s.get("mode")) c.lockstep = r.text(*v, schema_key("world.mode")) == "lockstep";
   }
 
   if (const Value* l = top.get("leader")) {
-    const Section s = r.section(*l, kLeaderKeys);
-    if (const Value* v = s.get("profile")) c.profile = r.choice(*v, kProfiles);
-    if (const Value* v = s.get("speed")) c.speed = r.positive(*v);
-    if (const Value* v = s.get("radius")) c.radius = r.nonzero(*v);
+    const Section s = r.section(*l, "leader");
+    r.fields(s, "leader", c);
     if (const Value* v = s.get("waypoints")) {
       // Relative to the launch file, so a file and its points travel together.
-      std::filesystem::path p = r.text(*v);
+      std::filesystem::path p = r.text(*v, schema_key("leader.waypoints"));
       if (p.is_relative()) p = (std::filesystem::path(path).parent_path() / p).lexically_normal();
       if (!std::filesystem::is_regular_file(p)) r.fail(v->mark, "leader.waypoints: cannot open " + p.string());
       c.waypoints_file = p.string();
     }
-    if (const Value* v = s.get("args")) c.leader_args = r.strings(*v);
-    if (const Value* v = s.get("restart")) c.leader_restart = r.restart(*v);
   }
 
   if (const Value* f = top.get("followers")) {
-    const Section s = r.section(*f, kFollowersKeys);
-    if (const Value* v = s.get("controller")) c.controller = r.choice(*v, kControllers);
-    if (const Value* v = s.get("gap_s")) c.gap_s = r.non_negative(*v);
-    if (const Value* v = s.get("d0")) c.d0 = r.non_negative(*v);
+    const Section s = r.section(*f, "followers");
+    r.fields(s, "followers", c);
     if (const Value* v = s.get("impairment")) c.impairment = r.impairment(*v, c.impairment);
     const Value* count = s.get("count");
-    if (count) c.followers = r.integer(*count, 1, kMaxFollowers, "in 1..250");
+    if (count) c.followers = r.integer(*count, schema_key("followers.count"));
     if (const Value* list = s.get("list")) {
       if (!list->node.IsSequence() || list->node.size() == 0) {
         r.fail(list->mark, "followers.list must be a non-empty list of followers (got " + describe(list->node) + ")");
       }
+      const auto key = [](const char* name) -> const SchemaKey& {
+        return schema_key(std::string("followers.list[].") + name);
+      };
       std::vector<FollowerSpec> specs;
       std::vector<std::pair<YAML::Mark, YAML::Mark>> marks;  // each follower's id and target
       for (std::size_t i = 0; i < list->node.size(); ++i) {
         const YAML::Node e = list->node[i];
         const Value entry{e, e.IsNull() ? list->mark : e.Mark(), "followers.list[" + std::to_string(i) + "]"};
-        const Section fs = r.section(entry, kFollowerKeys);
+        const Section fs = r.section(entry, "followers.list[]");
         FollowerSpec spec;
         const Value* id = fs.get("id");
         if (!id) r.fail(entry.mark, entry.field + " needs an id");
-        spec.id = r.integer(*id, 1, std::numeric_limits<int>::max(), ">= 1");
+        spec.id = r.integer(*id, key("id"));
         const Value* target = fs.get("target");
-        if (target) spec.target = r.integer(*target, 0, std::numeric_limits<int>::max(), ">= 0");
-        if (const Value* v = fs.get("controller")) spec.controller = r.choice(*v, kControllers);
-        if (const Value* v = fs.get("gap_s")) spec.gap_s = r.non_negative(*v);
-        if (const Value* v = fs.get("d0")) spec.d0 = r.non_negative(*v);
-        if (const Value* v = fs.get("rate_hz")) spec.rate_hz = r.positive(*v);
+        if (target) spec.target = r.integer(*target, key("target"));
+        if (const Value* v = fs.get("controller")) spec.controller = r.text(*v, key("controller"));
+        if (const Value* v = fs.get("gap_s")) spec.gap_s = r.number(*v, key("gap_s"));
+        if (const Value* v = fs.get("d0")) spec.d0 = r.number(*v, key("d0"));
+        if (const Value* v = fs.get("rate_hz")) spec.rate_hz = r.number(*v, key("rate_hz"));
         if (const Value* v = fs.get("impairment")) spec.impairment = r.impairment(*v, c.impairment);
-        if (const Value* v = fs.get("args")) spec.extra_args = r.strings(*v);
-        if (const Value* v = fs.get("restart")) spec.restart = r.restart(*v);
+        if (const Value* v = fs.get("args")) spec.extra_args = r.strings(*v, key("args"));
+        if (const Value* v = fs.get("restart")) spec.restart = r.restart(*v, key("restart"));
         specs.push_back(std::move(spec));
         marks.emplace_back(id->mark, target ? target->mark : entry.mark);
       }
@@ -432,19 +370,8 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
     }
   }
 
-  if (const Value* m = top.get("monitor")) {
-    const Section s = r.section(*m, kMonitorKeys);
-    if (const Value* v = s.get("dashboard")) c.dashboard = r.boolean(*v);
-  }
-
-  if (const Value* o = top.get("output")) {
-    const Section s = r.section(*o, kOutputKeys);
-    if (const Value* v = s.get("dir")) c.out_dir = r.text(*v);
-    if (const Value* v = s.get("summary")) c.summary_path = r.text(*v);
-  }
-
-  if (const Value* v = top.get("grace_s")) c.grace_s = r.positive(*v);
-  if (const Value* v = top.get("force")) c.force = r.boolean(*v);
+  if (const Value* m = top.get("monitor")) r.fields(r.section(*m, "monitor"), "monitor", c);
+  if (const Value* o = top.get("output")) r.fields(r.section(*o, "output"), "output", c);
   if (const Value* v = top.get("expect")) {
     std::vector<Expectation> e = read_expectations(v->node, path);
     c.expectations.insert(c.expectations.end(), e.begin(), e.end());
@@ -469,74 +396,54 @@ std::string security_bundle_of(const LaunchConfig& c, const std::string& name) {
 
 void validate(const LaunchConfig& c) {
   const auto fail = [&](const std::string& what) { throw std::invalid_argument(c.source + ": " + what); };
-  const auto positive = [&](double v, const char* field) {
-    if (!std::isfinite(v) || v <= 0) fail(std::string(field) + " must be > 0 (got " + format(v) + ")");
-  };
-  const auto non_negative = [&](double v, const std::string& field) {
-    if (!std::isfinite(v) || v < 0) fail(field + " must be >= 0 (got " + format(v) + ")");
+  const auto check = [&](const SchemaKey& k, double v, const std::string& field) {
+    if (!in_range(k, v)) fail(field + " must be " + range_text(k) + " (got " + format(v) + ")");
   };
   const auto controller = [&](const std::string& name, const std::string& field) {
-    if (!is_one_of(name, kControllers)) {
-      fail(field + " must be one of " + join(kControllers) + " (got " + in_quotes(name) + ")");
-    }
+    const SchemaKey& k = schema_key("followers.controller");
+    if (!is_one_of(name, k.values)) fail(field + " must be " + expected_text(k) + " (got " + in_quotes(name) + ")");
   };
-
-  if (c.domain < 0 || c.domain > kMaxDomain) fail("domain must be in 0..232 (got " + std::to_string(c.domain) + ")");
+  // Every field the schema ranges or restricts; leader.radius only matters for some
+  // profiles (below).
+  LaunchConfig fields = c, defaults;  // the accessors take a LaunchConfig to write to
+  for (const SchemaKey& k : schema_keys()) {
+    const std::string field(k.path);
+    if (k.int_field) check(k, k.int_field(fields), field);
+    if (k.number_field && !k.nonzero) check(k, k.number_field(fields), field);
+    if (k.text_field) {
+      const std::string& t = k.text_field(fields);
+      // A text that is empty by default (discovery_server) may stay empty: none.
+      const bool none = t.empty() && k.text_field(defaults).empty();
+      const bool ok = k.type == KeyType::kChoice ? is_one_of(t, k.values) : (none || !k.valid || k.valid(t));
+      if (!ok) fail(field + " must be " + expected_text(k) + " (got " + in_quotes(t) + ")");
+    }
+  }
   if (!c.security.empty() && !std::filesystem::is_directory(std::filesystem::path(c.security) / "bundles")) {
     fail("security: " + c.security +
          " has no bundles/ (give the directory scripts/make-pki wrote; each process gets its own bundle from it)");
-  }
-  if (!valid_transport(c.transport)) {
-    fail("transport must be one of " + join(kTransports) + " (got " + in_quotes(c.transport) + ")");
-  }
-  if (!c.discovery_server.empty() && !comm::try_parse_ipv4_port(c.discovery_server)) {
-    fail("discovery_server must be A.B.C.D:PORT (got " + in_quotes(c.discovery_server) + ")");
-  }
-  if (!is_one_of(c.discovery, kDiscoveries)) {
-    fail("discovery must be one of " + join(kDiscoveries) + " (got " + in_quotes(c.discovery) + ")");
   }
   if (c.transport == "shm" && (c.discovery == "server" || !c.discovery_server.empty())) {
     fail("a Discovery Server needs a UDP transport (got transport shm with " +
          (c.discovery_server.empty() ? std::string("discovery server") : "discovery_server " + c.discovery_server) + ")");
   }
-  positive(c.rate_hz, "world.rate_hz");
-  // The children's own ranges, so that a bad value stops the launch before any child starts.
-  if (!c.lockstep && (c.rate_hz < sim::kMinRateHz || c.rate_hz > sim::kMaxRateHz)) {
-    fail("world.rate_hz must be in " + format(sim::kMinRateHz) + ".." + format(sim::kMaxRateHz) +
-         " Hz, twr-sim's --rate range (got " + format(c.rate_hz) + ")");
-  }
-  positive(c.dt, "world.dt");
-  positive(c.duration_s, "world.duration_s");
-  if (!is_one_of(c.scenario, kScenarios)) {
-    fail("world.scenario must be one of " + join(kScenarios) + " (got " + in_quotes(c.scenario) + ")");
-  }
-  positive(c.line_spacing_m, "world.line_spacing_m");
-  if (!is_one_of(c.profile, kProfiles)) {
-    fail("leader.profile must be one of " + join(kProfiles) + " (got " + in_quotes(c.profile) + ")");
-  }
-  positive(c.speed, "leader.speed");
   if ((c.profile == "circle" || c.profile == "figure8") && (!std::isfinite(c.radius) || c.radius == 0)) {
     fail("leader.radius must be nonzero for profile " + in_quotes(c.profile) + " (got " + format(c.radius) + ")");
   }
   if (c.profile == "waypoints" && c.waypoints_file.empty()) fail("leader.profile 'waypoints' needs leader.waypoints");
-  if (c.follower_specs.empty() && c.followers < 1) {
-    fail("followers.count must be >= 1 (got " + std::to_string(c.followers) + ")");
-  }
-  controller(c.controller, "followers.controller");
-  non_negative(c.gap_s, "followers.gap_s");
-  non_negative(c.d0, "followers.d0");
   for (std::size_t i = 0; i < c.follower_specs.size(); ++i) {
     const FollowerSpec& f = c.follower_specs[i];
     const std::string name = "followers.list[" + std::to_string(i) + "]";
     if (f.controller) controller(*f.controller, name + ".controller");
-    if (f.gap_s) non_negative(*f.gap_s, name + ".gap_s");
-    if (f.d0) non_negative(*f.d0, name + ".d0");
-    if (f.rate_hz && (!std::isfinite(*f.rate_hz) || *f.rate_hz <= 0)) {
-      fail(name + ".rate_hz must be > 0 (got " + format(*f.rate_hz) + ")");
-    }
-    if (f.rate_hz && *f.rate_hz > cli::kMaxLoopRateHz) {
-      fail(name + ".rate_hz must be at most " + format(cli::kMaxLoopRateHz) + " Hz, twr-follower's --rate range (got " +
-           format(*f.rate_hz) + ")");
+    if (f.gap_s) check(schema_key("followers.list[].gap_s"), *f.gap_s, name + ".gap_s");
+    if (f.d0) check(schema_key("followers.list[].d0"), *f.d0, name + ".d0");
+    if (f.rate_hz) check(schema_key("followers.list[].rate_hz"), *f.rate_hz, name + ".rate_hz");
+    if (f.impairment) {
+      for (const char* x : {"delay_s", "jitter_s", "loss_pct"}) {
+        const SchemaKey& k = schema_key(std::string("followers.impairment.") + x);
+        LaunchConfig one;
+        one.impairment = *f.impairment;
+        check(k, k.number_field(one), name + ".impairment." + x);
+      }
     }
   }
   if (const auto p = check_followers(c.follower_specs)) fail(p->message);
@@ -557,8 +464,6 @@ void validate(const LaunchConfig& c) {
       }
     }
   }
-  positive(c.grace_s, "grace_s");
-  if (c.grace_s > 3600) fail("grace_s must be at most 3600 s (got " + format(c.grace_s) + ")");
   // The world's step count: at least one (0 would mean forever), and one it can count.
   const double step = c.lockstep ? c.dt : 1.0 / c.rate_hz;
   if (c.duration_s < step * (1 - 1e-9)) {
