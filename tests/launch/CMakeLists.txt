@@ -1,9 +1,17 @@
-# The launch file reader (twr_launch's launch_config.cpp).
-add_executable(twr_launch_config_test launch_config_test.cpp)
+# The launch file reader and its rules (twr_launch's launch_config.cpp).
+add_executable(twr_launch_config_test launch_config_test.cpp launch_rules_test.cpp)
 target_link_libraries(twr_launch_config_test PRIVATE twr_launch GTest::gmock_main)
 target_compile_definitions(twr_launch_config_test PRIVATE TWR_LAUNCH_DIR="${PROJECT_SOURCE_DIR}/launch")
 twr_warnings(twr_launch_config_test)
 twr_discover_tests(twr_launch_config_test LABELS "unit;launch" PROPERTIES TIMEOUT 60)
+# The launch schema's table (launch/schema.cpp), docs/launch.md's copy of it, and each
+# child's argv builder against the child's own parser.
+add_executable(twr_launch_schema_test schema_test.cpp)
+target_link_libraries(twr_launch_schema_test PRIVATE twr_launch twr_sim_flags twr_robot twr_monitor_flags
+  GTest::gmock_main)
+target_compile_definitions(twr_launch_schema_test PRIVATE TWR_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")
+twr_warnings(twr_launch_schema_test)
+twr_discover_tests(twr_launch_schema_test LABELS "unit;launch" PROPERTIES TIMEOUT 60)
 # The child supervisor and the run summary (shell children; no DDS).
 add_executable(twr_supervisor_test supervisor_test.cpp)
 target_link_libraries(twr_supervisor_test PRIVATE twr_launch nlohmann_json::nlohmann_json GTest::gmock_main)

@@ -1,4 +1,4 @@
-#include "launch/grants.hpp"
+// The launch file reader: the examples, every key, the messages for bad files.
 #include "launch/launch_config.hpp"
 
 #include <gmock/gmock.h>
@@ -91,31 +91,6 @@ TEST(LaunchExamples, EachShowsWhatItsHeaderSays) {
 }
 
 // --- Reading -------------------------------------------------------------------------
-
-TEST(LaunchFile, SecurityIsRelativeToTheFileAndEachChildGetsItsOwnBundle) {
-  const fs::path dir = fs::path(::testing::TempDir()) / "launch_security";
-  fs::create_directories(dir / "pki" / "bundles");
-  fs::create_directories(dir / "bundle");
-  std::ofstream(dir / "bundle" / "cert.pem") << "x";
-  std::ofstream(dir / "convoy.yaml") << "security: pki\ndiscovery_server: 10.0.0.1:11811\n";
-  const LaunchConfig c = read_launch_file((dir / "convoy.yaml").string());
-  EXPECT_EQ(c.security, (dir / "pki").lexically_normal().string());
-  EXPECT_EQ(c.discovery_server, "10.0.0.1:11811");
-  EXPECT_EQ(security_bundle_of(c, "follower-2"), (dir / "pki" / "bundles" / "follower-2").string());
-  EXPECT_EQ(security_bundle_of(c, "monitor"), (dir / "pki" / "bundles" / "monitor").string());
-  // Neither a missing directory nor one process's bundle is a convoy's PKI.
-  for (const char* bad : {"nowhere", "bundle"}) {
-    SCOPED_TRACE(bad);
-    std::ofstream(dir / "bad.yaml") << "security: " << bad << "\n";
-    try {
-      read_launch_file((dir / "bad.yaml").string());
-      FAIL() << "a security directory without bundles/ was accepted";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find("bad.yaml:1:11: security: "), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("has no bundles/"), std::string::npos) << e.what();
-    }
-  }
-}
 
 TEST(LaunchFile, FullFileFillsEveryField) {
   write_temp("points.yaml", "points: [[1, 0], [1, 2]]\n");
@@ -303,11 +278,11 @@ TEST(LaunchFile, NamesFileLineColumnAndAllowedValues) {
       // "  mode: " is 8 characters: the value starts at column 9
       {"world:\n  mode: fast\n", "2:9: world.mode must be one of realtime, lockstep (got 'fast')"},
       // "world: {rate_hz: " is 17 characters
-      {"world: {rate_hz: -5}\n", "1:18: world.rate_hz must be a number > 0 (got -5)"},
+      {"world: {rate_hz: -5}\n", "1:18: world.rate_hz must be a number in 1..10000 Hz, twr-sim's --rate range (got -5)"},
       {"world: {dt: .inf}\n", "1:13: world.dt must be a number > 0 (got .inf)"},
       {"world: {duration_s: 0}\n", "1:21: world.duration_s must be a number > 0 (got 0)"},
       // an empty value points at its key
-      {"world:\n  rate_hz:\n  dt: 1\n", "2:3: world.rate_hz must be a number > 0 (got nothing)"},
+      {"world:\n  rate_hz:\n  dt: 1\n", "2:3: world.rate_hz must be a number in 1..10000 Hz, twr-sim's --rate range (got nothing)"},
       {"followers:\n  count: three\n", "2:10: followers.count must be an integer in 1..250 (got 'three')"},
       {"followers:\n  count: 2.5\n", "2:10: followers.count must be an integer in 1..250 (got 2.5)"},
       {"followers:\n  count: 0\n", "2:10: followers.count must be an integer in 1..250 (got 0)"},
@@ -322,7 +297,7 @@ TEST(LaunchFile, NamesFileLineColumnAndAllowedValues) {
       {"world: {scenario: s}\n", "1:19: world.scenario must be one of line, paper (got 's')"},
       {"followers: {impairment: {delay: 1}}\n",
        "1:26: unknown key 'delay' in followers.impairment (allowed: delay_s, jitter_s, loss_pct, seed, compensate)"},
-      {"followers: {impairment: {loss_pct: 100}}\n", "1:36: followers.impairment.loss_pct must be below 100 (got 100)"},
+      {"followers: {impairment: {loss_pct: 100}}\n", "1:36: followers.impairment.loss_pct must be a number >= 0 and < 100 (got 100)"},
       {"followers: {impairment: {jitter_s: -0.1}}\n",
        "1:36: followers.impairment.jitter_s must be a number >= 0 (got -0.1)"},
       {"transport: lossy-udp:0\n",
@@ -337,7 +312,7 @@ TEST(LaunchFile, NamesFileLineColumnAndAllowedValues) {
       {"world: {args: [a, [b]]}\n", "1:19: world.args[1] must be a string (got a list)"},
       {"monitor: {dashboard: maybe}\n", "1:22: monitor.dashboard must be true or false (got 'maybe')"},
       {"force: 3\n", "1:8: force must be true or false (got 3)"},
-      {"grace_s: 0\n", "1:10: grace_s must be a number > 0 (got 0)"},
+      {"grace_s: 0\n", "1:10: grace_s must be a number > 0 and <= 3600 s (got 0)"},
       // A follower count past what a domain holds (the flag's bound, --followers 1..250).
       {"followers: {count: 100000}\n", "1:20: followers.count must be an integer in 1..250 (got 100000)"},
       {"output: {dir: ''}\n", "1:15: output.dir must be a non-empty string (got '')"},
@@ -354,7 +329,7 @@ TEST(LaunchFile, NamesFileLineColumnAndAllowedValues) {
       {"followers:\n  list:\n    - {target: 0}\n", "3:7: followers.list[0] needs an id"},
       {"followers:\n  list:\n    - {id: 0}\n", "3:12: followers.list[0].id must be an integer >= 1 (got 0)"},
       {"followers:\n  list:\n    - {id: 1, rate_hz: 0}\n",
-       "3:24: followers.list[0].rate_hz must be a number > 0 (got 0)"},
+       "3:24: followers.list[0].rate_hz must be a number > 0 and <= 10000 Hz, twr-follower's --rate range (got 0)"},
       {"followers:\n  list:\n    - {id: 1}\n    - {id: 1}\n",
        "4:12: followers.list[1].id 1 is already the id of followers.list[0]"},
       {"followers:\n  list:\n    - {id: 1}\n    - {id: 2, target: 7}\n",
@@ -409,204 +384,6 @@ TEST(FollowersOf, ListWins) {
   ASSERT_EQ(f.size(), 1u);
   EXPECT_EQ(f[0].id, 5);
   EXPECT_EQ(f[0].target, 0);
-}
-
-// --- validate --------------------------------------------------------------------------
-
-FollowerSpec spec(int id, std::optional<int> target = std::nullopt) {
-  FollowerSpec s;
-  s.id = id;
-  s.target = target;
-  return s;
-}
-
-TEST(Validate, DefaultsAndThePaperChainPass) {
-  EXPECT_NO_THROW(validate(LaunchConfig{}));
-  LaunchConfig paper;
-  paper.scenario = "paper";
-  paper.profile = "paper";
-  paper.followers = 3;
-  EXPECT_NO_THROW(validate(paper));
-  paper.follower_specs = {spec(1, 0), spec(2), spec(3, 2)};
-  EXPECT_NO_THROW(validate(paper));
-  LaunchConfig branches;  // a line start allows any tree rooted at the leader
-  branches.follower_specs = {spec(1, 0), spec(2, 0), spec(7, 1)};
-  EXPECT_NO_THROW(validate(branches));
-}
-
-TEST(Validate, NamesTheFieldAndTheValue) {
-  struct Case {
-    const char* message;  // after "flags: "
-    std::function<void(LaunchConfig&)> change;
-  };
-  const Case cases[] = {
-      {"domain must be in 0..232 (got 233)", [](LaunchConfig& c) { c.domain = 233; }},
-      {"transport must be one of loopback, shm, udp-loopback, lossy-udp:<pct>, udp:<interface> (got 'tcp')",
-       [](LaunchConfig& c) { c.transport = "tcp"; }},
-      {"world.rate_hz must be > 0 (got -1)", [](LaunchConfig& c) { c.rate_hz = -1; }},
-      // The children's ranges: twr-sim --rate, twr-follower --rate.
-      {"world.rate_hz must be in 1..10000 Hz, twr-sim's --rate range (got 20000)",
-       [](LaunchConfig& c) { c.rate_hz = 20000; }},
-      {"followers.list[0].rate_hz must be at most 10000 Hz, twr-follower's --rate range (got 20000)",
-       [](LaunchConfig& c) {
-         c.follower_specs = {spec(1)};
-         c.follower_specs[0].rate_hz = 20000;
-       }},
-      {"world.dt must be > 0 (got 0)", [](LaunchConfig& c) { c.dt = 0; }},
-      {"world.duration_s must be > 0 (got 0)", [](LaunchConfig& c) { c.duration_s = 0; }},
-      {"world.scenario must be one of line, paper (got 'ring')", [](LaunchConfig& c) { c.scenario = "ring"; }},
-      {"leader.profile must be one of paper, circle, figure8, stop-and-go, waypoints (got 'box')",
-       [](LaunchConfig& c) { c.profile = "box"; }},
-      {"leader.speed must be > 0 (got 0)", [](LaunchConfig& c) { c.speed = 0; }},
-      {"leader.radius must be nonzero for profile 'circle' (got 0)", [](LaunchConfig& c) { c.radius = 0; }},
-      {"leader.profile 'waypoints' needs leader.waypoints", [](LaunchConfig& c) { c.profile = "waypoints"; }},
-      {"followers.count must be >= 1 (got 0)", [](LaunchConfig& c) { c.followers = 0; }},
-      {"followers.controller must be one of 1a, 1b, 1c, 2a, 2b, 2c, 3a, 3b, 3c (got '2d')",
-       [](LaunchConfig& c) { c.controller = "2d"; }},
-      {"followers.gap_s must be >= 0 (got -0.5)", [](LaunchConfig& c) { c.gap_s = -0.5; }},
-      {"followers.list[1].controller must be one of 1a, 1b, 1c, 2a, 2b, 2c, 3a, 3b, 3c (got 'x')",
-       [](LaunchConfig& c) {
-         c.follower_specs = {spec(1), spec(2)};
-         c.follower_specs[1].controller = "x";
-       }},
-      {"followers.list[0].id must be >= 1 (got 0)", [](LaunchConfig& c) { c.follower_specs = {spec(0, 0)}; }},
-      {"followers.list[1].id 1 is already the id of followers.list[0]",
-       [](LaunchConfig& c) { c.follower_specs = {spec(1), spec(1, 0)}; }},
-      {"followers.list[0].target must differ from the follower's own id (got 2)",
-       [](LaunchConfig& c) { c.follower_specs = {spec(2, 2)}; }},
-      // id 3 without a target tracks 2, which is not a follower here
-      {"followers.list[1].target must be 0 (the leader) or another follower's id (got 2; ids: 1, 3)",
-       [](LaunchConfig& c) { c.follower_specs = {spec(1), spec(3)}; }},
-      {"followers.list[0].target: follower 1 never reaches the leader (1 -> 3 -> 2 -> 1)",
-       [](LaunchConfig& c) { c.follower_specs = {spec(1, 3), spec(2, 1), spec(3, 2)}; }},
-      {"world.scenario 'paper' requires leader.profile 'paper' (got 'circle'): the paper's leader drives eq. (32)",
-       [](LaunchConfig& c) { c.scenario = "paper"; }},
-      {"world.scenario 'paper' needs one chain: follower ids 1..2 in order, each tracking id - 1 "
-       "(followers.list[1] is id 2 tracking 0)",
-       [](LaunchConfig& c) {
-         c.scenario = c.profile = "paper";
-         c.follower_specs = {spec(1), spec(2, 0)};
-       }},
-      {"grace_s must be > 0 (got 0)", [](LaunchConfig& c) { c.grace_s = 0; }},
-      // Numbers that would overflow a conversion or never end the run.
-      {"grace_s must be at most 3600 s (got 1e+300)", [](LaunchConfig& c) { c.grace_s = 1e300; }},
-      {"world.duration_s must be at least one step of 0.01 s (got 0.001)",
-       [](LaunchConfig& c) {
-         c.lockstep = true;
-         c.dt = 0.01;
-         c.duration_s = 0.001;
-       }},
-      {"world.duration_s must be at least one step of 0.01 s (got 0.005)",
-       [](LaunchConfig& c) {
-         c.lockstep = false;
-         c.rate_hz = 100;
-         c.duration_s = 0.005;
-       }},
-      {"world.duration_s must be at most 1e+12 steps of 0.01 s (got 1e+300)",
-       [](LaunchConfig& c) {
-         c.lockstep = false;
-         c.rate_hz = 100;
-         c.duration_s = 1e300;
-       }},
-  };
-  for (const Case& k : cases) {
-    SCOPED_TRACE(k.message);
-    LaunchConfig c;
-    k.change(c);
-    EXPECT_THAT([&] { validate(c); }, ThrowsMessage<std::invalid_argument>(Eq(std::string("flags: ") + k.message)));
-  }
-}
-
-TEST(Validate, NamesTheLaunchFile) {
-  const std::string path = write_temp("paper_circle.yaml", "world: {scenario: paper}\nleader: {profile: circle}\n");
-  const LaunchConfig c = read_launch_file(path);
-  EXPECT_THAT([&] { validate(c); },
-              ThrowsMessage<std::invalid_argument>(HasSubstr(path + ": world.scenario 'paper' requires leader.profile")));
-}
-
-// --- What a secure convoy's followers must be granted -------------------------------
-
-TEST(Grants, AFollowerReadsItsTargetAndWhenItRetargetsTheChainAhead) {
-  LaunchConfig c;
-  FollowerSpec f1, f2, f3, f4;
-  f1.id = 1;
-  f2.id = 2;
-  f2.extra_args = {"--on-target-lost", "retarget"};
-  f3.id = 3;
-  f3.target = 1;
-  f3.extra_args = {"--on-target-lost=retarget"};
-  f4.id = 4;
-  f4.extra_args = {"--on-target-lost", "hold"};
-  c.follower_specs = {f1, f2, f3, f4};
-  EXPECT_FALSE(retargets(f1));
-  EXPECT_TRUE(retargets(f2));
-  EXPECT_TRUE(retargets(f3));
-  EXPECT_FALSE(retargets(f4));
-  EXPECT_EQ(tracked_robots(c, f1), (std::vector<int>{0}));
-  EXPECT_EQ(tracked_robots(c, f2), (std::vector<int>{1, 0}));
-  EXPECT_EQ(tracked_robots(c, f3), (std::vector<int>{1, 0}));
-  EXPECT_EQ(tracked_robots(c, f4), (std::vector<int>{3}));
-}
-
-TEST(Grants, OnlySubscribeRulesGrantReading) {
-  const std::string doc =
-      "<grant><allow_rule><publish><topics><topic>twr/2/cmd</topic></topics></publish>\n"
-      "<subscribe><topics><topic>twr/2/state</topic><topic>twr/*/status</topic></topics>"
-      "</subscribe></allow_rule></grant>";
-  EXPECT_EQ(subscribe_patterns(doc), (std::vector<std::string>{"twr/2/state", "twr/*/status"}));
-  EXPECT_TRUE(subscribe_patterns("no rules").empty());
-}
-
-TEST(Grants, MissingGrantsNameEachFollowerAndTopic) {
-  const fs::path dir = fs::path(::testing::TempDir()) / "launch_grants";
-  fs::remove_all(dir);
-  const auto grant = [&](const std::string& name, const std::string& topics) {
-    fs::create_directories(dir / "bundles" / name);
-    std::ofstream(dir / "bundles" / name / "permissions.p7s")
-        << "<subscribe><topics>" << topics << "</topics></subscribe>";
-  };
-  grant("follower-1", "<topic>twr/1/state</topic><topic>twr/0/state</topic>");
-  grant("follower-2", "<topic>twr/*</topic>");
-  grant("follower-3", "<topic>twr/2/state</topic>");
-  LaunchConfig c;
-  c.followers = 4;
-  c.security = dir.string();
-  FollowerSpec f1, f2, f3, f4;
-  f1.id = 1;
-  f2.id = 2;
-  f2.extra_args = {"--on-target-lost", "retarget"};
-  f3.id = 3;
-  f3.target = 1;
-  f4.id = 4;
-  c.follower_specs = {f1, f2, f3, f4};
-  EXPECT_EQ(
-      missing_grants(c),
-      (std::vector<std::string>{"follower-3 may not read twr/1/state",
-                                "follower-4 has no bundle (" +
-                                    (dir / "bundles" / "follower-4" / "permissions.p7s").string() +
-                                    " not found)"}));
-  c.security.clear();
-  EXPECT_TRUE(missing_grants(c).empty());  // no security: nothing to grant
-}
-
-TEST(LaunchDomain, AboveOneHundredAndOneIsWarnedAbout) {
-  EXPECT_EQ(domain_warning(0), "");
-  EXPECT_EQ(domain_warning(101), "");  // ports from 32650: below 32768
-  EXPECT_THAT(domain_warning(102), HasSubstr("domain 102 uses UDP ports from 32900 up"));
-  EXPECT_THAT(domain_warning(232), HasSubstr("ephemeral port range"));
-}
-
-TEST(LaunchOutput, AnEarlierRunIsFoundByItsFiles) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("twr_earlier_run_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  EXPECT_EQ(earlier_run_in(dir.string()), "");  // missing
-  fs::create_directories(dir);
-  EXPECT_EQ(earlier_run_in(dir.string()), "");  // empty
-  std::ofstream(dir / "summary.json") << "{}\n";
-  fs::create_directories(dir / "logs");
-  EXPECT_EQ(earlier_run_in(dir.string()), "summary.json, logs");
-  fs::remove_all(dir);
 }
 
 }  // namespace
