@@ -19,10 +19,12 @@ void add_monitor_flags(CLI::App& app, MonitorFlags& f) {
       ->check(CLI::Range(1.0, 60000.0))
       ->capture_default_str();
   app.add_flag("--ascii", f.ascii, "ASCII glyphs only (default: Unicode in a UTF-8 locale)");
-  app.add_option("--close-distance", f.thresholds.close_m, "alert when robots are closer than this [m]")
+  app.add_option("--close-distance", f.thresholds.close_m,
+                 "alert when robots are closer than this [m]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  app.add_option("--lost-after", f.thresholds.lost_s, "a robot with no state for this long is LOST [s]")
+  app.add_option("--lost-after", f.thresholds.lost_s,
+                 "a robot with no state for this long is LOST [s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cli::add_dds_flags(app, f.dds);
@@ -32,8 +34,9 @@ std::vector<std::string> monitor_args(const MonitorOptions& o) {
   std::vector<std::string> a;
   if (o.headless) a.push_back("--headless");
   if (o.until_finished) a.push_back("--until-finished");
-  for (const auto& [flag, path] : {std::pair{"--json", &o.json_path}, std::pair{"--csv", &o.csv_path},
-                                   std::pair{"--mcap", &o.mcap_path}}) {
+  for (const auto& [flag, path] :
+       {std::pair{"--json", &o.json_path}, std::pair{"--csv", &o.csv_path},
+        std::pair{"--mcap", &o.mcap_path}}) {
     if (!path->empty()) a.insert(a.end(), {flag, *path});
   }
   const std::vector<std::string> dds = cli::dds_args(o.dds);

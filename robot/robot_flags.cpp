@@ -14,8 +14,9 @@ void add_leader_flags(CLI::App& app, LeaderFlags& f) {
 }
 
 std::vector<std::string> leader_args(const LeaderOptions& o) {
-  std::vector<std::string> a{"--profile", o.profile, "--speed", cli::exact_text(o.speed), "--radius",
-                             cli::exact_text(o.radius)};
+  std::vector<std::string> a{"--profile", o.profile,
+                             "--speed",   cli::exact_text(o.speed),
+                             "--radius",  cli::exact_text(o.radius)};
   if (!o.waypoints_file.empty()) a.insert(a.end(), {"--waypoints", o.waypoints_file});
   const std::vector<std::string> dds = cli::dds_args(o.dds);
   a.insert(a.end(), dds.begin(), dds.end());
@@ -23,7 +24,8 @@ std::vector<std::string> leader_args(const LeaderOptions& o) {
 }
 
 LeaderOptions leader_options_of(const LeaderFlags& f) {
-  return {f.profile.profile, f.profile.speed, f.profile.radius, f.profile.waypoints_file, f.node.dds};
+  return {f.profile.profile, f.profile.speed, f.profile.radius, f.profile.waypoints_file,
+          f.node.dds};
 }
 
 void add_follower_flags(CLI::App& app, FollowerFlags& f) {
@@ -47,8 +49,9 @@ std::vector<std::string> follower_args(const FollowerOptions& o) {
   if (o.rate != 0.0) a.insert(a.end(), {"--rate", cli::exact_text(o.rate)});
   const cli::ImpairmentFlags& i = o.impairment;
   if (!(i == cli::ImpairmentFlags{})) {
-    a.insert(a.end(), {"--delay", cli::exact_text(i.delay_s), "--jitter", cli::exact_text(i.jitter_s), "--loss",
-                       cli::exact_text(i.loss_pct), "--impair-seed", std::to_string(i.seed)});
+    a.insert(a.end(),
+             {"--delay", cli::exact_text(i.delay_s), "--jitter", cli::exact_text(i.jitter_s),
+              "--loss", cli::exact_text(i.loss_pct), "--impair-seed", std::to_string(i.seed)});
     if (i.compensate) a.push_back("--compensate");
   }
   const std::vector<std::string> dds = cli::dds_args(o.dds);

@@ -23,9 +23,10 @@ void add_sim_flags(CLI::App& app, SimFlags& f) {
   app.add_option("--rate", f.rate, "real time: world steps per second [Hz]")
       ->check(CLI::Range(kMinRateHz, kMaxRateHz))
       ->capture_default_str();
-  app.add_option("--remove-after", f.remove_after,
-                 "real time: a robot whose commands stop for this long leaves the world (the robots "
-                 "tracking it are given its target in the roster) [s]; 0: never")
+  app.add_option(
+         "--remove-after", f.remove_after,
+         "real time: a robot whose commands stop for this long leaves the world (the robots "
+         "tracking it are given its target in the roster) [s]; 0: never")
       ->check(CLI::Range(0.0, kMaxTimeout_s))
       ->capture_default_str();
   app.add_option("--cmd-timeout", f.cmd_timeout,
@@ -46,7 +47,8 @@ void add_sim_flags(CLI::App& app, SimFlags& f) {
                  "chain at rest in a line behind the leader")
       ->check(CLI::IsMember({"paper", "line"}))
       ->capture_default_str();
-  app.add_option("--robots", f.robots_file, "robots from a YAML file (see sim_world/world_file.hpp)")
+  app.add_option("--robots", f.robots_file,
+                 "robots from a YAML file (see sim_world/world_file.hpp)")
       ->check(CLI::ExistingFile);
   app.add_option("--followers", f.followers, "number of followers, each tracking the one ahead")
       ->check(CLI::Range(1, kMaxFollowers))
@@ -63,8 +65,8 @@ void add_sim_flags(CLI::App& app, SimFlags& f) {
       ->check(CLI::PositiveNumber);
   app.add_option("--robot-radius", f.robot_radius, "for the collision check [m] (default 0.15)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--csv", f.csv, "offline recording ('-' = stdout), columns " +
-                                     std::string(kCsvHeader))
+  app.add_option("--csv", f.csv,
+                 "offline recording ('-' = stdout), columns " + std::string(kCsvHeader))
       ->capture_default_str();
   app.add_option("--record", f.record, "live recording (CSV, the offline runner's columns)");
   app.add_option("--start-timeout", f.start_timeout, "live: wait this long for discovery [s]")
@@ -81,14 +83,16 @@ void add_sim_flags(CLI::App& app, SimFlags& f) {
   cli::add_safety_flags(app, f.safety, false);
   cli::add_impairment_flags(app, f.impairment);
   app.footer(
-      "Offline, the controller, profile, spacing and input impairment flags configure the in-process leader and "
+      "Offline, the controller, profile, spacing and input impairment flags configure the "
+      "in-process leader and "
       "followers (--max-wheel-speed and --track-width also limit the world). Live, the robots "
       "are separate processes (twr-leader, twr-follower) and only the world flags apply. "
       "Default limits: 1.5 m/s wheel speed, 3 m/s^2 wheel acceleration, 0.3 m track; the paper "
       "scenario has none.");
   app.parse_complete_callback([&app, &f] {
-    f.spacing_given =
-        app.count("--gap-s") + app.count("--d0") + app.count("--gap-m") + app.count("--spacing-policy") > 0;
+    f.spacing_given = app.count("--gap-s") + app.count("--d0") + app.count("--gap-m") +
+                          app.count("--spacing-policy") >
+                      0;
     f.wheel_speed_given = app.count("--max-wheel-speed") > 0;
     f.dt_given = app.count("--dt") > 0;
   });

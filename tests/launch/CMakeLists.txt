@@ -39,3 +39,8 @@ add_executable(twr_discovery_plan_test discovery_test.cpp)
 target_link_libraries(twr_discovery_plan_test PRIVATE twr_launch GTest::gmock_main)
 twr_warnings(twr_discovery_plan_test)
 twr_discover_tests(twr_discovery_plan_test LABELS "unit;launch" PROPERTIES TIMEOUT 60)
+# docs/launch.md's schema block is what `twr-convoy schema` prints.
+add_test(NAME launcher.schema_matches_docs
+  COMMAND ${CMAKE_COMMAND} -DCONVOY=$<TARGET_FILE:twr-convoy> -DDOC=${PROJECT_SOURCE_DIR}/docs/launch.md
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/schema_doc.cmake)
+set_tests_properties(launcher.schema_matches_docs PROPERTIES TIMEOUT 30 LABELS "unit;launch")

@@ -57,7 +57,8 @@ std::pair<std::string, std::string> file_setting(std::string_view path, const st
   for (std::size_t i = parts.size() - 1; i-- > 0;) {
     if (parts[i].ends_with("[]")) {
       // An entry of a list: it needs an id (unless the key is the id).
-      text = parts[i].substr(0, parts[i].size() - 2) + ": [{" + (parts.back() == "id" ? "" : "id: 1, ") + text + "}]";
+      text = parts[i].substr(0, parts[i].size() - 2) + ": [{" +
+             (parts.back() == "id" ? "" : "id: 1, ") + text + "}]";
     } else {
       text = parts[i] + ": {" + text + "}";
     }
@@ -105,8 +106,9 @@ TEST(LaunchSchema, PathsAreUniqueAndEachMapIsARow) {
     if (map.ends_with("[]")) map.remove_suffix(2);
     EXPECT_TRUE(seen.count(map)) << k.path << ": its map " << map << " has no row before it";
   }
-  EXPECT_EQ(keys_of("world"), (std::vector<std::string_view>{"mode", "rate_hz", "dt", "duration_s", "scenario",
-                                                             "line_spacing_m", "args", "restart"}));
+  EXPECT_EQ(keys_of("world"),
+            (std::vector<std::string_view>{"mode", "rate_hz", "dt", "duration_s", "scenario",
+                                           "line_spacing_m", "args", "restart"}));
 }
 
 TEST(LaunchSchema, AValueJustOutsideARangeIsRefusedNamingTheKey) {
@@ -114,8 +116,12 @@ TEST(LaunchSchema, AValueJustOutsideARangeIsRefusedNamingTheKey) {
   for (const SchemaKey& k : schema_keys()) {
     if (!numeric(k) || k.nonzero) continue;
     std::vector<std::pair<double, bool>> values;  // value, accepted
-    if (bounded(k.lo)) values.insert(values.end(), {{k.lo_open ? k.lo : k.lo - 1, false}, {k.lo_open ? k.lo + 1 : k.lo, true}});
-    if (bounded(k.hi)) values.insert(values.end(), {{k.hi_open ? k.hi : k.hi + 1, false}, {k.hi_open ? k.hi - 1 : k.hi, true}});
+    if (bounded(k.lo))
+      values.insert(values.end(),
+                    {{k.lo_open ? k.lo : k.lo - 1, false}, {k.lo_open ? k.lo + 1 : k.lo, true}});
+    if (bounded(k.hi))
+      values.insert(values.end(),
+                    {{k.hi_open ? k.hi : k.hi + 1, false}, {k.hi_open ? k.hi - 1 : k.hi, true}});
     for (const auto& [v, accepted] : values) {
       const auto [text, field] = file_setting(k.path, text_of(v));
       SCOPED_TRACE(text);
@@ -129,7 +135,8 @@ TEST(LaunchSchema, AValueJustOutsideARangeIsRefusedNamingTheKey) {
         read_launch_file(path);
         ADD_FAILURE() << "accepted";
       } catch (const std::invalid_argument& e) {
-        EXPECT_THAT(e.what(), HasSubstr(field + " must be " + expected_text(k) + " (got " + text_of(v) + ")"));
+        EXPECT_THAT(e.what(), HasSubstr(field + " must be " + expected_text(k) + " (got " +
+                                        text_of(v) + ")"));
       }
     }
   }
@@ -150,12 +157,14 @@ TEST(LaunchSchema, ValidateChecksTheSameRanges) {
 
 TEST(LaunchSchema, TheDocsCarryTheTable) {
   const std::string doc = read_all(fs::path(TWR_DOCS_DIR) / "launch.md");
-  const std::string begin = "<!-- twr-convoy schema: begin -->\n", end = "<!-- twr-convoy schema: end -->";
+  const std::string begin = "<!-- twr-convoy schema: begin -->\n",
+                    end = "<!-- twr-convoy schema: end -->";
   const std::size_t a = doc.find(begin), b = doc.find(end);
   ASSERT_NE(a, std::string::npos) << "docs/launch.md has no " << begin;
   ASSERT_NE(b, std::string::npos);
   EXPECT_EQ(doc.substr(a + begin.size(), b - a - begin.size()), schema_markdown())
-      << "docs/launch.md's schema block differs from `twr-convoy schema`; paste its output between the markers";
+      << "docs/launch.md's schema block differs from `twr-convoy schema`; paste its output between "
+         "the markers";
 }
 
 // --- Each child's argv, read back by the child's own parser ------------------------------
@@ -203,10 +212,12 @@ TEST(ChildArgs, TheWorldsFlagsReadBackAsTheOptions) {
 }
 
 TEST(ChildArgs, TheLeadersFlagsReadBackAsTheOptions) {
-  robot::LeaderOptions o{"waypoints", 0.8, -2.5, write_temp("points.yaml", "points: [[1, 0]]\n"), some_dds()};
+  robot::LeaderOptions o{"waypoints", 0.8, -2.5, write_temp("points.yaml", "points: [[1, 0]]\n"),
+                         some_dds()};
   EXPECT_EQ(robot::leader_options_of(parse(robot::add_leader_flags, robot::leader_args(o))), o);
   const robot::LeaderOptions plain;
-  EXPECT_EQ(robot::leader_options_of(parse(robot::add_leader_flags, robot::leader_args(plain))), plain);
+  EXPECT_EQ(robot::leader_options_of(parse(robot::add_leader_flags, robot::leader_args(plain))),
+            plain);
 }
 
 TEST(ChildArgs, AFollowersFlagsReadBackAsTheOptions) {
@@ -219,9 +230,12 @@ TEST(ChildArgs, AFollowersFlagsReadBackAsTheOptions) {
   o.rate = 50;
   o.impairment = {0.05, 0.01, 12.5, 7, true};
   o.dds = some_dds();
-  EXPECT_EQ(robot::follower_options_of(parse(robot::add_follower_flags, robot::follower_args(o))), o);
+  EXPECT_EQ(robot::follower_options_of(parse(robot::add_follower_flags, robot::follower_args(o))),
+            o);
   robot::FollowerOptions plain;  // no target, no rate, no impairment: none passed
-  EXPECT_EQ(robot::follower_options_of(parse(robot::add_follower_flags, robot::follower_args(plain))), plain);
+  EXPECT_EQ(
+      robot::follower_options_of(parse(robot::add_follower_flags, robot::follower_args(plain))),
+      plain);
 }
 
 TEST(ChildArgs, TheMonitorsFlagsReadBackAsTheOptions) {
@@ -229,7 +243,8 @@ TEST(ChildArgs, TheMonitorsFlagsReadBackAsTheOptions) {
   monitor::MonitorFlags parsed = parse(monitor::add_monitor_flags, monitor::monitor_args(o));
   EXPECT_EQ(monitor::monitor_options_of(parsed), o);
   monitor::MonitorOptions dashboard{false, false, "m.json", "", "r.mcap", {}};
-  EXPECT_EQ(monitor::monitor_options_of(parse(monitor::add_monitor_flags, monitor::monitor_args(dashboard))),
+  EXPECT_EQ(monitor::monitor_options_of(
+                parse(monitor::add_monitor_flags, monitor::monitor_args(dashboard))),
             dashboard);
 }
 
