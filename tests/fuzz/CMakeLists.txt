@@ -38,7 +38,8 @@ endif()
 # The code under test is compiled by clang++ with the fuzzer's instrumentation; the rest
 # links from the project's own static libraries (libstdc++ both ways).
 set(S ${PROJECT_SOURCE_DIR})
-set(fuzz_sources_launch_config ${S}/launch/launch_config.cpp ${S}/launch/expect.cpp ${S}/comm/transport.cpp)
+set(fuzz_sources_launch_config ${S}/launch/launch_config.cpp ${S}/launch/expect.cpp ${S}/launch/schema.cpp
+  ${S}/comm/transport.cpp)
 set(fuzz_sources_world_file ${S}/sim_world/world_file.cpp)
 set(fuzz_sources_waypoints ${S}/cli/convoy_flags.cpp)
 set(fuzz_sources_samples ${S}/guard/sample_guard.cpp ${PROJECT_BINARY_DIR}/idl/gen/twr.cxx)
