@@ -1,6 +1,7 @@
 #pragma once
 // What twr-convoy launches: one struct, read from a YAML file and overridden by flags.
-// The schema is in docs/launch.md; examples are in launch/*.yaml.
+// Its keys are the rows of launch/schema.cpp (docs/launch.md shows them); examples are in
+// launch/*.yaml.
 
 #include <optional>
 #include <string>
