@@ -1,11 +1,13 @@
 #pragma once
 // What twr-convoy launches: one struct, read from a YAML file and overridden by flags.
-// The schema is in docs/launch.md; examples are in launch/*.yaml.
+// Its keys are the rows of launch/schema.cpp (docs/launch.md shows them); examples are in
+// launch/*.yaml.
 
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "core/defaults.hpp"
 #include "launch/expect.hpp"
 
 namespace twr::launch {
@@ -45,7 +47,7 @@ struct LaunchConfig {
   std::string discovery = "auto";
   // World
   bool lockstep = false;
-  double rate_hz = 200.0;        ///< real time [Hz]
+  double rate_hz = core::kDefaultWorldRateHz;  ///< real time [Hz]
   double dt = 0.001;             ///< lockstep [s]
   double duration_s = 30.0;      ///< sim time [s]
   std::string scenario = "line"; ///< line | paper
