@@ -25,6 +25,7 @@
 #include "launch/launch_config.hpp"
 #include "launch/port_room.hpp"
 #include "launch/programs.hpp"
+#include "launch/runner.hpp"
 #include "launch/shm_cleanup.hpp"
 #include "launch/summary.hpp"
 #include "launch/supervisor.hpp"
@@ -181,6 +182,14 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
   const auto monitor_dds = dds_of(c, dds, "monitor");
   monitor.argv.insert(monitor.argv.end(), monitor_dds.begin(), monitor_dds.end());
   out.push_back(monitor);
+  // Children started elsewhere: the runner's command in front (docs/hosts.md).
+  const char* path = std::getenv("PATH");
+  for (ChildSpec& child : out) {
+    if (const auto r = twr::launch::runner_of(c, child.name)) {
+      const std::string program = fs::path(child.argv.front()).filename().string();
+      twr::launch::run_through(child, *r, program, path != nullptr ? path : "");
+    }
+  }
   return out;
 }
 
@@ -220,7 +229,24 @@ int run(const LaunchConfig& c, const Judging& judging) {
   if (const std::string warning = twr::launch::domain_warning(c.domain); !warning.empty()) {
     std::fprintf(stderr, "twr-convoy: warning: %s\n", warning.c_str());
   }
-  if (!c.force) check_domain_free(c);
+  // Children through runners: the launcher's own server is on its loopback, out of their
+  // reach; its domain probe sees its own network only (docs/hosts.md).
+  twr::launch::check_runner_discovery(c, twr::launch::plan_discovery(c, 0));
+  if (const std::string warning = twr::launch::runner_transport_warning(c); !warning.empty()) {
+    std::fprintf(stderr, "twr-convoy: warning: %s\n", warning.c_str());
+  }
+  const auto remote = twr::launch::children_through_runners(c);
+  if (!c.force && remote.size() == twr::launch::child_names(c).size()) {
+    std::printf("twr-convoy: every child starts through a runner: no domain check (the launcher's "
+                "network is none of theirs)\n");
+  } else if (!c.force) {
+    check_domain_free(c);
+    if (!remote.empty()) {
+      std::printf("twr-convoy: the domain check covered the launcher's own network only, not that of "
+                  "the %zu child(ren) started through a runner\n",
+                  remote.size());
+    }
+  }
   const fs::path dir = c.out_dir;
   fs::create_directories(dir);
   for (const char* stale :
@@ -245,7 +271,16 @@ int run(const LaunchConfig& c, const Judging& judging) {
     sup.start(twr::launch::discovery_server_child(port));
     twr::launch::wait_for_server(sup, port, 10'000, (dir / "logs/discovery-server.log").string());
   }
-  for (const auto& s : specs) sup.start(s);
+  for (const auto& s : specs) {
+    sup.start(s);
+    if (const auto r = twr::launch::runner_of(c, s.name)) {
+      std::string through;
+      for (const std::string& w : r->command) through += (through.empty() ? "" : " ") + w;
+      std::printf("twr-convoy: %s started through %s (pid %d)\n", s.name.c_str(), through.c_str(),
+                  static_cast<int>(sup.pid_of(s.name)));
+    }
+  }
+  std::fflush(stdout);
 
   const auto grace = std::chrono::milliseconds(static_cast<long>(c.grace_s * 1000));
   const auto started = std::chrono::steady_clock::now();

@@ -37,18 +37,22 @@ constexpr std::array<std::string_view, 5> kTransports{"loopback", "shm", "udp-lo
 constexpr int kMaxDomain = 232;  // Fast DDS's largest domain id on the default port mapping
 constexpr int kMaxFollowers = 250;  // as --followers; SIMPLE discovery reaches fewer (port_room.hpp)
 
-constexpr std::array<std::string_view, 13> kTopKeys{
+constexpr std::array<std::string_view, 14> kTopKeys{
     "domain",    "transport", "security", "discovery", "discovery_server", "world",
-    "leader",    "followers", "monitor",  "output",    "grace_s",          "force", "expect"};
+    "leader",    "followers", "monitor",  "output",    "grace_s",          "force", "expect",
+    "runner"};
 constexpr std::array<std::string_view, 3> kDiscoveries{"auto", "simple", "server"};
-constexpr std::array<std::string_view, 8> kWorldKeys{"mode",     "rate_hz",        "dt",   "duration_s",
-                                                     "scenario", "line_spacing_m", "args", "restart"};
-constexpr std::array<std::string_view, 6> kLeaderKeys{"profile", "speed", "radius", "waypoints", "args", "restart"};
-constexpr std::array<std::string_view, 6> kFollowersKeys{"count", "controller", "gap_s", "d0", "impairment", "list"};
-constexpr std::array<std::string_view, 9> kFollowerKeys{"id", "target",  "controller", "gap_s",     "d0",
-                                                        "rate_hz", "impairment", "args", "restart"};
+constexpr std::array<std::string_view, 9> kWorldKeys{"mode",     "rate_hz",        "dt",   "duration_s",
+                                                     "scenario", "line_spacing_m", "args", "restart", "runner"};
+constexpr std::array<std::string_view, 7> kLeaderKeys{"profile", "speed", "radius", "waypoints", "args", "restart",
+                                                      "runner"};
+constexpr std::array<std::string_view, 7> kFollowersKeys{"count", "controller", "gap_s", "d0", "impairment", "list",
+                                                         "runner"};
+constexpr std::array<std::string_view, 10> kFollowerKeys{"id", "target",  "controller", "gap_s",     "d0",
+                                                         "rate_hz", "impairment", "args", "restart", "runner"};
 constexpr std::array<std::string_view, 5> kImpairmentKeys{"delay_s", "jitter_s", "loss_pct", "seed", "compensate"};
-constexpr std::array<std::string_view, 1> kMonitorKeys{"dashboard"};
+constexpr std::array<std::string_view, 2> kMonitorKeys{"dashboard", "runner"};
+constexpr std::array<std::string_view, 2> kRunnerKeys{"command", "programs"};
 constexpr std::array<std::string_view, 2> kOutputKeys{"dir", "summary"};
 
 std::string join(Names names) {
@@ -257,6 +261,50 @@ class Reader {
     return choice(v, kRestarts) == "on-failure" ? Restart::kOnFailure : Restart::kNever;
   }
 
+  /// `runner:` (docs/hosts.md): the command words put before a child's argv ([ssh, -tt,
+  /// robot3]), or {command: [...], programs: DIR | PATH}, or `local` (none, over a default).
+  Runner runner(const Value& v) const {
+    Runner r;
+    r.field = v.field;
+    if (v.node.IsScalar() && v.node.Scalar() == "local") return r;
+    Value command = v;
+    if (v.node.IsMap()) {
+      const Section s = section(v, kRunnerKeys);
+      const Value* c = s.get("command");
+      if (!c) fail(v.mark, v.field + " needs a command (a list of strings: [ssh, -tt, robot3])");
+      if (const Value* p = s.get("programs")) {
+        r.programs = text(*p);
+        if (r.programs != "PATH" && r.programs.front() != '/') {
+          fail(p->mark, p->field + " must be an absolute directory on the other side, or PATH (got " +
+                            describe(p->node) + ")");
+        }
+      }
+      command = *c;
+    }
+    // The value as written ([], {host: a}), so that the message shows it.
+    const auto shown = [](const YAML::Node& n) {
+      if (!n.IsDefined() || n.IsNull() || n.IsScalar()) return describe(n);
+      YAML::Emitter e;
+      e << YAML::Flow << n;
+      return std::string(e.c_str());
+    };
+    if (!command.node.IsSequence() || command.node.size() == 0) {
+      fail(command.mark, command.field +
+                             " must be a non-empty list of strings: the command put before the child's "
+                             "program ([ssh, -tt, robot3], [ip, netns, exec, NAME]), or local (got " +
+                             shown(command.node) + ")");
+    }
+    for (std::size_t i = 0; i < command.node.size(); ++i) {
+      const YAML::Node e = command.node[i];
+      if (!e.IsScalar() || e.Scalar().empty()) {
+        fail(e.IsNull() ? command.mark : e.Mark(),
+             command.field + "[" + std::to_string(i) + "] must be a non-empty string (got " + shown(e) + ")");
+      }
+      r.command.push_back(e.Scalar());
+    }
+    return r;
+  }
+
   const std::string& file() const { return file_; }
 
  private:
@@ -348,6 +396,7 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
     }
     c.security = p.string();
   }
+  if (const Value* v = top.get("runner")) c.runner = r.runner(*v);
   if (const Value* v = top.get("discovery")) c.discovery = std::string(r.choice(*v, kDiscoveries));
   if (const Value* v = top.get("discovery_server")) {
     c.discovery_server = r.text(*v);
@@ -366,6 +415,7 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
     if (const Value* v = s.get("line_spacing_m")) c.line_spacing_m = r.positive(*v);
     if (const Value* v = s.get("args")) c.world_args = r.strings(*v);
     if (const Value* v = s.get("restart")) c.world_restart = r.restart(*v);
+    if (const Value* v = s.get("runner")) c.world_runner = r.runner(*v);
   }
 
   if (const Value* l = top.get("leader")) {
@@ -382,6 +432,7 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
     }
     if (const Value* v = s.get("args")) c.leader_args = r.strings(*v);
     if (const Value* v = s.get("restart")) c.leader_restart = r.restart(*v);
+    if (const Value* v = s.get("runner")) c.leader_runner = r.runner(*v);
   }
 
   if (const Value* f = top.get("followers")) {
@@ -390,6 +441,7 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
     if (const Value* v = s.get("gap_s")) c.gap_s = r.non_negative(*v);
     if (const Value* v = s.get("d0")) c.d0 = r.non_negative(*v);
     if (const Value* v = s.get("impairment")) c.impairment = r.impairment(*v, c.impairment);
+    if (const Value* v = s.get("runner")) c.followers_runner = r.runner(*v);
     const Value* count = s.get("count");
     if (count) c.followers = r.integer(*count, 1, kMaxFollowers, "in 1..250");
     if (const Value* list = s.get("list")) {
@@ -415,6 +467,7 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
         if (const Value* v = fs.get("impairment")) spec.impairment = r.impairment(*v, c.impairment);
         if (const Value* v = fs.get("args")) spec.extra_args = r.strings(*v);
         if (const Value* v = fs.get("restart")) spec.restart = r.restart(*v);
+        if (const Value* v = fs.get("runner")) spec.runner = r.runner(*v);
         specs.push_back(std::move(spec));
         marks.emplace_back(id->mark, target ? target->mark : entry.mark);
       }
@@ -435,6 +488,7 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
   if (const Value* m = top.get("monitor")) {
     const Section s = r.section(*m, kMonitorKeys);
     if (const Value* v = s.get("dashboard")) c.dashboard = r.boolean(*v);
+    if (const Value* v = s.get("runner")) c.monitor_runner = r.runner(*v);
   }
 
   if (const Value* o = top.get("output")) {

@@ -21,6 +21,17 @@ struct ImpairmentSpec {
   bool compensate = false;
 };
 
+/// How a child is started elsewhere (`runner:`, docs/hosts.md): command words put before the
+/// child's argv (["ssh", "-tt", "robot3"], ["ip", "netns", "exec", "ns3"]). An empty command
+/// (`runner: local`) starts the child as it is, overriding a default runner.
+struct Runner {
+  std::vector<std::string> command;
+  /// The program's directory on the other side; empty: the launcher's own path to it;
+  /// "PATH": the program's bare name, found by the other side's PATH.
+  std::string programs;
+  std::string field;  ///< the key that gave it ("followers.list[1].runner"), for messages
+};
+
 /// A follower of the chain; by default id i tracks i - 1 with the convoy's controller.
 struct FollowerSpec {
   int id = 1;
@@ -31,6 +42,7 @@ struct FollowerSpec {
   std::optional<ImpairmentSpec> impairment;  ///< default LaunchConfig's
   std::vector<std::string> extra_args;    ///< passed to twr-follower as they are
   Restart restart = Restart::kNever;
+  std::optional<Runner> runner;           ///< default followers' runner, else LaunchConfig's
 };
 
 struct LaunchConfig {
@@ -43,6 +55,7 @@ struct LaunchConfig {
   /// followers, else a Discovery Server the launcher starts), simple, or server. A
   /// discovery_server address overrides it (the user's own server).
   std::string discovery = "auto";
+  std::optional<Runner> runner;  ///< every child's runner (docs/hosts.md); none: started here
   // World
   bool lockstep = false;
   double rate_hz = 200.0;        ///< real time [Hz]
@@ -52,20 +65,24 @@ struct LaunchConfig {
   double line_spacing_m = 0.5;
   std::vector<std::string> world_args;
   Restart world_restart = Restart::kNever;
+  std::optional<Runner> world_runner;    ///< default: runner
   // Leader
   std::string profile = "circle";  ///< paper | circle | figure8 | stop-and-go | waypoints
   double speed = 1.0, radius = 3.0;
   std::string waypoints_file;
   std::vector<std::string> leader_args;
   Restart leader_restart = Restart::kNever;
+  std::optional<Runner> leader_runner;   ///< default: runner
   // Followers (all the same unless listed one by one)
   int followers = 3;
   std::string controller = "2c";
   double gap_s = 0.5, d0 = 0.5;  // core::Spacing{}'s
   ImpairmentSpec impairment;
   std::vector<FollowerSpec> follower_specs;  ///< empty: followers 1..N with the defaults
+  std::optional<Runner> followers_runner;    ///< default: runner
   // Monitor and output
   bool dashboard = false;
+  std::optional<Runner> monitor_runner;  ///< default: runner
   bool force = false;  ///< start even if another convoy is live on the domain or out_dir
                        ///< holds an earlier run (which is then overwritten)
   std::string out_dir = "out/convoy";

@@ -253,6 +253,7 @@ std::vector<std::string> Supervisor::crashed_while_stopping() const {
 
 const Exit& Supervisor::exit_of(const std::string& name) const { return children_.at(name)->exit; }
 int Supervisor::restarts_of(const std::string& name) const { return children_.at(name)->restarts; }
+pid_t Supervisor::pid_of(const std::string& name) const { return children_.at(name)->pid; }
 bool Supervisor::running(const std::string& name) const { return children_.at(name)->exit.running; }
 std::vector<std::string> Supervisor::names() const { return order_; }
 

@@ -57,6 +57,9 @@ class Supervisor {
 
   const Exit& exit_of(const std::string& name) const;
   int restarts_of(const std::string& name) const;
+  /// The child's process (its latest run's): the runner's own process for a child started
+  /// through a runner (ssh), the program after `ip netns exec` (which execs it).
+  pid_t pid_of(const std::string& name) const;
   bool running(const std::string& name) const;
   std::vector<std::string> names() const;
   /// True once any child (or any earlier run of a restarted one) ended by a signal.

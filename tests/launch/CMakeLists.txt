@@ -31,3 +31,8 @@ add_executable(twr_discovery_plan_test discovery_test.cpp)
 target_link_libraries(twr_discovery_plan_test PRIVATE twr_launch GTest::gmock_main)
 twr_warnings(twr_discovery_plan_test)
 twr_discover_tests(twr_discovery_plan_test LABELS "unit;launch" PROPERTIES TIMEOUT 60)
+# runner: in the launch file and the launcher's use of it (no DDS, no child process).
+add_executable(twr_runner_test runner_test.cpp)
+target_link_libraries(twr_runner_test PRIVATE twr_launch GTest::gmock_main)
+twr_warnings(twr_runner_test)
+twr_discover_tests(twr_runner_test LABELS "unit;launch" PROPERTIES TIMEOUT 60)

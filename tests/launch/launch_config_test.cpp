@@ -294,10 +294,10 @@ TEST(LaunchFile, NamesFileLineColumnAndAllowedValues) {
       // line 4, key at column 3
       {"domain: 1\nworld:\n  mode: realtime\n  rat_hz: 200\n",
        "4:3: unknown key 'rat_hz' in world (allowed: mode, rate_hz, dt, duration_s, scenario, line_spacing_m, "
-       "args, restart)"},
+       "args, restart, runner)"},
       {"domian: 3\n",
        "1:1: unknown key 'domian' at the top level (allowed: domain, transport, security, discovery, discovery_server, "
-       "world, leader, followers, monitor, output, grace_s, force, expect)"},
+       "world, leader, followers, monitor, output, grace_s, force, expect, runner)"},
       // "discovery_server: " is 18 characters
       {"discovery_server: 10.0.0.1\n", "1:19: discovery_server must be A.B.C.D:PORT (got '10.0.0.1')"},
       // "  mode: " is 8 characters: the value starts at column 9
@@ -350,7 +350,7 @@ TEST(LaunchFile, NamesFileLineColumnAndAllowedValues) {
       // Followers one by one. "    - {id: 1, " is 14 characters.
       {"followers:\n  list:\n    - {id: 1, gap: 1}\n",
        "3:15: unknown key 'gap' in followers.list[0] (allowed: id, target, controller, gap_s, d0, rate_hz, impairment, args, "
-       "restart)"},
+       "restart, runner)"},
       {"followers:\n  list:\n    - {target: 0}\n", "3:7: followers.list[0] needs an id"},
       {"followers:\n  list:\n    - {id: 0}\n", "3:12: followers.list[0].id must be an integer >= 1 (got 0)"},
       {"followers:\n  list:\n    - {id: 1, rate_hz: 0}\n",
