@@ -140,7 +140,9 @@ void Supervisor::pump(Child& c, bool flush) {
   }
   std::size_t start = 0;
   for (std::size_t nl; (nl = c.partial.find('\n', start)) != std::string::npos; start = nl + 1) {
-    const std::string line = c.partial.substr(start, nl - start);
+    // A line from a terminal (a child through `ssh -tt`) ends with \r\n: the \r goes.
+    const std::size_t end = nl > start && c.partial[nl - 1] == '\r' ? nl - 1 : nl;
+    const std::string line = c.partial.substr(start, end - start);
     std::fprintf(c.log.get(), "%s\n", line.c_str());
     if (echo_) std::printf("[%s] %s\n", c.spec.name.c_str(), line.c_str());
   }

@@ -95,6 +95,17 @@ TEST(Supervisor, AnUnterminatedLineIsWrittenInBoundedPieces) {
   EXPECT_LE(log.find('\n'), Supervisor::kMaxLine);             // in pieces
 }
 
+TEST(Supervisor, ATerminalsLineEndsAreWrittenAsPlainOnes) {
+  // A child through `ssh -tt` writes on a remote terminal, which ends its lines with \r\n.
+  const fs::path dir = fresh_dir("crlf");
+  Supervisor sup(dir.string(), false);
+  sup.start({"remote", {"/bin/sh", "-c", "printf 'one\\r\\ntwo\\r\\n\\rthree\\n'"}});
+  while (sup.running("remote")) sup.poll(20);
+  std::string log = read_all(dir / "remote.log");
+  log.erase(0, log.find('\n') + 1);  // the command line
+  EXPECT_EQ(log, "one\ntwo\n\rthree\n");  // only a \r that ends a line goes
+}
+
 const char* kHeader = "t,robot,target,x,y,psi,u,r,x_e,y_e,psi_e";
 
 TEST(Summary, WithoutTheMonitorsReportItSaysSo) {
