@@ -10,7 +10,7 @@ add_executable(twr-forger forger_main.cpp)
 target_link_libraries(twr-forger PRIVATE CLI11::CLI11)
 twr_warnings(twr-forger)
 
-add_executable(twr_integration_test bad_input_test.cpp cli_test.cpp fault_test.cpp hosts_test.cpp impairment_test.cpp
+add_executable(twr_integration_test bad_input_test.cpp cli_test.cpp fault_test.cpp hosts_test.cpp hosts_launch_test.cpp impairment_test.cpp
   launch_files_test.cpp launcher_test.cpp lockstep_test.cpp monitor_test.cpp process_group.cpp realtime_test.cpp
   secure_test.cpp capture_test.cpp forge_test.cpp world_rules_test.cpp
   discovery_test.cpp recording_test.cpp)
@@ -204,11 +204,19 @@ twr_integration_test_case(hosts.multicast AcrossHosts.ConvoyConvergesWithMultica
 twr_integration_test_case(hosts.discovery_server AcrossHosts.ConvoyConvergesThroughADiscoveryServer 155 90 realtime)
 twr_integration_test_case(hosts.failed_setup_leaves_nothing
   AcrossHosts.AFailedSetupRemovesWhatItMadeAndSkips 156 60)
-set(twr_hosts_tests hosts.multicast hosts.discovery_server hosts.failed_setup_leaves_nothing)
+# One launch file across the namespaces (runner: [ip, netns, exec, ...]); domains 186-187.
+# launch.bad_runner needs no root and starts nothing (a configuration error); it names
+# domain 186 only so that a launcher that wrongly started would stay on it.
+twr_integration_test_case(hosts.launch_runner LaunchAcrossHosts.OneLaunchFileRunsTheConvoyOnThreeHosts 186 180)
+twr_integration_test_case(launch.bad_runner LaunchRunner.* 186 60)
+twr_integration_test_case(hosts.launch_runner_sigterm
+  LaunchAcrossHosts.SigtermToTheLauncherStopsEveryRemoteChild 187 150 realtime)
+set(twr_hosts_tests hosts.multicast hosts.discovery_server hosts.failed_setup_leaves_nothing hosts.launch_runner
+  hosts.launch_runner_sigterm)
 set_tests_properties(${twr_hosts_tests} PROPERTIES
   SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" FIXTURES_REQUIRED twr_netns)
 add_test(NAME hosts.cleanup COMMAND sh -c
-  "for d in 154 155 156; do for h in a b c sw; do /usr/sbin/ip netns del twr$d-$h 2>/dev/null; done; done; true")
+  "for d in 154 155 156 186 187; do for h in a b c sw; do /usr/sbin/ip netns del twr$d-$h 2>/dev/null; done; done; true")
 set_tests_properties(hosts.cleanup PROPERTIES FIXTURES_CLEANUP twr_netns TIMEOUT 30 LABELS "integration")
 
 add_test(NAME cli.command_lines COMMAND twr_integration_test --gtest_filter=CommandLine.*)

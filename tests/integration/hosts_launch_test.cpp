@@ -1,0 +1,195 @@
+// One launch file for a convoy across hosts: twr-convoy starts every child through a
+// `runner:` ([ip, netns, exec, <namespace>]) on the namespaces of netns_rig.hpp: the world
+// and the monitor on host a (the file's default runner), the leader on b, the followers
+// on c, over UDP on each host's eth0 through a Fast DDS Discovery Server on a. The
+// launcher itself stays outside the three. Root only (GTEST_SKIP with the reason); the
+// namespaces are removed on every path (netns_rig.hpp, and the ctest fixture
+// hosts.cleanup). The bad-runner cases need neither root nor DDS: nothing starts.
+
+#include <signal.h>
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
+#include <string>
+#include <thread>
+
+#include "convoy_fixture.hpp"
+#include "netns_rig.hpp"
+
+namespace twr::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+// Not a ConvoyTest (as AcrossHosts): with UDP on eth0 no process maps shared memory.
+class LaunchAcrossHosts : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (geteuid() != 0) {
+      GTEST_SKIP() << skip_note("network namespaces need root (euid " + std::to_string(geteuid()) +
+                                ")");
+    }
+  }
+
+  // The launch file: world and monitor on a (the default runner), leader on b, followers
+  // on c; `world` is the world section's settings.
+  static std::filesystem::path write_file(const std::filesystem::path& dir, const Hosts& hosts,
+                                          const std::string& world) {
+    const auto runner = [&](const char* host) {
+      return "[" + std::string(kIp) + ", netns, exec, " + hosts.ns(host) + "]";
+    };
+    const auto path = dir / "hosts.yaml";
+    std::ofstream(path) << "domain: " << test_domain()
+                        << "\ntransport: udp:eth0\ndiscovery_server: " << Hosts::address(0)
+                        << ":11811\nrunner: " << runner("a") << "\nworld: {" << world
+                        << "}\nleader: {profile: circle, radius: 3, runner: " << runner("b")
+                        << "}\nfollowers: {count: 2, runner: " << runner("c") << "}\n";
+    return path;
+  }
+
+  // The pids twr-convoy reported for its children ("world started through ... (pid N)").
+  static std::map<std::string, int> reported_pids(const std::string& log) {
+    std::map<std::string, int> out;
+    const std::regex line("twr-convoy: ([a-z0-9-]+) started through [^\\n]* \\(pid ([0-9]+)\\)");
+    for (std::sregex_iterator it(log.begin(), log.end(), line), end; it != end; ++it) {
+      out[(*it)[1].str()] = std::stoi((*it)[2].str());
+    }
+    return out;
+  }
+
+  // The project's programs (argv[0] named twr-*) running in host `host`'s namespace.
+  static std::vector<std::string> programs_in(const Hosts& hosts, const std::string& host) {
+    std::vector<std::string> out;
+    std::istringstream pids(capture(std::string(kIp) + " netns pids " + hosts.ns(host)));
+    std::string pid;
+    while (pids >> pid) {
+      const std::string cmdline = read_file("/proc/" + pid + "/cmdline");
+      const std::string argv0 = cmdline.substr(0, cmdline.find('\0'));
+      const std::string name = std::filesystem::path(argv0).filename().string();
+      if (name.rfind("twr-", 0) == 0) out.push_back(pid + " " + name);
+    }
+    return out;
+  }
+};
+
+TEST_F(LaunchAcrossHosts, OneLaunchFileRunsTheConvoyOnThreeHosts) {
+  Hosts hosts;
+  if (!hosts.ok()) GTEST_SKIP() << skip_note("cannot create network namespaces: " + hosts.error());
+  const auto dir = test_dir("hosts_launch_runner");
+  ProcessGroup g(dir / "proc");
+  g.start("server", hosts.on("a", {TWR_DISCOVERY_SERVER_SCRIPT, Hosts::address(0), "11811"}));
+  const auto yaml = write_file(dir, hosts, "mode: lockstep, duration_s: 8, line_spacing_m: 2");
+  g.start("convoy", {TWR_CONVOY_BIN, "run", yaml.string(), "--out-dir", (dir / "out").string()});
+  ASSERT_TRUE(g.wait_for("convoy", 150s)) << g.report();
+  ASSERT_EQ(g.exit_code("convoy"), 0) << g.report();
+  const std::string out = g.log("convoy");
+  // The launcher's own network is none of the children's: no domain probe there.
+  EXPECT_NE(out.find("every child starts through a runner: no domain check"), std::string::npos)
+      << out;
+  const auto pids = reported_pids(out);
+  EXPECT_EQ(pids.size(), 5u) << out;
+  // Each child ran on its host: the runner in front of its command (its log's first line).
+  const std::map<std::string, std::string> host_of{
+      {"world", "a"}, {"monitor", "a"}, {"leader", "b"}, {"follower-1", "c"}, {"follower-2", "c"}};
+  for (const auto& [name, host] : host_of) {
+    const std::string log = read_file(dir / "out" / "logs" / (name + ".log"));
+    EXPECT_EQ(
+        log.rfind(
+            "twr-convoy: command: " + std::string(kIp) + " netns exec " + hosts.ns(host) + " /", 0),
+        0u)
+        << name << ": " << log.substr(0, 300);
+  }
+  for (int i = 0; i < 3; ++i) EXPECT_GT(hosts.rx_bytes(i), 10000) << "host " << Hosts::kNames[i];
+  const nlohmann::json j = nlohmann::json::parse(read_file(dir / "out" / "summary.json"));
+  EXPECT_EQ(j["steps"], 8001);
+  ASSERT_EQ(j["robots"].size(), 3u);
+  double latest = 0;  // from 2 m apart, the chain has something to converge from
+  for (const auto& r : j["robots"]) {
+    if (r["target"] == -1) continue;
+    SCOPED_TRACE(r.dump());
+    ASSERT_FALSE(r["converged_at_s"].is_null());
+    latest = std::max(latest, r["converged_at_s"].get<double>());
+  }
+  EXPECT_GT(latest, 0.5);
+}
+
+TEST_F(LaunchAcrossHosts, SigtermToTheLauncherStopsEveryRemoteChild) {
+  Hosts hosts;
+  if (!hosts.ok()) GTEST_SKIP() << skip_note("cannot create network namespaces: " + hosts.error());
+  const auto dir = test_dir("hosts_launch_sigterm");
+  ProcessGroup g(dir / "proc");
+  g.start("server", hosts.on("a", {TWR_DISCOVERY_SERVER_SCRIPT, Hosts::address(0), "11811"}));
+  const auto yaml = write_file(dir, hosts, "mode: realtime, rate_hz: 100, duration_s: 600");
+  g.start("convoy", {TWR_CONVOY_BIN, "run", yaml.string(), "--out-dir", (dir / "out").string()});
+  // Wait (bounded) until the world has recorded a second of sim time (100 steps of three
+  // robots), then SIGTERM the launcher only.
+  const auto rows = [&] {
+    const std::string csv = read_file(dir / "out" / "world.csv");
+    return std::count(csv.begin(), csv.end(), '\n');
+  };
+  const auto end = std::chrono::steady_clock::now() + 60s;
+  while (std::chrono::steady_clock::now() < end && rows() < 300) std::this_thread::sleep_for(100ms);
+  ASSERT_GE(rows(), 300) << g.report();
+  // Every child the launcher reported runs in its host's namespace.
+  const auto pids = reported_pids(g.log("convoy"));
+  ASSERT_EQ(pids.size(), 5u) << g.report();
+  std::set<int> in_hosts;
+  for (const char* h : Hosts::kNames) {
+    std::istringstream ns_pids(capture(std::string(kIp) + " netns pids " + hosts.ns(h)));
+    for (int pid = 0; ns_pids >> pid;) in_hosts.insert(pid);
+  }
+  for (const auto& [name, pid] : pids)
+    EXPECT_TRUE(in_hosts.count(pid)) << name << " (pid " << pid << ")";
+  EXPECT_EQ(programs_in(hosts, "c").size(), 2u);
+
+  g.signal("convoy", SIGTERM);
+  ASSERT_TRUE(g.wait_for("convoy", 60s)) << g.report();
+  EXPECT_EQ(g.exit_code("convoy"), 128 + SIGTERM) << g.report();
+  // None of the remote children is left: not by the launcher's pids, not in any host.
+  for (const auto& [name, pid] : pids) {
+    EXPECT_FALSE(std::filesystem::exists("/proc/" + std::to_string(pid) + "/cmdline") &&
+                 read_file("/proc/" + std::to_string(pid) + "/cmdline").find("twr-") !=
+                     std::string::npos)
+        << name << " (pid " << pid << ") still runs";
+  }
+  for (const char* h : Hosts::kNames) {
+    const auto left = programs_in(hosts, h);
+    EXPECT_TRUE(left.empty()) << "host " << h << " still runs " << left.front();
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir / "out" / "summary.json")) << g.report();
+}
+
+// A bad runner is a configuration error (exit 2) naming the field and the value; nothing
+// starts (no root needed).
+TEST(LaunchRunner, ABadRunnerExitsTwoNamingTheFieldAndTheValue) {
+  const auto dir = test_dir("hosts_launch_bad_runner");
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"followers: {count: 1, runner: []}\n",
+       "followers.runner must be a non-empty list of strings"},
+      {"followers: {count: 1, runner: []}\n", "(got [])"},
+      {"world:\n  runner: [ssh, {host: a}]\n",
+       ":2:17: world.runner[1] must be a non-empty string (got {host: a})"},
+      {"runner: [twr-no-such-runner, x]\n", "runner: twr-no-such-runner not found in PATH"},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const auto& [text, message] = cases[i];
+    SCOPED_TRACE(text);
+    const auto yaml = dir / ("bad" + std::to_string(i) + ".yaml");
+    std::ofstream(yaml) << text;
+    ProcessGroup g(dir / ("proc" + std::to_string(i)));
+    g.start("convoy", {TWR_CONVOY_BIN, "run", yaml.string(), "--domain", test_domain(), "--out-dir",
+                       (dir / ("out" + std::to_string(i))).string()});
+    ASSERT_TRUE(g.wait_all(30s)) << g.report();
+    EXPECT_EQ(g.exit_code("convoy"), 2) << g.report();
+    EXPECT_NE(g.log("convoy").find(message), std::string::npos) << g.log("convoy");
+    EXPECT_EQ(g.log("convoy").find("(pid "), std::string::npos)
+        << g.log("convoy");  // no child started
+  }
+}
+
+}  // namespace
+}  // namespace twr::test
