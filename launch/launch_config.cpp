@@ -218,6 +218,50 @@ class Reader {
     return base;
   }
 
+  /// `runner:` (docs/hosts.md): the command words put before a child's argv ([ssh, -tt,
+  /// robot3]), or {command: [...], programs: DIR | PATH}, or `local` (none, over a default).
+  Runner runner(const Value& v) const {
+    Runner r;
+    r.field = v.field;
+    if (v.node.IsScalar() && v.node.Scalar() == "local") return r;
+    Value command = v;
+    if (v.node.IsMap()) {
+      const Section s = section(v, "runner");
+      const Value* c = s.get("command");
+      if (!c) fail(v.mark, v.field + " needs a command (a list of strings: [ssh, -tt, robot3])");
+      if (const Value* p = s.get("programs")) {
+        r.programs = text(*p, schema_key("runner.programs"));
+        if (r.programs != "PATH" && r.programs.front() != '/') {
+          fail(p->mark, p->field + " must be an absolute directory on the other side, or PATH (got " +
+                            describe(p->node) + ")");
+        }
+      }
+      command = *c;
+    }
+    // The value as written ([], {host: a}), so that the message shows it.
+    const auto shown = [](const YAML::Node& n) {
+      if (!n.IsDefined() || n.IsNull() || n.IsScalar()) return describe(n);
+      YAML::Emitter e;
+      e << YAML::Flow << n;
+      return std::string(e.c_str());
+    };
+    if (!command.node.IsSequence() || command.node.size() == 0) {
+      fail(command.mark, command.field +
+                             " must be a non-empty list of strings: the command put before the child's "
+                             "program ([ssh, -tt, robot3], [ip, netns, exec, NAME]), or local (got " +
+                             shown(command.node) + ")");
+    }
+    for (std::size_t i = 0; i < command.node.size(); ++i) {
+      const YAML::Node e = command.node[i];
+      if (!e.IsScalar() || e.Scalar().empty()) {
+        fail(e.IsNull() ? command.mark : e.Mark(),
+             command.field + "[" + std::to_string(i) + "] must be a non-empty string (got " + shown(e) + ")");
+      }
+      r.command.push_back(e.Scalar());
+    }
+    return r;
+  }
+
   const std::string& file() const { return file_; }
 
  private:
@@ -303,15 +347,19 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
     c.security = p.string();
   }
 
+  if (const Value* v = top.get("runner")) c.runner = r.runner(*v);
+
   if (const Value* w = top.get("world")) {
     const Section s = r.section(*w, "world");
     r.fields(s, "world", c);
+    if (const Value* v = s.get("runner")) c.world_runner = r.runner(*v);
     if (const Value* v = s.get("mode")) c.lockstep = r.text(*v, schema_key("world.mode")) == "lockstep";
   }
 
   if (const Value* l = top.get("leader")) {
     const Section s = r.section(*l, "leader");
     r.fields(s, "leader", c);
+    if (const Value* v = s.get("runner")) c.leader_runner = r.runner(*v);
     if (const Value* v = s.get("waypoints")) {
       // Relative to the launch file, so a file and its points travel together.
       std::filesystem::path p = r.text(*v, schema_key("leader.waypoints"));
@@ -324,6 +372,7 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
   if (const Value* f = top.get("followers")) {
     const Section s = r.section(*f, "followers");
     r.fields(s, "followers", c);
+    if (const Value* v = s.get("runner")) c.followers_runner = r.runner(*v);
     if (const Value* v = s.get("impairment")) c.impairment = r.impairment(*v, c.impairment);
     const Value* count = s.get("count");
     if (count) c.followers = r.integer(*count, schema_key("followers.count"));
@@ -353,6 +402,7 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
         if (const Value* v = fs.get("impairment")) spec.impairment = r.impairment(*v, c.impairment);
         if (const Value* v = fs.get("args")) spec.extra_args = r.strings(*v, key("args"));
         if (const Value* v = fs.get("restart")) spec.restart = r.restart(*v, key("restart"));
+        if (const Value* v = fs.get("runner")) spec.runner = r.runner(*v);
         specs.push_back(std::move(spec));
         marks.emplace_back(id->mark, target ? target->mark : entry.mark);
       }
@@ -370,7 +420,11 @@ LaunchConfig read_launch_file(const std::string& path, LaunchConfig c) {
     }
   }
 
-  if (const Value* m = top.get("monitor")) r.fields(r.section(*m, "monitor"), "monitor", c);
+  if (const Value* m = top.get("monitor")) {
+    const Section s = r.section(*m, "monitor");
+    r.fields(s, "monitor", c);
+    if (const Value* v = s.get("runner")) c.monitor_runner = r.runner(*v);
+  }
   if (const Value* o = top.get("output")) r.fields(r.section(*o, "output"), "output", c);
   if (const Value* v = top.get("expect")) {
     std::vector<Expectation> e = read_expectations(v->node, path);

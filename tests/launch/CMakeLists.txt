@@ -44,3 +44,8 @@ add_test(NAME launcher.schema_matches_docs
   COMMAND ${CMAKE_COMMAND} -DCONVOY=$<TARGET_FILE:twr-convoy> -DDOC=${PROJECT_SOURCE_DIR}/docs/launch.md
           -P ${CMAKE_CURRENT_SOURCE_DIR}/schema_doc.cmake)
 set_tests_properties(launcher.schema_matches_docs PROPERTIES TIMEOUT 30 LABELS "unit;launch")
+# runner: in the launch file and the launcher's use of it (no DDS, no child process).
+add_executable(twr_runner_test runner_test.cpp)
+target_link_libraries(twr_runner_test PRIVATE twr_launch GTest::gmock_main)
+twr_warnings(twr_runner_test)
+twr_discover_tests(twr_runner_test LABELS "unit;launch" PROPERTIES TIMEOUT 60)
