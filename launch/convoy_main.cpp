@@ -245,7 +245,21 @@ int run(const LaunchConfig& c, const Judging& judging) {
   twr::cli::install_shutdown_handlers();
   const twr::launch::DiscoveryPlan discovery =
       twr::launch::plan_discovery(c, c.discovery_server.empty() ? twr::launch::free_udp_port() : 0);
-  const auto specs = children(c, dir, discovery.server);
+  // A large convoy: its data over UDP, and the world ahead of the followers (discovery.hpp).
+  LaunchConfig sized = c;
+  if (!discovery.transport.empty()) {
+    sized.transport = discovery.transport;
+    std::printf("twr-convoy: transport %s\n", discovery.transport_why.c_str());
+  }
+  auto specs = children(sized, dir, discovery.server);
+  if (discovery.nice != 0) {
+    for (auto& s : specs) {
+      if (s.name == "world") s.nice = discovery.nice;
+    }
+    std::printf("twr-convoy: the world and the Discovery Server run at niceness %d, ahead of the "
+                "followers\n",
+                discovery.nice);
+  }
   const auto shm_before = twr::launch::fastdds_shm_entries();
   std::printf("twr-convoy: %zu processes on domain %d (%s, %s); logs in %s\n", specs.size(),
               c.domain, c.lockstep ? "lockstep" : "real time", c.source.c_str(),
@@ -257,7 +271,7 @@ int run(const LaunchConfig& c, const Judging& judging) {
   const auto launched = std::chrono::steady_clock::now();
   if (discovery.start_server) {
     const int port = std::stoi(discovery.server.substr(discovery.server.find(':') + 1));
-    sup.start(twr::launch::discovery_server_child(port));
+    sup.start(twr::launch::discovery_server_child(port, discovery.nice));
     twr::launch::wait_for_server(sup, port, 10'000, (dir / "logs/discovery-server.log").string());
   }
   for (const auto& s : specs) {

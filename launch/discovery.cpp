@@ -18,16 +18,32 @@ namespace twr::launch {
 DiscoveryPlan plan_discovery(const LaunchConfig& c, int free_port) {
   const std::size_t n = followers_of(c).size();
   const std::string count = std::to_string(n) + " follower" + (n == 1 ? "" : "s");
+  DiscoveryPlan p;
+  if (c.transport == "loopback" && n > kSharedMemoryMaxFollowers) {
+    p.transport = "udp-loopback";
+    p.transport_why = "udp-loopback instead of loopback: " + count + ", more than the " +
+                      std::to_string(kSharedMemoryMaxFollowers) +
+                      " whose data goes by shared memory (give transport: shm to keep it)";
+  }
   if (!c.discovery_server.empty()) {
-    return {false, c.discovery_server, "the Discovery Server at " + c.discovery_server};
+    p.server = c.discovery_server;
+    p.why = "the Discovery Server at " + c.discovery_server;
+    return p;
   }
   const bool server = c.discovery == "server" || (c.discovery == "auto" && n > kSimpleDiscoveryMaxFollowers);
   if (!server) {
-    return {false, "", "SIMPLE discovery (" + count + (c.discovery == "auto" ? ", up to " + std::to_string(kSimpleDiscoveryMaxFollowers) + " under auto" : "") + ")"};
+    p.why = "SIMPLE discovery (" + count +
+            (c.discovery == "auto" ? ", up to " + std::to_string(kSimpleDiscoveryMaxFollowers) + " under auto" : "") +
+            ")";
+    return p;
   }
-  const std::string at = "127.0.0.1:" + std::to_string(free_port);
-  return {true, at, "a Discovery Server of its own at " + at + " (" + count +
-                        (c.discovery == "auto" ? ", more than " + std::to_string(kSimpleDiscoveryMaxFollowers) + " under auto" : "") + ")"};
+  p.start_server = true;
+  p.server = "127.0.0.1:" + std::to_string(free_port);
+  p.why = "a Discovery Server of its own at " + p.server + " (" + count +
+          (c.discovery == "auto" ? ", more than " + std::to_string(kSimpleDiscoveryMaxFollowers) + " under auto" : "") +
+          ")";
+  if (n > kSimpleDiscoveryMaxFollowers) p.nice = kLargeConvoyNice;
+  return p;
 }
 
 int free_udp_port() {
@@ -62,11 +78,13 @@ bool udp_port_bound(const std::string& table, int port) {
   return false;
 }
 
-ChildSpec discovery_server_child(int port) {
-  return {"discovery-server",
-          {find_program("twr-discovery-server", TWR_DISCOVERY_SERVER_SCRIPT), "127.0.0.1", std::to_string(port)},
-          Restart::kNever,
-          false};
+ChildSpec discovery_server_child(int port, int nice) {
+  ChildSpec s{"discovery-server",
+              {find_program("twr-discovery-server", TWR_DISCOVERY_SERVER_SCRIPT), "127.0.0.1", std::to_string(port)},
+              Restart::kNever,
+              false};
+  s.nice = nice;
+  return s;
 }
 
 void wait_for_server(Supervisor& sup, int port, int timeout_ms, const std::string& log) {

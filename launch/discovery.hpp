@@ -17,10 +17,27 @@ namespace twr::launch {
 /// The largest convoy that discovers by SIMPLE discovery under `discovery: auto`.
 inline constexpr std::size_t kSimpleDiscoveryMaxFollowers = 40;
 
+/// The largest convoy whose user data goes by shared memory under the default transport
+/// (loopback): above it the launcher switches the convoy to udp-loopback. With 250
+/// followers on 2 cores, Fast DDS's shared-memory locks timed out while the host was
+/// saturated ("Interprocess mutex timeout"), and the world aborted; over UDP the same
+/// convoy ran (docs/scale.md, `twr-bench scale --followers 250 --lockstep`).
+inline constexpr std::size_t kSharedMemoryMaxFollowers = 100;
+
+/// The niceness of the world and of the launcher's own Discovery Server in a convoy that
+/// needs the server: both do work in proportion to the chain, and with an equal share of
+/// a saturated host discovery did not finish (docs/scale.md). Needs CAP_SYS_NICE; without
+/// it they run at the launcher's priority and their logs say so.
+inline constexpr int kLargeConvoyNice = -10;
+
 struct DiscoveryPlan {
   bool start_server = false;  ///< the launcher starts (and stops) a server of its own
   std::string server;         ///< "IP:PORT" every child discovers through; empty: SIMPLE
   std::string why;            ///< said at start: "SIMPLE discovery (3 followers)"
+  /// The transport the children use instead of the configured one (empty: as configured),
+  /// and why.
+  std::string transport, transport_why;
+  int nice = 0;  ///< the world's and the launcher's server's niceness (0: as the launcher)
 };
 
 /// The plan for `c` (c.discovery: auto | simple | server; c.discovery_server: a user's
@@ -34,8 +51,8 @@ int free_udp_port();
 /// Whether /proc/net/udp's text `table` lists a socket bound to 127.0.0.1:`port`.
 bool udp_port_bound(const std::string& table, int port);
 
-/// The child that runs the launcher's own server on 127.0.0.1:`port`.
-ChildSpec discovery_server_child(int port);
+/// The child that runs the launcher's own server on 127.0.0.1:`port`, at niceness `nice`.
+ChildSpec discovery_server_child(int port, int nice = 0);
 
 /// Waits until the server child binds its port (output pumped through `sup`), for at most
 /// `timeout_ms`. Throws std::runtime_error when it exits or never binds, naming its log.

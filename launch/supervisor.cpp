@@ -4,6 +4,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -77,6 +78,9 @@ void Supervisor::spawn(Child& c) {
   args.push_back(nullptr);
   const pid_t parent = getpid();
   const bool capture = !c.spec.terminal;
+  // Written by the child (no allocation after fork) when its niceness cannot be set.
+  const std::string nice_refused = "twr-convoy: " + c.spec.name + ": niceness " + std::to_string(c.spec.nice) +
+                                   " not set (it needs CAP_SYS_NICE); running at the launcher's\n";
   const int out_fd = fds[1];
   const pid_t pid = fork();
   if (pid == 0) {
@@ -92,6 +96,9 @@ void Supervisor::spawn(Child& c) {
       dup2(out_fd, 2);
       const int null = open("/dev/null", O_RDONLY);
       if (null >= 0) dup2(null, 0);
+    }
+    if (c.spec.nice != 0 && setpriority(PRIO_PROCESS, 0, c.spec.nice) != 0) {
+      [[maybe_unused]] const ssize_t n = write(2, nice_refused.data(), nice_refused.size());
     }
     execve(args[0], args.data(), environ);
     const int e = errno;

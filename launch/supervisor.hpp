@@ -24,6 +24,10 @@ struct ChildSpec {
   std::vector<std::string> argv;  ///< argv[0] is the program's path
   Restart restart = Restart::kNever;
   bool terminal = false;          ///< keeps our terminal (the dashboard); no capture
+  /// Its niceness, set before exec so that every thread inherits it (0: the launcher's).
+  /// A niceness it may not take (below the launcher's without CAP_SYS_NICE) is reported
+  /// on its output, and it runs at the launcher's.
+  int nice = 0;
 };
 
 /// How a child ended.

@@ -37,6 +37,30 @@ TEST(DiscoveryPlan, AnExplicitModeOrAUsersServerWins) {
   EXPECT_EQ(p.server, "10.1.2.3:11811");
 }
 
+TEST(DiscoveryPlan, ALargeConvoyGoesOverUdpWithTheWorldAhead) {
+  LaunchConfig c;
+  c.followers = static_cast<int>(kSharedMemoryMaxFollowers);
+  DiscoveryPlan p = plan_discovery(c, 40000);
+  EXPECT_EQ(p.transport, "");  // 100 followers keep shared memory
+  EXPECT_EQ(p.nice, kLargeConvoyNice);  // but need the server, and the world ahead
+  c.followers += 1;
+  p = plan_discovery(c, 40000);
+  EXPECT_EQ(p.transport, "udp-loopback");
+  EXPECT_THAT(p.transport_why, HasSubstr("101 followers, more than the 100"));
+  c.transport = "shm";  // given: kept
+  EXPECT_EQ(plan_discovery(c, 40000).transport, "");
+  c.transport = "loopback";
+  c.followers = static_cast<int>(kSimpleDiscoveryMaxFollowers);
+  EXPECT_EQ(plan_discovery(c, 40000).nice, 0);  // SIMPLE: every process at the launcher's
+  c.discovery = "server";
+  EXPECT_EQ(plan_discovery(c, 40000).nice, 0);  // a small convoy through a server
+  c.followers = 200;
+  c.discovery_server = "10.1.2.3:11811";  // a user's server: not the launcher's to nice
+  p = plan_discovery(c, 40000);
+  EXPECT_EQ(p.nice, 0);
+  EXPECT_EQ(p.transport, "udp-loopback");
+}
+
 TEST(DiscoveryPlan, AServerOverSharedMemoryOnlyIsRefused) {
   LaunchConfig c;
   c.transport = "shm";

@@ -272,7 +272,7 @@ TEST(LaunchFile, NamesFileLineColumnAndAllowedValues) {
        "args, restart, runner)"},
       {"domian: 3\n",
        "1:1: unknown key 'domian' at the top level (allowed: domain, transport, security, discovery, discovery_server, "
-       "world, leader, followers, monitor, output, grace_s, force, expect, runner)"},
+       "runner, world, leader, followers, monitor, output, grace_s, force, expect)"},
       // "discovery_server: " is 18 characters
       {"discovery_server: 10.0.0.1\n", "1:19: discovery_server must be A.B.C.D:PORT (got '10.0.0.1')"},
       // "  mode: " is 8 characters: the value starts at column 9

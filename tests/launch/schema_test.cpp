@@ -108,7 +108,7 @@ TEST(LaunchSchema, PathsAreUniqueAndEachMapIsARow) {
   }
   EXPECT_EQ(keys_of("world"),
             (std::vector<std::string_view>{"mode", "rate_hz", "dt", "duration_s", "scenario",
-                                           "line_spacing_m", "args", "restart"}));
+                                           "line_spacing_m", "args", "restart", "runner"}));
 }
 
 TEST(LaunchSchema, AValueJustOutsideARangeIsRefusedNamingTheKey) {

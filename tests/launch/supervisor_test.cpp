@@ -5,6 +5,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -43,6 +45,34 @@ bool wait_for_line(Supervisor& sup, const fs::path& log, const std::string& need
     if (read_all(log).find(needle) != std::string::npos) return true;
   }
   return false;
+}
+
+TEST(Supervisor, AChildRunsAtItsNicenessAndSaysWhenItCannot) {
+  const fs::path dir = fresh_dir("nice");
+  Supervisor sup(dir.string(), false);
+  // The child prints its niceness + 100 (text its command line, which heads the log, lacks).
+  const std::vector<std::string> shell{"/bin/sh", "-c", "n=$(nice); echo \"niceness $((n + 100))\""};
+  const auto printed = [](int nice) { return "niceness " + std::to_string(nice + 100); };
+  const int base = getpriority(PRIO_PROCESS, 0);
+  ChildSpec lower{"lower", shell};
+  lower.nice = std::min(base + 5, 19);  // a lower priority needs no privilege
+  sup.start(lower);
+  ASSERT_TRUE(wait_for_line(sup, dir / "lower.log", printed(lower.nice))) << read_all(dir / "lower.log");
+  EXPECT_THAT(read_all(dir / "lower.log"), ::testing::Not(HasSubstr("not set")));
+  // A higher priority needs CAP_SYS_NICE (or RLIMIT_NICE): without it the child says so
+  // and runs at the launcher's.
+  rlimit limit{0, 0};
+  const bool unprivileged = geteuid() != 0 && getrlimit(RLIMIT_NICE, &limit) == 0 && limit.rlim_cur == 0;
+  ChildSpec higher{"higher", shell};
+  higher.nice = -10;
+  sup.start(higher);
+  if (unprivileged) {
+    ASSERT_TRUE(wait_for_line(sup, dir / "higher.log", printed(base))) << read_all(dir / "higher.log");
+    EXPECT_THAT(read_all(dir / "higher.log"), HasSubstr("higher: niceness -10 not set (it needs CAP_SYS_NICE)"));
+  } else if (geteuid() == 0) {
+    EXPECT_TRUE(wait_for_line(sup, dir / "higher.log", printed(-10))) << read_all(dir / "higher.log");
+  }
+  sup.stop_all(2000ms);
 }
 
 TEST(Supervisor, AChildThatCrashesWhileStoppingIsNamedWithItsSignal) {
