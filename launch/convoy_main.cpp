@@ -140,9 +140,14 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
   world.monitors = 1;
   world.record = (dir / "world.csv").string();
   world.dds = dds_of(c, dds, "world");
+  const twr::launch::ConvoyWaits waits = twr::launch::convoy_waits(followers.size());
+  world.start_timeout = waits.start_s;
+  world.silence_timeout = waits.silence_s;
   out.push_back({"world", argv_of(sim_bin, twr::sim::sim_args(world), c.world_args), c.world_restart, false});
 
-  twr::robot::LeaderOptions leader{c.profile, c.speed, c.radius, c.waypoints_file, dds_of(c, dds, "leader")};
+  const twr::robot::WaitOptions robot_waits{waits.start_s, waits.silence_s};
+  twr::robot::LeaderOptions leader{c.profile, c.speed, c.radius, c.waypoints_file, dds_of(c, dds, "leader"),
+                                   robot_waits};
   out.push_back(
       {"leader", argv_of(leader_bin, twr::robot::leader_args(leader), c.leader_args), c.leader_restart, false});
 
@@ -158,6 +163,7 @@ std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::pa
     const twr::launch::ImpairmentSpec& imp = f.impairment.value_or(c.impairment);
     o.impairment = {imp.delay_s, imp.jitter_s, imp.loss_pct, static_cast<std::uint64_t>(imp.seed), imp.compensate};
     o.dds = dds_of(c, dds, name);
+    o.wait = robot_waits;
     out.push_back({name, argv_of(follower_bin, twr::robot::follower_args(o), f.extra_args), f.restart, false});
   }
 

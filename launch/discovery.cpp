@@ -5,6 +5,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -44,6 +45,11 @@ DiscoveryPlan plan_discovery(const LaunchConfig& c, int free_port) {
           ")";
   if (n > kSimpleDiscoveryMaxFollowers) p.nice = kLargeConvoyNice;
   return p;
+}
+
+ConvoyWaits convoy_waits(std::size_t followers) {
+  const double n = static_cast<double>(followers);
+  return {std::max(60.0, 0.6 * n), std::max(5.0, 0.1 * n)};
 }
 
 int free_udp_port() {

@@ -30,6 +30,15 @@ inline constexpr std::size_t kSharedMemoryMaxFollowers = 100;
 /// it they run at the launcher's priority and their logs say so.
 inline constexpr int kLargeConvoyNice = -10;
 
+/// Every process's wait for its first sample, and the lockstep wait for an answer, in a
+/// convoy of `followers`: at least the defaults (60 s, 5 s), and 0.6 s and 0.1 s per
+/// follower (with 250 followers on two cores, discovery took 31 s and one lockstep step
+/// over UDP more than 5 s: docs/scale.md).
+struct ConvoyWaits {
+  double start_s = 60.0, silence_s = 5.0;
+};
+ConvoyWaits convoy_waits(std::size_t followers);
+
 struct DiscoveryPlan {
   bool start_server = false;  ///< the launcher starts (and stops) a server of its own
   std::string server;         ///< "IP:PORT" every child discovers through; empty: SIMPLE

@@ -13,11 +13,24 @@ void add_leader_flags(CLI::App& app, LeaderFlags& f) {
   cli::add_profile_flags(app, f.profile);
 }
 
+namespace {
+
+void add_wait_args(std::vector<std::string>& a, const WaitOptions& w) {
+  const WaitOptions defaults;
+  if (w.start_s != defaults.start_s) a.insert(a.end(), {"--start-timeout", cli::exact_text(w.start_s)});
+  if (w.silence_s != defaults.silence_s) a.insert(a.end(), {"--silence-timeout", cli::exact_text(w.silence_s)});
+}
+
+WaitOptions wait_options_of(const NodeFlags& f) { return {f.start_timeout_s, f.silence_timeout_s}; }
+
+}  // namespace
+
 std::vector<std::string> leader_args(const LeaderOptions& o) {
   std::vector<std::string> a{"--profile", o.profile,
                              "--speed",   cli::exact_text(o.speed),
                              "--radius",  cli::exact_text(o.radius)};
   if (!o.waypoints_file.empty()) a.insert(a.end(), {"--waypoints", o.waypoints_file});
+  add_wait_args(a, o.wait);
   const std::vector<std::string> dds = cli::dds_args(o.dds);
   a.insert(a.end(), dds.begin(), dds.end());
   return a;
@@ -25,7 +38,7 @@ std::vector<std::string> leader_args(const LeaderOptions& o) {
 
 LeaderOptions leader_options_of(const LeaderFlags& f) {
   return {f.profile.profile, f.profile.speed, f.profile.radius, f.profile.waypoints_file,
-          f.node.dds};
+          f.node.dds, wait_options_of(f.node)};
 }
 
 void add_follower_flags(CLI::App& app, FollowerFlags& f) {
@@ -54,6 +67,7 @@ std::vector<std::string> follower_args(const FollowerOptions& o) {
               "--loss", cli::exact_text(i.loss_pct), "--impair-seed", std::to_string(i.seed)});
     if (i.compensate) a.push_back("--compensate");
   }
+  add_wait_args(a, o.wait);
   const std::vector<std::string> dds = cli::dds_args(o.dds);
   a.insert(a.end(), dds.begin(), dds.end());
   return a;
@@ -69,6 +83,7 @@ FollowerOptions follower_options_of(const FollowerFlags& f) {
   o.rate = f.node.loop.rate;
   o.impairment = f.impairment;
   o.dds = f.node.dds;
+  o.wait = wait_options_of(f.node);
   return o;
 }
 

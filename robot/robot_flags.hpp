@@ -15,6 +15,14 @@
 
 namespace twr::robot {
 
+/// How long a robot waits for the world's first state, and for the next one, before it
+/// gives up (exit) or holds: --start-timeout and --silence-timeout (NodeFlags' defaults).
+struct WaitOptions {
+  double start_s = NodeFlags{}.start_timeout_s;
+  double silence_s = NodeFlags{}.silence_timeout_s;
+  bool operator==(const WaitOptions&) const = default;
+};
+
 /// Every twr-leader flag, as parsed.
 struct LeaderFlags {
   NodeFlags node;
@@ -30,6 +38,7 @@ struct LeaderOptions {
   double speed = 1.0, radius = 3.0;
   std::string waypoints_file;  ///< empty: none
   cli::DdsFlags dds;
+  WaitOptions wait{};  ///< passed only where it differs from the defaults
   bool operator==(const LeaderOptions&) const = default;
 };
 /// twr-leader's argv for `o` (without the program).
@@ -58,6 +67,7 @@ struct FollowerOptions {
   double rate = 0.0;  ///< [Hz]; 0: answer every state
   cli::ImpairmentFlags impairment;
   cli::DdsFlags dds;
+  WaitOptions wait{};  ///< passed only where it differs from the defaults
   bool operator==(const FollowerOptions&) const = default;
 };
 /// twr-follower's argv for `o` (without the program); the impairment flags only when

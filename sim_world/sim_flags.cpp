@@ -114,6 +114,11 @@ std::vector<std::string> sim_args(const SimOptions& o) {
   if (o.duration) a.insert(a.end(), {"--duration", cli::exact_text(*o.duration)});
   a.insert(a.end(), {"--monitors", std::to_string(o.monitors)});
   if (!o.record.empty()) a.insert(a.end(), {"--record", o.record});
+  const SimFlags defaults;
+  if (o.start_timeout != defaults.start_timeout)
+    a.insert(a.end(), {"--start-timeout", cli::exact_text(o.start_timeout)});
+  if (o.silence_timeout != defaults.silence_timeout)
+    a.insert(a.end(), {"--silence-timeout", cli::exact_text(o.silence_timeout)});
   const std::vector<std::string> dds = cli::dds_args(o.dds);
   a.insert(a.end(), dds.begin(), dds.end());
   return a;
@@ -131,6 +136,8 @@ SimOptions sim_options_of(const SimFlags& f) {
   o.monitors = f.monitors;
   o.record = f.record;
   o.dds = f.dds;
+  o.start_timeout = f.start_timeout;
+  o.silence_timeout = f.silence_timeout;
   return o;
 }
 

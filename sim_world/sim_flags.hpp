@@ -69,6 +69,9 @@ struct SimOptions {
   int monitors = 0;
   std::string record;  ///< empty: none
   cli::DdsFlags dds;
+  /// --start-timeout and --silence-timeout, passed only where they differ from SimFlags'.
+  double start_timeout = SimFlags{}.start_timeout;
+  double silence_timeout = SimFlags{}.silence_timeout;
   bool operator==(const SimOptions&) const = default;
 };
 

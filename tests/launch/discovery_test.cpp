@@ -61,6 +61,13 @@ TEST(DiscoveryPlan, ALargeConvoyGoesOverUdpWithTheWorldAhead) {
   EXPECT_EQ(p.transport, "udp-loopback");
 }
 
+TEST(ConvoyWaits, TheDefaultsForASmallConvoyThenGrowingWithTheChain) {
+  EXPECT_EQ(convoy_waits(3).start_s, 60.0);
+  EXPECT_EQ(convoy_waits(50).silence_s, 5.0);
+  EXPECT_EQ(convoy_waits(250).start_s, 150.0);
+  EXPECT_EQ(convoy_waits(250).silence_s, 25.0);
+}
+
 TEST(DiscoveryPlan, AServerOverSharedMemoryOnlyIsRefused) {
   LaunchConfig c;
   c.transport = "shm";

@@ -203,6 +203,8 @@ TEST(ChildArgs, TheWorldsFlagsReadBackAsTheOptions) {
   realtime.monitors = 1;
   realtime.record = "out/world.csv";
   realtime.dds = some_dds();
+  realtime.start_timeout = 150.0;  // a large convoy's (launch/discovery.hpp)
+  realtime.silence_timeout = 25.0;
   EXPECT_EQ(sim::sim_options_of(parse(sim::add_sim_flags, sim::sim_args(realtime))), realtime);
   sim::SimOptions lockstep;
   lockstep.lockstep = true;
@@ -213,7 +215,7 @@ TEST(ChildArgs, TheWorldsFlagsReadBackAsTheOptions) {
 
 TEST(ChildArgs, TheLeadersFlagsReadBackAsTheOptions) {
   robot::LeaderOptions o{"waypoints", 0.8, -2.5, write_temp("points.yaml", "points: [[1, 0]]\n"),
-                         some_dds()};
+                         some_dds(), {150.0, 25.0}};
   EXPECT_EQ(robot::leader_options_of(parse(robot::add_leader_flags, robot::leader_args(o))), o);
   const robot::LeaderOptions plain;
   EXPECT_EQ(robot::leader_options_of(parse(robot::add_leader_flags, robot::leader_args(plain))),
@@ -230,6 +232,7 @@ TEST(ChildArgs, AFollowersFlagsReadBackAsTheOptions) {
   o.rate = 50;
   o.impairment = {0.05, 0.01, 12.5, 7, true};
   o.dds = some_dds();
+  o.wait = {150.0, 25.0};
   EXPECT_EQ(robot::follower_options_of(parse(robot::add_follower_flags, robot::follower_args(o))),
             o);
   robot::FollowerOptions plain;  // no target, no rate, no impairment: none passed
