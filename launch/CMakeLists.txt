@@ -10,7 +10,7 @@ target_compile_definitions(twr_launch PRIVATE TWR_BUILD_DIR="${PROJECT_BINARY_DI
   TWR_DISCOVERY_SERVER_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/discovery-server")
 twr_warnings(twr_launch)
 
-add_executable(twr-convoy convoy_main.cpp)
+add_executable(twr-convoy convoy_main.cpp children.cpp)
 target_link_libraries(twr-convoy PRIVATE twr_launch twr_comm twr_cli twr_sim_flags twr_robot twr_monitor_flags)
 twr_program_paths(twr-convoy twr-sim twr-leader twr-follower twr-monitor)
 twr_warnings(twr-convoy)

@@ -16,8 +16,8 @@
 #include "cli/version.hpp"
 #include "comm/participant.hpp"
 #include "comm/transport.hpp"
+#include "launch/children.hpp"
 #include "launch/discovery.hpp"
-#include "launch/grants.hpp"
 #include "comm/version.hpp"
 #include "launch/expect.hpp"
 #include "launch/gate.hpp"
@@ -30,8 +30,6 @@
 #include "launch/summary.hpp"
 #include "launch/schema.hpp"
 #include "launch/supervisor.hpp"
-#include "monitor/monitor_flags.hpp"
-#include "robot/robot_flags.hpp"
 #include "sim_world/live_world.hpp"
 #include "sim_world/sim_flags.hpp"
 
@@ -42,13 +40,6 @@ namespace fs = std::filesystem;
 
 // The world's recording (either mode) is longer than this only once it holds a step.
 constexpr std::size_t kLongestRecordingHeader = std::char_traits<char>::length(twr::sim::kRealtimeCsvHeader) + 1;
-
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
 
 // Refuses a domain on which participants are already talking (another convoy).
 // Under security the probe holds the monitor's identity (it writes nothing and reads
@@ -79,113 +70,6 @@ void check_domain_free(const LaunchConfig& c) {
   throw std::runtime_error("domain " + std::to_string(c.domain) + " is in use by " +
                            std::to_string(peers.size()) + " participant(s): " + names +
                            "; pick another --domain, or --force");
-}
-
-// The world's robots for a line start, with the followers' targets as configured.
-std::string write_world_file(const LaunchConfig& c, const fs::path& dir) {
-  const fs::path path = dir / "world.yaml";
-  std::ofstream out(path);
-  out << "# written by twr-convoy for this run\nrobots:\n  - {id: 0, pose: [0, 0, 0]}\n";
-  int i = 0;
-  for (const auto& f : twr::launch::followers_of(c)) {
-    ++i;
-    out << "  - {id: " << f.id << ", target: " << f.target.value_or(f.id - 1) << ", pose: ["
-        << num(-c.line_spacing_m * i) << ", 0, 0]}\n";
-  }
-  if (!out) throw std::runtime_error("cannot write " + path.string());
-  return path.string();
-}
-
-// A child's DDS flags: the convoy's, and under security only the child's own bundle.
-twr::cli::DdsFlags dds_of(const LaunchConfig& c, const twr::cli::DdsFlags& dds, const std::string& child) {
-  twr::cli::DdsFlags out = dds;
-  if (!c.security.empty()) out.secure = twr::launch::security_bundle_of(c, child);
-  return out;
-}
-
-// A child's argv: its program, the typed options' flags (each child's own builder), then
-// the file's extra args.
-std::vector<std::string> argv_of(const std::string& bin, std::vector<std::string> args,
-                                 const std::vector<std::string>& extra) {
-  args.insert(args.begin(), bin);
-  args.insert(args.end(), extra.begin(), extra.end());
-  return args;
-}
-
-std::vector<twr::launch::ChildSpec> children(const LaunchConfig& c, const fs::path& dir,
-                                             const std::string& discovery_at) {
-  using twr::launch::ChildSpec;
-  // Next to this executable, else (from the build tree) the build's, else in PATH.
-  const std::string sim_bin = twr::launch::find_program("twr-sim", TWR_SIM_BIN);
-  const std::string leader_bin = twr::launch::find_program("twr-leader", TWR_LEADER_BIN);
-  const std::string follower_bin = twr::launch::find_program("twr-follower", TWR_FOLLOWER_BIN);
-  const std::string monitor_bin = twr::launch::find_program("twr-monitor", TWR_MONITOR_BIN);
-  const auto followers = twr::launch::followers_of(c);
-  twr::cli::DdsFlags dds;
-  dds.domain = c.domain;
-  dds.transport = c.transport;
-  // UDP discovery probes this many participant ids per host: every process, + a margin.
-  dds.max_peers = static_cast<unsigned>(twr::launch::peer_range(followers.size()));
-  dds.discovery_server = discovery_at;
-  std::vector<ChildSpec> out;
-
-  twr::sim::SimOptions world;
-  world.lockstep = c.lockstep;
-  world.rate = c.rate_hz;
-  world.dt = c.dt;
-  world.scenario = c.scenario;
-  world.followers = static_cast<int>(followers.size());
-  if (c.scenario != "paper") world.robots_file = write_world_file(c, dir);
-  world.duration = c.duration_s;
-  world.monitors = 1;
-  world.record = (dir / "world.csv").string();
-  world.dds = dds_of(c, dds, "world");
-  const twr::launch::ConvoyWaits waits = twr::launch::convoy_waits(followers.size());
-  world.start_timeout = waits.start_s;
-  world.silence_timeout = waits.silence_s;
-  out.push_back({"world", argv_of(sim_bin, twr::sim::sim_args(world), c.world_args), c.world_restart, false});
-
-  const twr::robot::WaitOptions robot_waits{waits.start_s, waits.silence_s};
-  twr::robot::LeaderOptions leader{c.profile, c.speed, c.radius, c.waypoints_file, dds_of(c, dds, "leader"),
-                                   robot_waits};
-  out.push_back(
-      {"leader", argv_of(leader_bin, twr::robot::leader_args(leader), c.leader_args), c.leader_restart, false});
-
-  for (const auto& f : followers) {
-    const std::string name = "follower-" + std::to_string(f.id);
-    twr::robot::FollowerOptions o;
-    o.id = static_cast<unsigned>(f.id);
-    o.target = static_cast<unsigned>(f.target.value_or(f.id - 1));
-    o.controller = f.controller.value_or(c.controller);
-    o.gap_s = f.gap_s.value_or(c.gap_s);
-    o.d0 = f.d0.value_or(c.d0);
-    o.rate = f.rate_hz.value_or(0.0);
-    const twr::launch::ImpairmentSpec& imp = f.impairment.value_or(c.impairment);
-    o.impairment = {imp.delay_s, imp.jitter_s, imp.loss_pct, static_cast<std::uint64_t>(imp.seed), imp.compensate};
-    o.dds = dds_of(c, dds, name);
-    o.wait = robot_waits;
-    out.push_back({name, argv_of(follower_bin, twr::robot::follower_args(o), f.extra_args), f.restart, false});
-  }
-
-  twr::monitor::MonitorOptions monitor;
-  monitor.json_path = (dir / "monitor.json").string();
-  monitor.mcap_path = (dir / "recording.mcap").string();
-  if (!c.dashboard) {
-    monitor.headless = monitor.until_finished = true;
-    monitor.csv_path = (dir / "samples.csv").string();
-  }
-  monitor.dds = dds_of(c, dds, "monitor");
-  out.push_back({"monitor", argv_of(monitor_bin, twr::monitor::monitor_args(monitor), {}),
-                 twr::launch::Restart::kNever, c.dashboard});
-  // Children started elsewhere: the runner's command in front (docs/hosts.md).
-  const char* path = std::getenv("PATH");
-  for (ChildSpec& child : out) {
-    if (const auto r = twr::launch::runner_of(c, child.name)) {
-      const std::string program = fs::path(child.argv.front()).filename().string();
-      twr::launch::run_through(child, *r, program, path != nullptr ? path : "");
-    }
-  }
-  return out;
 }
 
 // Under security, refuses a convoy whose followers the PKI does not allow to read the
@@ -251,17 +135,9 @@ int run(const LaunchConfig& c, const Judging& judging) {
   twr::cli::install_shutdown_handlers();
   const twr::launch::DiscoveryPlan discovery =
       twr::launch::plan_discovery(c, c.discovery_server.empty() ? twr::launch::free_udp_port() : 0);
-  // A large convoy: its data over UDP, and the world ahead of the followers (discovery.hpp).
-  LaunchConfig sized = c;
-  if (!discovery.transport.empty()) {
-    sized.transport = discovery.transport;
-    std::printf("twr-convoy: transport %s\n", discovery.transport_why.c_str());
-  }
-  auto specs = children(sized, dir, discovery.server);
+  const auto specs = twr::launch::convoy_children(c, dir, discovery);
+  if (!discovery.transport.empty()) std::printf("twr-convoy: transport %s\n", discovery.transport_why.c_str());
   if (discovery.nice != 0) {
-    for (auto& s : specs) {
-      if (s.name == "world") s.nice = discovery.nice;
-    }
     std::printf("twr-convoy: the world and the Discovery Server run at niceness %d, ahead of the "
                 "followers\n",
                 discovery.nice);

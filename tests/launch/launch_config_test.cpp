@@ -1,5 +1,6 @@
 // The launch file reader: the examples, every key, the messages for bad files.
 #include "launch/launch_config.hpp"
+#include "tests/launch/temp_file.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -19,12 +20,6 @@ using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
 
 namespace fs = std::filesystem;
-
-std::string write_temp(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "launch_" + name;
-  std::ofstream(path) << text;
-  return path;
-}
 
 // --- The examples in launch/ ---------------------------------------------------------
 

@@ -2,6 +2,7 @@
 // warning and an earlier run in the output directory.
 #include "launch/grants.hpp"
 #include "launch/launch_config.hpp"
+#include "tests/launch/temp_file.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -21,12 +22,6 @@ using ::testing::HasSubstr;
 using ::testing::ThrowsMessage;
 
 namespace fs = std::filesystem;
-
-std::string write_temp(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "launch_" + name;
-  std::ofstream(path) << text;
-  return path;
-}
 
 // --- validate --------------------------------------------------------------------------
 

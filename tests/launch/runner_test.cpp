@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "launch/launch_config.hpp"
+#include "tests/launch/temp_file.hpp"
 
 namespace twr::launch {
 namespace {
@@ -21,12 +22,6 @@ namespace {
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
-
-std::string write_temp(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "runner_" + name;
-  std::ofstream(path) << text;
-  return path;
-}
 
 std::vector<std::string> command_of(const LaunchConfig& c, const std::string& child) {
   const auto r = runner_of(c, child);

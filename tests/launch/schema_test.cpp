@@ -20,18 +20,13 @@
 #include "robot/robot_flags.hpp"
 #include "sim_world/live_world.hpp"
 #include "sim_world/sim_flags.hpp"
+#include "tests/launch/temp_file.hpp"
 
 namespace twr::launch {
 namespace {
 
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
-
-std::string write_temp(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "schema_" + name;
-  std::ofstream(path) << text;
-  return path;
-}
 
 std::string read_all(const fs::path& p) {
   std::ifstream in(p);
