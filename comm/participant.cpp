@@ -315,6 +315,7 @@ void ParticipantCore::on_participant_discovery(fdds::DomainParticipant* /*partic
       info.status == Status::CHANGED_QOS_PARTICIPANT) {
     PeerInfo peer;
     peer.name = info.info.m_participantName.to_string();
+    peer.guid_prefix = key.str();
     peer.discovery_server = is_server_prefix(info.info.m_guid.guidPrefix);
     for (const auto& l : info.info.metatraffic_locators.unicast)
       peer.metatraffic_locators.push_back(to_text(l));

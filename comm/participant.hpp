@@ -27,6 +27,7 @@ inline constexpr int kMaxDomainId = 232;
 // text ("UDPv4:[127.0.0.1]:7411", "SHM:[...]:...").
 struct PeerInfo {
   std::string name;
+  std::string guid_prefix;  // e.g. "01.0f.a3.7c.2e.5d.00.00.01.00.00.00"
   std::vector<std::string> metatraffic_locators;  // discovery (unicast and multicast)
   std::vector<std::string> user_locators;         // user data (unicast and multicast)
   // A Fast DDS Discovery Server (its GUID prefix is a server's default, 44.53.<id>.5f...):

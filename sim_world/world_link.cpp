@@ -135,10 +135,48 @@ bool WorldLink::wait_for_discovery() {
     if (Clock::now() > deadline) {
       throw std::runtime_error("discovery incomplete after " + cli::number_text(config_.start_timeout_s) +
                                " s on domain " + std::to_string(config_.domain) + ":" +
-                               missing.str());
+                               missing.str() + discovery_report());
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+}
+
+std::string WorldLink::discovery_report() const {
+  // What the world's participant discovered, so a failed start tells a participant that
+  // was never seen (SPDP), an endpoint never announced or lost (SEDP) and an endpoint
+  // announced but not matched apart.
+  std::map<std::string, std::string> names;  // GUID prefix (hex, no dots) -> name
+  for (const comm::PeerInfo& p : participant_.peers()) {
+    std::string hex;
+    for (char c : p.guid_prefix)
+      if (c != '.') hex += c;
+    names[hex] = p.name;
+  }
+  std::ostringstream out;
+  out << "\n  discovered " << names.size() << " participant(s):";
+  const auto endpoints = participant_.remote_endpoints();
+  for (const auto& [hex, name] : names) {
+    out << "\n    " << name << ":";
+    for (const comm::RemoteEndpoint& e : endpoints) {
+      std::string prefix;
+      for (char c : e.guid.substr(0, e.guid.find('|')))
+        if (c != '.') prefix += c;
+      if (prefix == hex) out << " " << (e.writer ? "writes " : "reads ") << e.topic << ";";
+    }
+  }
+  for (std::size_t i = 0; i < size(); ++i) {
+    const auto named = [&](const std::vector<std::string>& prefixes) {
+      std::string list;
+      for (const std::string& p : prefixes) {
+        const auto it = names.find(p);
+        list += (list.empty() ? "" : ", ") + (it == names.end() ? p : it->second);
+      }
+      return list.empty() ? std::string("none") : list;
+    };
+    out << "\n  matched on " << states_[i].topic() << ": " << named(states_[i].matched_participants())
+        << "; on " << commands_[i].topic() << ": " << named(commands_[i].matched_participants());
+  }
+  return out.str();
 }
 
 void WorldLink::publish_states(const World& world, std::uint64_t k) {

@@ -73,6 +73,8 @@ class WorldLink {
 
   std::size_t size() const noexcept { return config_.robots.size(); }
   std::string robot_label(std::size_t i) const;
+  // The participants discovered, their endpoints and each topic's matches (for errors).
+  std::string discovery_report() const;
 
  private:
   LiveConfig config_;

@@ -1,6 +1,6 @@
 # Multi-process integration tests. Each test gets its own DDS domain id (100-199 are the
-# tests'; this directory uses 120-139 and 150-169), a TIMEOUT, and the "dds" resource lock so that its
-# /dev/shm check sees only its own processes.
+# tests'; this directory uses 120-139 and 150-199), a TIMEOUT, and namespaces of its own or
+# the "dds" resource lock (below), so that its /dev/shm check sees only its own processes.
 # Test-only: writes crafted bad samples on one robot's topics (bad_input_test.cpp).
 add_executable(twr-injector injector_main.cpp)
 target_link_libraries(twr-injector PRIVATE twr_comm twr_guard CLI11::CLI11)
@@ -41,14 +41,51 @@ target_compile_definitions(twr_integration_test PRIVATE
 )
 add_dependencies(twr_integration_test twr_test_cmd_writer)
 
+# Isolation (tests/integration/isolate.sh): each test on a network namespace and a
+# /dev/shm of its own, when configure can make them (root). Isolated tests never see each
+# other, so they need no common lock and two run at once: real-time ones (lock
+# "realtime", never two at once) at niceness 0, the others at niceness 10 beside them.
+# Without isolation every test takes the "dds" lock: one at a time, as its /dev/shm check
+# must see only its own processes. -DTWR_ISOLATE_TESTS=OFF forces that mode.
+option(TWR_ISOLATE_TESTS "Run each multi-process test in namespaces of its own when possible" ON)
+set(TWR_ISOLATE ${CMAKE_CURRENT_SOURCE_DIR}/isolate.sh)
+set(twr_isolated OFF)
+if(TWR_ISOLATE_TESTS)
+  execute_process(COMMAND ${TWR_ISOLATE} 0 true RESULT_VARIABLE twr_isolate_rc OUTPUT_QUIET ERROR_QUIET)
+  if(twr_isolate_rc EQUAL 0)
+    set(twr_isolated ON)
+  endif()
+endif()
+if(twr_isolated)
+  message(STATUS "Multi-process tests: each in namespaces of its own (isolate.sh), two at once")
+else()
+  message(STATUS "Multi-process tests: one at a time on the host's loopback (isolate.sh cannot run: not root?)")
+endif()
+
 # twr_integration_test_case(NAME FILTER DOMAIN TIMEOUT [LOCKS...])
+# hosts.* tests make network namespaces of their own and run outside isolate.sh.
 function(twr_integration_test_case name filter domain timeout)
-  add_test(NAME ${name} COMMAND twr_integration_test --gtest_filter=${filter})
-  set_tests_properties(${name} PROPERTIES
-    ENVIRONMENT "TWR_TEST_DOMAIN=${domain};TWR_SKIP_NOTE=${TWR_SKIP_NOTES}/${name}.txt"
-    TIMEOUT ${timeout}
-    RESOURCE_LOCK "dds;${ARGN}"
-    LABELS "integration")
+  set(locks ${ARGN})
+  if(twr_isolated AND NOT name MATCHES "^hosts\\.")
+    set(nice 10)
+    if("realtime" IN_LIST locks)
+      set(nice 0)
+    endif()
+    add_test(NAME ${name} COMMAND ${TWR_ISOLATE} ${nice} $<TARGET_FILE:twr_integration_test>
+      --gtest_filter=${filter})
+  else()
+    add_test(NAME ${name} COMMAND twr_integration_test --gtest_filter=${filter})
+    list(APPEND locks dds)
+    if(twr_isolated)
+      list(APPEND locks realtime)  # real-time convoys beside isolated tests
+    endif()
+  endif()
+  list(REMOVE_DUPLICATES locks)
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout} LABELS "integration"
+    ENVIRONMENT "TWR_TEST_DOMAIN=${domain};TWR_SKIP_NOTE=${TWR_SKIP_NOTES}/${name}.txt")
+  if(locks)
+    set_tests_properties(${name} PROPERTIES RESOURCE_LOCK "${locks}")
+  endif()
 endfunction()
 
 twr_integration_test_case(lockstep.paper_equals_offline
