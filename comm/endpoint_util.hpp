@@ -24,17 +24,34 @@ inline eprosima::fastrtps::Duration_t to_duration(std::chrono::nanoseconds ns) {
 
 // The matched remote endpoints of one local endpoint, kept from its listener's matched
 // callbacks (Fast DDS 2.9 has no get_matched_publications/subscriptions).
+//
+// Fast DDS 2.9 hands the listener its accumulated status and zeroes the *_change fields
+// after the callback; get_publication/subscription_matched_status() zeroes them too. A
+// poll of that status between a match and its callback (the world polled its writers'
+// counts every 10 ms while discovery ran) left the callback with current_count_change 0:
+// the match was counted but its endpoint never entered the set, and the world waited for
+// a participant it had matched. So the count comes from the callbacks alone (current_count,
+// absolute), nothing else reads the status, and a callback whose change was taken still
+// adds its endpoint while the set holds fewer than current_count.
 class MatchedSet {
  public:
-  void update(const eprosima::fastrtps::rtps::InstanceHandle_t& handle, int change) {
+  void update(const eprosima::fastrtps::rtps::InstanceHandle_t& handle, int change, int current_count) {
     const auto guid = eprosima::fastrtps::rtps::iHandle2GUID(handle);
     std::lock_guard lock(mutex_);
-    if (change > 0) {
-      guids_.push_back(guid);
-    } else if (change < 0) {
-      const auto it = std::find(guids_.begin(), guids_.end(), guid);
+    const auto it = std::find(guids_.begin(), guids_.end(), guid);
+    if (change < 0) {
       if (it != guids_.end()) guids_.erase(it);
+    } else if (it == guids_.end() &&
+               (change > 0 || static_cast<int>(guids_.size()) < current_count)) {
+      guids_.push_back(guid);
     }
+    count_ = current_count;
+  }
+  // The matched count Fast DDS last reported (it may exceed the set's size only if two
+  // matches were reported by one callback).
+  int count() const {
+    std::lock_guard lock(mutex_);
+    return count_;
   }
   // Their participants: GUID prefixes in hex.
   std::vector<std::string> participants() const {
@@ -56,6 +73,7 @@ class MatchedSet {
  private:
   mutable std::mutex mutex_;
   std::vector<eprosima::fastrtps::rtps::GUID_t> guids_;
+  int count_ = 0;
 };
 
 // A writer's GUID hashed to 64 bits (FNV-1a over its 16 bytes).

@@ -34,7 +34,7 @@ struct ReaderBase::Impl : public fdds::DataReaderListener {
   }
 
   void on_subscription_matched(fdds::DataReader* /*r*/, const fdds::SubscriptionMatchedStatus& status) override {
-    matched.update(status.last_publication_handle, status.current_count_change);
+    matched.update(status.last_publication_handle, status.current_count_change, status.current_count);
   }
 
   void on_requested_deadline_missed(fdds::DataReader* /*r*/,
@@ -96,11 +96,8 @@ bool ReaderBase::take_erased(void* sample) noexcept {
 }
 
 int ReaderBase::matched() const noexcept {
-  fdds::SubscriptionMatchedStatus status;
-  if (impl_->reader->get_subscription_matched_status(status) != ReturnCode::RETCODE_OK) {
-    return 0;
-  }
-  return status.current_count;
+  // From the listener, never get_subscription_matched_status() (MatchedSet says why).
+  return impl_->matched.count();
 }
 
 std::vector<std::string> ReaderBase::matched_participants() const { return impl_->matched.participants(); }

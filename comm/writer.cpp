@@ -18,7 +18,7 @@ struct WriterBase::Impl : public fdds::DataWriterListener {
   MatchedSet matched;  // the matched readers
 
   void on_publication_matched(fdds::DataWriter* /*w*/, const fdds::PublicationMatchedStatus& status) override {
-    matched.update(status.last_subscription_handle, status.current_count_change);
+    matched.update(status.last_subscription_handle, status.current_count_change, status.current_count);
   }
 };
 
@@ -62,11 +62,9 @@ bool WriterBase::write_erased(const void* sample) noexcept {
 }
 
 int WriterBase::matched() const noexcept {
-  fdds::PublicationMatchedStatus status;
-  if (impl_->writer->get_publication_matched_status(status) != ReturnCode::RETCODE_OK) {
-    return 0;
-  }
-  return status.current_count;
+  // From the listener, never get_publication_matched_status(): reading the status zeroes
+  // the change a concurrent callback reports (comm/endpoint_util.hpp, MatchedSet).
+  return impl_->matched.count();
 }
 
 std::vector<std::string> WriterBase::matched_participants() const { return impl_->matched.participants(); }

@@ -12,6 +12,7 @@ twr_warnings(twr_comm_test_writer)
 
 add_executable(twr_comm_test
   basics_test.cpp
+  matched_set_test.cpp
   multiprocess_test.cpp
   pubsub_test.cpp
   transport_test.cpp

@@ -119,7 +119,9 @@ class ConvoyTest : public ::testing::Test {
   static void start_convoy(ProcessGroup& g, const std::vector<std::string>& world_args,
                            const std::vector<std::string>& leader_args,
                            const std::vector<std::string>& follower_args, int followers) {
-    std::vector<std::string> w{TWR_SIM_BIN, "--start-timeout", "60"};
+    // 45 s: the tests wait up to 60 s for a convoy's first steps, so a start that fails
+    // ends with the world's own report (what it discovered and matched) in the log.
+    std::vector<std::string> w{TWR_SIM_BIN, "--start-timeout", "45"};
     w.insert(w.end(), world_args.begin(), world_args.end());
     g.start("world", with_domain(w));
     std::vector<std::string> l{TWR_LEADER_BIN};
