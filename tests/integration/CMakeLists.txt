@@ -41,29 +41,29 @@ target_compile_definitions(twr_integration_test PRIVATE
 )
 add_dependencies(twr_integration_test twr_test_cmd_writer)
 
-# Isolation (tests/integration/isolate.sh): each test on a network namespace and a
+# Isolation (scripts/isolated): each test on a network namespace and a
 # /dev/shm of its own, when configure can make them (root). Isolated tests never see each
 # other, so they need no common lock and two run at once: real-time ones (lock
 # "realtime", never two at once) at niceness 0, the others at niceness 10 beside them.
 # Without isolation every test takes the "dds" lock: one at a time, as its /dev/shm check
 # must see only its own processes. -DTWR_ISOLATE_TESTS=OFF forces that mode.
 option(TWR_ISOLATE_TESTS "Run each multi-process test in namespaces of its own when possible" ON)
-set(TWR_ISOLATE ${CMAKE_CURRENT_SOURCE_DIR}/isolate.sh)
+set(TWR_ISOLATE ${PROJECT_SOURCE_DIR}/scripts/isolated)
 set(twr_isolated OFF)
 if(TWR_ISOLATE_TESTS)
-  execute_process(COMMAND ${TWR_ISOLATE} 0 true RESULT_VARIABLE twr_isolate_rc OUTPUT_QUIET ERROR_QUIET)
+  execute_process(COMMAND ${TWR_ISOLATE} true RESULT_VARIABLE twr_isolate_rc OUTPUT_QUIET ERROR_QUIET)
   if(twr_isolate_rc EQUAL 0)
     set(twr_isolated ON)
   endif()
 endif()
 if(twr_isolated)
-  message(STATUS "Multi-process tests: each in namespaces of its own (isolate.sh), two at once")
+  message(STATUS "Multi-process tests: each in namespaces of its own (scripts/isolated), two at once")
 else()
-  message(STATUS "Multi-process tests: one at a time on the host's loopback (isolate.sh cannot run: not root?)")
+  message(STATUS "Multi-process tests: one at a time on the host's loopback (scripts/isolated cannot run: not root?)")
 endif()
 
 # twr_integration_test_case(NAME FILTER DOMAIN TIMEOUT [LOCKS...])
-# hosts.* tests make network namespaces of their own and run outside isolate.sh.
+# hosts.* tests make network namespaces of their own and run outside scripts/isolated.
 function(twr_integration_test_case name filter domain timeout)
   set(locks ${ARGN})
   if(twr_isolated AND NOT name MATCHES "^hosts\\.")
@@ -71,7 +71,7 @@ function(twr_integration_test_case name filter domain timeout)
     if("realtime" IN_LIST locks)
       set(nice 0)
     endif()
-    add_test(NAME ${name} COMMAND ${TWR_ISOLATE} ${nice} $<TARGET_FILE:twr_integration_test>
+    add_test(NAME ${name} COMMAND ${TWR_ISOLATE} --nice ${nice} $<TARGET_FILE:twr_integration_test>
       --gtest_filter=${filter})
   else()
     add_test(NAME ${name} COMMAND twr_integration_test --gtest_filter=${filter})
