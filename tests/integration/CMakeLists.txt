@@ -43,8 +43,10 @@ add_dependencies(twr_integration_test twr_test_cmd_writer)
 
 # Isolation (scripts/isolated): each test on a network namespace and a
 # /dev/shm of its own, when configure can make them (root). Isolated tests never see each
-# other, so they need no common lock and two run at once: real-time ones (lock
-# "realtime", never two at once) at niceness 0, the others at niceness 10 beside them.
+# other, so they need no common lock and two run at once: a real-time one (lock
+# "realtime", never two at once) at niceness 0 beside one of the others (lock "cpu": a
+# lockstep convoy runs as fast as the CPU lets it, and two at once starve their passive
+# monitors of samples) at niceness 10.
 # Without isolation every test takes the "dds" lock: one at a time, as its /dev/shm check
 # must see only its own processes. -DTWR_ISOLATE_TESTS=OFF forces that mode.
 option(TWR_ISOLATE_TESTS "Run each multi-process test in namespaces of its own when possible" ON)
@@ -67,9 +69,10 @@ endif()
 function(twr_integration_test_case name filter domain timeout)
   set(locks ${ARGN})
   if(twr_isolated AND NOT name MATCHES "^hosts\\.")
-    set(nice 10)
-    if("realtime" IN_LIST locks)
-      set(nice 0)
+    set(nice 0)
+    if(NOT "realtime" IN_LIST locks)
+      set(nice 10)
+      list(APPEND locks cpu)
     endif()
     add_test(NAME ${name} COMMAND ${TWR_ISOLATE} --nice ${nice} $<TARGET_FILE:twr_integration_test>
       --gtest_filter=${filter})
