@@ -50,11 +50,13 @@ TEST_F(Monitor, HeadlessJsonMatchesTheWorldsRecording) {
     EXPECT_EQ(r["last_state"]["seq"], 3000);
     EXPECT_EQ(r["last_state"]["x"].get<double>(), last.x);  // exact: %.17g both ways
     EXPECT_EQ(r["last_state"]["y"].get<double>(), last.y);
-    // Steps 0..3000, each counted once. Best-effort, keep-last 1: the first samples can go
-    // before the monitor's own side of the match is complete, and a busy machine can
-    // overwrite one before the monitor takes it.
+    // Steps 0..3000, each counted at most once. Best-effort, keep-last 1, and the world
+    // waits for the monitor's readers to match, not for it to read: the first samples can
+    // go before the monitor's own side of the match is complete, and a busy machine
+    // overwrites some before the monitor takes them (a third of them with two other
+    // convoys running on the 2 cores). It must still have seen most of them.
     EXPECT_LE(r["states"].get<int>(), 3001);
-    EXPECT_GE(r["states"].get<int>(), 2850);
+    EXPECT_GE(r["states"].get<int>(), 1501);
     EXPECT_EQ(r["bad_samples"], 0);
     if (id > 0) {
       EXPECT_EQ(r["last_error"]["x_e"].get<double>(), last.x_e);
