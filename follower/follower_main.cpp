@@ -120,10 +120,10 @@ int main(int argc, char** argv) {
     twr::robot::NodeConfig node =
         twr::robot::node_config(node_flags, "twr-follower-" + std::to_string(id), id);
     twr::cli::apply_rt_flags(node_flags.dds.rt);
-    node.target = tracked;
-    node.controller = follower.link().follower().tracker().name();
-    node.silent_after_s = silent_after;
-    node.wait_for_roster = true;  // the links' clock axis depends on the world's mode
+    node.loop.target = tracked;
+    node.loop.controller = follower.link().follower().tracker().name();
+    node.loop.silent_after_s = silent_after;
+    node.loop.wait_for_roster = true;  // the links' clock axis depends on the world's mode
     twr::robot::RobotNode robot(
         node,
         [&follower](const twr::RobotState& own, const twr::RobotState* tgt,

@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
     bool planned = false;
     twr::robot::NodeConfig node = twr::robot::node_config(node_flags, "twr-leader", id);
     twr::cli::apply_rt_flags(node_flags.dds.rt);
-    node.controller = "profile " + leader.name();
+    node.loop.controller = "profile " + leader.name();
     twr::robot::RobotNode robot(node, [&](const twr::RobotState& own, const twr::RobotState*, const twr::robot::StepClock&) {
       if (!planned) {  // the first state is the start pose (nothing here throws: validated)
         leader = twr::core::LeaderProfile(shape, {own.x(), own.y(), own.psi()}, run_for, ramp);

@@ -165,20 +165,33 @@ struct Hooks {
   std::function<void()> new_run;
 };
 
+/// One robot's rules, declared once: robot::NodeConfig holds this and adds only what DDS
+/// and the process need (the transport, the executor).
 struct LoopConfig {
   std::uint32_t id = 0;
   std::optional<std::uint32_t> target;  ///< followers only
-  std::string process_name;             ///< for messages
-  std::string controller;               ///< for the status
-  int domain = 0;                       ///< for the start timeout's message
-  double start_timeout_s = 60.0;
-  double silence_timeout_s = 5.0;
-  double rate_hz = 0.0;
+  std::string process_name;  ///< for messages (and the participant's name), e.g. "twr-follower-3"
+  std::string controller;    ///< for the status
+  int domain = 0;            ///< the DDS domain (named in the start timeout's message)
+  double start_timeout_s = 60.0;   ///< no state at all for this long: exit with an error [s]
+  double silence_timeout_s = 5.0;  ///< WorldLost::kExit: states stop for this long: error [s]
+  double rate_hz = 0.0;            ///< > 0: run the controller at this rate [Hz]
+  /// Fault injection: from this sim time on, write no command (the robot goes silent but
+  /// keeps running) [s]. Infinity: never.
   double silent_after_s = std::numeric_limits<double>::infinity();
+  /// Run the controller only once the roster has said which mode the world is in (the
+  /// follower's input impairment acts in sim time in lockstep, on the wall clock otherwise).
   bool wait_for_roster = false;
+  /// States stop for silence_timeout_s: exit with an error (kExit), or hold: after
+  /// stale_after_s write a zero HOLD command now and then, say why in the status, and wait
+  /// for a world (kHold).
   enum class WorldLost { kExit, kHold } world_lost = WorldLost::kHold;
   double stale_after_s = 0.5;
+  /// A new world (a new roster epoch) after one was lost: go on with it, or stay stopped
+  /// (zero HOLD commands) until on_resume() (SIGUSR1).
   bool resume_on_new_world = true;
+  /// The target leaves the world (the roster lists it no more and gives this robot the
+  /// target's target): track that one (true), or hold (false).
   bool retarget_on_lost = false;
   std::uint64_t claim_key = 0;  ///< this process's claim key (random, drawn by the caller)
 };

@@ -30,16 +30,18 @@ void add_node_flags(CLI::App& app, NodeFlags& f) {
 
 NodeConfig node_config(const NodeFlags& f, std::string process_name, std::uint32_t id) {
   NodeConfig node;
-  node.process_name = std::move(process_name);
-  node.domain = f.dds.domain;
+  protocol::LoopConfig& rules = node.loop;
+  rules.process_name = std::move(process_name);
+  rules.domain = f.dds.domain;
+  rules.id = id;
+  rules.start_timeout_s = f.start_timeout_s;
+  rules.silence_timeout_s = f.silence_timeout_s;
+  rules.world_lost = f.on_world_lost == "exit" ? protocol::LoopConfig::WorldLost::kExit
+                                               : protocol::LoopConfig::WorldLost::kHold;
+  rules.resume_on_new_world = f.on_world_restart == "resume";
+  rules.retarget_on_lost = f.on_target_lost == "retarget";
+  rules.rate_hz = f.loop.rate;
   node.transport = cli::transport(f.dds, id == 0 ? "leader" : "follower-" + std::to_string(id));
-  node.id = id;
-  node.start_timeout_s = f.start_timeout_s;
-  node.silence_timeout_s = f.silence_timeout_s;
-  node.world_lost = f.on_world_lost == "exit" ? NodeConfig::WorldLost::kExit : NodeConfig::WorldLost::kHold;
-  node.resume_on_new_world = f.on_world_restart == "resume";
-  node.retarget_on_lost = f.on_target_lost == "retarget";
-  node.rate_hz = f.loop.rate;
   node.executor = f.loop.executor == "thread" ? Executor::kThread : Executor::kListener;
   return node;
 }

@@ -44,23 +44,7 @@ std::uint64_t draw_claim_key() {
 }
 
 protocol::LoopConfig loop_config(const NodeConfig& c, std::uint64_t key) {
-  protocol::LoopConfig l;
-  l.id = c.id;
-  l.target = c.target;
-  l.process_name = c.process_name;
-  l.controller = c.controller;
-  l.domain = c.domain;
-  l.start_timeout_s = c.start_timeout_s;
-  l.silence_timeout_s = c.silence_timeout_s;
-  l.rate_hz = c.rate_hz;
-  l.silent_after_s = c.silent_after_s;
-  l.wait_for_roster = c.wait_for_roster;
-  l.world_lost = c.world_lost == NodeConfig::WorldLost::kExit
-                     ? protocol::LoopConfig::WorldLost::kExit
-                     : protocol::LoopConfig::WorldLost::kHold;
-  l.stale_after_s = c.stale_after_s;
-  l.resume_on_new_world = c.resume_on_new_world;
-  l.retarget_on_lost = c.retarget_on_lost;
+  protocol::LoopConfig l = c.loop;
   l.claim_key = key;
   return l;
 }
@@ -97,19 +81,20 @@ RobotNode::RobotNode(const NodeConfig& config, ControlFn control, InputFn on_inp
       control_(std::move(control)),
       on_input_(std::move(on_input)),
       on_new_run_(std::move(on_new_run)),
-      participant_(config.domain, config.process_name, config.transport),
-      cmd_writer_(participant_, comm::cmd_topic(config.id), comm::kCmdProfile),
-      status_writer_(participant_, comm::status_topic(config.id), comm::kStatusProfile),
+      participant_(config.loop.domain, config.loop.process_name, config.transport),
+      cmd_writer_(participant_, comm::cmd_topic(config.loop.id), comm::kCmdProfile),
+      status_writer_(participant_, comm::status_topic(config.loop.id), comm::kStatusProfile),
       claim_key_(draw_claim_key()),
       claim_ns_(comm::monotonic_ns()),
       pid_(static_cast<std::uint32_t>(getpid())),
       loop_(loop_config(config, claim_key_), hooks(control_, on_input_, on_new_run_), claim_ns_),
-      own_guard_(config.id, state_limits(config.transport, INFINITY, core::kDefaultTrackWidth)),
-      target_guard_(config.target.value_or(0),
+      own_guard_(config.loop.id,
+                 state_limits(config.transport, INFINITY, core::kDefaultTrackWidth)),
+      target_guard_(config.loop.target.value_or(0),
                     state_limits(config.transport, INFINITY, core::kDefaultTrackWidth)) {
   next_tick_ns_ = loop_.next_tick_ns(claim_ns_);
   claim_reader_ = std::make_unique<comm::Reader<twr::TrackerStatus>>(
-      participant_, comm::status_topic(config.id), comm::kStatusProfile, comm::ReaderOptions{},
+      participant_, comm::status_topic(config.loop.id), comm::kStatusProfile, comm::ReaderOptions{},
       [this](const twr::TrackerStatus& s) { post(ClaimEvent{s}, drain_on_listener()); });
   {
     std::lock_guard lock(mutex_);
@@ -121,14 +106,14 @@ RobotNode::RobotNode(const NodeConfig& config, ControlFn control, InputFn on_inp
       participant_, comm::roster_topic(), comm::kRosterProfile, comm::ReaderOptions{},
       [this](const twr::Roster& r) { post(r, drain_on_listener()); });
   own_reader_ = std::make_unique<comm::Reader<twr::RobotState>>(
-      participant_, comm::state_topic(config.id), comm::kStateProfile, comm::ReaderOptions{},
+      participant_, comm::state_topic(config.loop.id), comm::kStateProfile, comm::ReaderOptions{},
       [this](const twr::RobotState& s) {
         post(StateEvent{true, s}, drain_on_listener());
       });
-  if (config.target) {
+  if (config.loop.target) {
     target_reader_ = std::make_unique<comm::Reader<twr::RobotState>>(
-        participant_, comm::state_topic(*config.target), comm::kStateProfile, comm::ReaderOptions{},
-        [this](const twr::RobotState& s) {
+        participant_, comm::state_topic(*config.loop.target), comm::kStateProfile,
+        comm::ReaderOptions{}, [this](const twr::RobotState& s) {
           post(StateEvent{false, s}, drain_on_listener());
         });
   }
@@ -224,7 +209,8 @@ protocol::Actions RobotNode::handle(Event& e, std::int64_t now) {
 protocol::Actions RobotNode::handle_roster(const twr::Roster& roster, std::int64_t now) {
   if (const std::string fault = guard::roster_fault(roster); !fault.empty()) {  // dropped, counted
     if (rosters_dropped_++ == 0) {
-      std::fprintf(stderr, "%s: roster dropped: %s\n", config_.process_name.c_str(), fault.c_str());
+      std::fprintf(stderr, "%s: roster dropped: %s\n", config_.loop.process_name.c_str(),
+                   fault.c_str());
     }
     return {};
   }
@@ -251,7 +237,7 @@ void RobotNode::perform(const protocol::Actions& a) {
   }
   if (a.status) write_status(*a.status);
   for (const std::string& note : a.notes)
-    std::fprintf(stderr, "%s: %s\n", config_.process_name.c_str(), note.c_str());
+    std::fprintf(stderr, "%s: %s\n", config_.loop.process_name.c_str(), note.c_str());
   if (a.retarget) {
     // What the new target's states are checked against now; its reader is made by run().
     target_guard_.set_topic(*a.retarget);
@@ -267,7 +253,7 @@ void RobotNode::perform(const protocol::Actions& a) {
 }
 
 void RobotNode::retarget(std::uint32_t target) {
-  config_.target = target;
+  config_.loop.target = target;
   auto reader = std::make_unique<comm::Reader<twr::RobotState>>(
       participant_, comm::state_topic(target), comm::kStateProfile, comm::ReaderOptions{},
       [this](const twr::RobotState& s) {

@@ -59,33 +59,12 @@ struct IdInUse : std::invalid_argument {
 };
 
 struct NodeConfig {
-  std::string process_name;  ///< participant name, e.g. "twr-follower-3"
-  int domain = 0;
+  /// The robot's rules (id, target, process and participant name, domain, controller,
+  /// timeouts, what to do when the world or the target is lost). claim_key is drawn by the
+  /// node: a value here is replaced.
+  protocol::LoopConfig loop;
   comm::Transport transport;
-  std::uint32_t id = 0;
-  std::optional<std::uint32_t> target;  ///< followers only
-  std::string controller;               ///< for the status topic
-  double start_timeout_s = 60.0;        ///< no state at all for this long: exit with an error [s]
-  double silence_timeout_s = 5.0;       ///< states stop for this long after the first: error [s]
   Executor executor = Executor::kListener;
-  double rate_hz = 0.0;  ///< > 0: run the controller at this rate [Hz]
-  /// Fault injection: from this sim time on, write no command (the robot goes silent but
-  /// keeps running) [s]. Infinity: never.
-  double silent_after_s = std::numeric_limits<double>::infinity();
-  /// Run the controller only once the roster has said which mode the world is in (the
-  /// follower's input impairment acts in sim time in lockstep, on the wall clock otherwise).
-  bool wait_for_roster = false;
-  /// States stop for silence_timeout_s: exit with an error (kExit), or hold: after
-  /// stale_after_s write a zero HOLD command now and then, say why in the status, and wait
-  /// for a world (kHold).
-  enum class WorldLost { kExit, kHold } world_lost = WorldLost::kHold;
-  double stale_after_s = 0.5;
-  /// A new world (a new roster epoch) after one was lost: go on with it, or stay stopped
-  /// (zero HOLD commands) until SIGUSR1.
-  bool resume_on_new_world = true;
-  /// The target leaves the world (the roster lists it no more and gives this robot the
-  /// target's target): track that one (true), or hold (false).
-  bool retarget_on_lost = false;
 };
 
 /// A new run of the world began (a new roster epoch after the first), or the robot
