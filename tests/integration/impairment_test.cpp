@@ -108,21 +108,21 @@ TEST_F(Impairment, TwentyPercentNetworkLossFiveRobotsCompleteTheRun) {
   EXPECT_GT(travelled, 8.0);
   const auto score = plot::score_convoy(rec, core::Spacing{}, 8.0);
   ASSERT_EQ(score.followers.size(), 4u);
-  // Reported, not bounded (the issue asks for the figure): it varies with where the
-  // random losses fall.
+  // Reported, not bounded: it varies with where the random losses fall.
   std::printf("lossy-udp:20, 4 followers: worst max error %.4f m, rms %.4f m after 8 s\n",
               score.worst_max_error, score.worst_rms_error);
   EXPECT_TRUE(std::isfinite(score.worst_max_error));
-  // The loss took effect: a step is late when its state or its command was lost.
-  const std::string log = g.log("world");
-  const auto at = log.find(" steps in ");
-  ASSERT_NE(at, std::string::npos) << log;
-  const auto line_start = log.rfind('\n', at) + 1;
-  const std::string line = log.substr(line_start, log.find('\n', at) - line_start);
-  std::printf("%s\n", line.c_str());
-  long steps = 0, late = 0;
-  ASSERT_EQ(std::sscanf(line.c_str(), "twr-sim: %ld steps in %*f s: %*f steps/s, %ld late steps", &steps, &late), 2)
-      << line;
+  // The loss took effect: a step is late when its state or its command was lost. The
+  // world's recording marks each robot's late steps (its "late" column).
+  const std::size_t steps = rec.robots.at(0).samples.size();
+  std::size_t late = 0;
+  for (const plot::RobotTrack& robot : rec.robots) {
+    for (const plot::Sample& s : robot.samples) {
+      ASSERT_GE(s.late, 0) << "robot " << robot.id << " at t = " << s.t << ": no late column";
+      late += s.late == 1;
+    }
+  }
+  std::printf("lossy-udp:20: %zu recorded steps, %zu late robot-steps\n", steps, late);
   EXPECT_GT(late, steps * 2);  // of 5 robot-steps a step: ~0.36 late for the leader, ~0.5 for followers
 }
 

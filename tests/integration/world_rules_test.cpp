@@ -2,7 +2,8 @@
 // on a robot's command topic, a lockstep follower killed and restarted, two writers on
 // one topic reported. The foreign writer is twr_test_cmd_writer (a Fast DDS participant
 // of its own), or twr_cyclone_cmd_writer (a Cyclone DDS one, tests/integration/cyclone).
-// Judged from the world's sim-time recording and its output, never from sleeps.
+// Judged from the world's sim-time recording, its status topic (twr/world/status: what it
+// counted) and its output, never from sleeps.
 
 #include <signal.h>
 
@@ -16,6 +17,7 @@
 #include <thread>
 
 #include "convoy_fixture.hpp"
+#include "world_status_watch.hpp"
 
 namespace twr::test {
 namespace {
@@ -75,6 +77,7 @@ TEST_F(WorldRules, AForeignWriterOnARobotsCommandsLocksNothingOnceItStops) {
   const auto dir = test_dir("world_rules_hijack");
   const auto record = dir / "world.csv";
   ProcessGroup g(dir);
+  WorldStatusWatch world_status(comm::Transport::udp_loopback());  // what the world counts
   start_convoy(g,
                joined({"--scenario", "line", "--followers", "1", "--rate", "200", "--duration", "8",
                        "--line-spacing", "1", "--record", record.string()},
@@ -108,12 +111,20 @@ TEST_F(WorldRules, AForeignWriterOnARobotsCommandsLocksNothingOnceItStops) {
   std::printf("foreign writer gone at sim t = %.2f s; robot 1 braked %zu steps before, %zu after\n",
               t_end, braked_during, braked_after);
   EXPECT_GT(std::abs(r1.back().u), 0.5);  // tracking
+  // The world's final status (step 1600: 8 s at 200 Hz) counts the foreign commands among
+  // robot 1's dropped ones.
+  const auto final_status = world_status.wait_for_step(1600, 10s);
+  ASSERT_TRUE(final_status) << "no final world status (" << world_status.received()
+                            << " received)\n"
+                            << g.report();
+  const auto drops = WorldStatusWatch::robot_drops(*final_status, 1);
+  ASSERT_TRUE(drops) << "the world's status lists no robot 1";
+  std::printf("world status at step %llu: robot 1's commands dropped %llu; all commands: %s\n",
+              static_cast<unsigned long long>(final_status->seq()),
+              static_cast<unsigned long long>(*drops),
+              WorldStatusWatch::drops_text(final_status->cmd_drops()).c_str());
+  EXPECT_GT(*drops, 0u) << "no foreign command reached the world: the checks above could not fail";
   const std::string log = g.log("world");
-  const std::size_t drops = log.find("commands dropped");
-  ASSERT_NE(drops, std::string::npos) << log;
-  std::printf("%s\n", log.substr(log.rfind('\n', drops) + 1,
-                                 log.find('\n', drops) - log.rfind('\n', drops) - 1)
-                          .c_str());
   EXPECT_NE(log.find("robot 1 (follower of 0): 2 writers on twr/1/cmd"), std::string::npos) << log;
 }
 
@@ -137,6 +148,7 @@ TEST_F(WorldRules, ACycloneDdsWriterOnARobotsCommandsLocksNothingOnceItStops) {
   const auto report = dir / "monitor.json";
   {
     ProcessGroup g(dir);
+    WorldStatusWatch world_status(comm::Transport::udp_loopback());  // what the world counts
     start_convoy(
         g,
         joined({"--scenario", "line", "--followers", "1", "--rate", "200", "--duration", "10",
@@ -172,10 +184,20 @@ TEST_F(WorldRules, ACycloneDdsWriterOnARobotsCommandsLocksNothingOnceItStops) {
     // fails the field checks never reaches the writer count) and dropped its commands.
     EXPECT_NE(log.find("robot 1 (follower of 0): 2 writers on twr/1/cmd"), std::string::npos)
         << log;
-    const std::string drops_line = line_with(log, "commands dropped");
-    ASSERT_FALSE(drops_line.empty()) << log;
-    const long long drops = std::atoll(drops_line.c_str() + std::strlen("twr-sim: "));
-    EXPECT_GT(drops, 0);
+    // The world's final status (step 2000: 10 s at 200 Hz) counts them among robot 1's
+    // dropped commands, and no more commands dropped than were written.
+    const auto final_status = world_status.wait_for_step(2000, 10s);
+    ASSERT_TRUE(final_status) << "no final world status (" << world_status.received()
+                              << " received)\n"
+                              << g.report();
+    const auto robot1 = WorldStatusWatch::robot_drops(*final_status, 1);
+    ASSERT_TRUE(robot1) << "the world's status lists no robot 1";
+    const auto drops = static_cast<long long>(final_status->cmd_drops().total());
+    std::printf(
+        "world status at step %llu: commands dropped %lld (robot 1's %llu) of %lld written\n",
+        static_cast<unsigned long long>(final_status->seq()), drops,
+        static_cast<unsigned long long>(*robot1), written);
+    EXPECT_GT(*robot1, 0u);
     EXPECT_LE(drops, written);
 
     const Record rec = parse_record(read_file(record));
