@@ -50,15 +50,17 @@ class RealTime : public ConvoyTest {
                  {"--profile", "paper"}, f, 2);
     EXPECT_TRUE(g.wait_all(120s)) << g.report();
     EXPECT_EQ(g.exit_code("world"), 0) << g.report();
-    const std::string log = g.log("world");
-    // The world reports its late steps per robot; show them in the test output.
-    const auto at = log.find("late steps");
-    EXPECT_NE(at, std::string::npos) << log;
-    if (at != std::string::npos) {
-      const auto line_start = log.rfind('\n', at) + 1;
-      std::printf("%s\n", log.substr(line_start, log.find('\n', at) - line_start).c_str());
+    // Each robot's late steps, from the recording's late column: shown in the test output.
+    Record rec = parse_record(read_file(record));
+    std::printf("late steps per robot (of %zu recorded):",
+                rec.robots.empty() ? std::size_t{0} : rec.robots.begin()->second.size());
+    for (const auto& [id, samples] : rec.robots) {
+      std::size_t late = 0;
+      for (const Sample& s : samples) late += s.late == 1;
+      std::printf(" %d: %zu", id, late);
     }
-    return parse_record(read_file(record));
+    std::printf("\n");
+    return rec;
   }
 };
 
