@@ -5,13 +5,16 @@
 #include <signal.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <thread>
 #include <utility>
 
 #include "convoy_fixture.hpp"
 #include "core/spacing.hpp"
+#include "status_watch.hpp"
 
 namespace twr::test {
 namespace {
@@ -185,17 +188,6 @@ TEST_F(Fault, AFollowerFrozenForOneSecondIsBrakedAndRecovers) {
   EXPECT_LT(std::abs(r1.back().x_e) + std::abs(r1.back().y_e), 0.05);
 }
 
-// Waits until `name`'s log contains `text`.
-bool wait_for_log(const ProcessGroup& g, const std::string& name, const std::string& text,
-                  std::chrono::seconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (g.log(name).find(text) != std::string::npos) return true;
-    std::this_thread::sleep_for(50ms);
-  }
-  return false;
-}
-
 TEST_F(Fault, WorldKilledRobotsHoldThenResumeOrStayAsConfigured) {
   // Leader + 2 followers at 100 Hz; the world is SIGKILLed at about t = 3 s. The robots
   // see their states stop and hold (zero command; they say why). A new world starts: the
@@ -211,6 +203,10 @@ TEST_F(Fault, WorldKilledRobotsHoldThenResumeOrStayAsConfigured) {
   const std::vector<std::string> world{TWR_SIM_BIN, "--start-timeout", "60", "--scenario", "line", "--followers",
                                        "2", "--rate", "100", "--line-spacing", "1", "--transport", "udp-loopback"};
   const auto first_record = dir / "first.csv";
+  std::vector<std::unique_ptr<RobotStatusWatch>> status;  // robots 0, 1, 2
+  for (std::uint32_t id = 0; id < 3; ++id) {
+    status.push_back(std::make_unique<RobotStatusWatch>(id, comm::Transport::udp_loopback()));
+  }
   std::vector<std::string> first = world;
   first.insert(first.end(), {"--duration", "60", "--record", first_record.string()});
   g.start("world", with_domain(first));
@@ -220,18 +216,31 @@ TEST_F(Fault, WorldKilledRobotsHoldThenResumeOrStayAsConfigured) {
           with_domain({TWR_FOLLOWER_BIN, "--id", "2", "--d0", "1", "--on-world-restart", "stay", udp[0], udp[1]}));
   ASSERT_TRUE(wait_for_recorded_time(first_record, 3.0, 60s)) << g.report();
   g.signal("world", SIGKILL);
-  for (const char* robot : {"leader", "follower-1", "follower-2"}) {
-    EXPECT_TRUE(wait_for_log(g, robot, "holding (zero command) until a world runs", 10s)) << g.report();
+  // Each robot's status says it holds (stale input: no state from the world).
+  for (std::uint32_t id = 0; id < 3; ++id) {
+    const auto held =
+        status[id]->wait_for_health(twr::STALE_INPUT, "no state from the world for", 10s);
+    const auto latest = status[id]->latest();
+    EXPECT_TRUE(held) << "robot " << id << " does not hold; its latest status: "
+                      << (latest ? latest->detail() : std::string("none")) << "\n"
+                      << g.report();
   }
   std::vector<std::string> second = world;
   second.insert(second.end(), {"--duration", "8", "--record", record.string()});
   g.start("world-2", with_domain(second));
-  ASSERT_TRUE(wait_for_log(g, "follower-2", "staying stopped until SIGUSR1", 30s)) << g.report();
+  // Follower 2's status says it stays stopped in the new world until SIGUSR1.
+  ASSERT_TRUE(status[2]->wait_for_health(twr::WAITING, "stopped: the world restarted", 30s))
+      << g.report();
   ASSERT_TRUE(wait_for_recorded_time(record, 4.0, 30s)) << g.report();
   g.signal("follower-2", SIGUSR1);
   ASSERT_TRUE(g.wait_all(60s)) << g.report();
   EXPECT_EQ(g.exit_code("world-2"), 0) << g.report();
   for (const char* robot : {"leader", "follower-1", "follower-2"}) EXPECT_EQ(g.exit_code(robot), 0) << g.report();
+  for (const char* robot : {"leader", "follower-1", "follower-2"}) {  // each said why it held
+    EXPECT_NE(g.log(robot).find("holding (zero command) until a world runs"), std::string::npos)
+        << g.log(robot);
+  }
+  EXPECT_NE(g.log("follower-2").find("staying stopped until SIGUSR1"), std::string::npos);
   EXPECT_NE(g.log("follower-1").find("resuming"), std::string::npos);
   EXPECT_NE(g.log("follower-2").find("told to resume"), std::string::npos);
 

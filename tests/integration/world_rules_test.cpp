@@ -17,7 +17,7 @@
 #include <thread>
 
 #include "convoy_fixture.hpp"
-#include "world_status_watch.hpp"
+#include "status_watch.hpp"
 
 namespace twr::test {
 namespace {
