@@ -142,6 +142,34 @@ void write_paths(std::ostream& gp, const std::vector<Drawn>& robots, const std::
   gp << "\n";
 }
 
+// Whether robot `r` has any posture error to draw (a short or cut recording can hold none:
+// the world records a follower's error only once its commands carry one).
+bool has_errors(const RobotTrack& r) {
+  return std::any_of(r.samples.begin(), r.samples.end(), [](const Sample& s) { return std::isfinite(s.x_e); });
+}
+bool has_distance(const RobotTrack& r) {
+  return std::any_of(r.samples.begin(), r.samples.end(), [](const Sample& s) {
+    const double d = std::hypot(s.x_e, s.y_e);
+    return std::isfinite(d) && d > 0.0;
+  });
+}
+
+// A panel with nothing to draw: gnuplot refuses a plot whose points are all undefined, so
+// draw a constant outside the fixed y range and say why in the panel.
+void write_empty_panel(std::ostream& gp, const std::string& why, const char* yrange, const char* outside) {
+  gp << "set yrange " << yrange << "\nset label 1 " << quoted(why) << " at graph 0.5, graph 0.5 center noenhanced\n"
+     << "plot " << outside << " notitle\nunset label 1\nset autoscale y\n";
+}
+
+// "robot 3 (tracks 2), robot 4 (tracks 3): no error recorded", or "" if every one has one.
+std::string without(const std::vector<Drawn>& followers, bool (*has)(const RobotTrack&), const char* what) {
+  std::string list;
+  for (const Drawn& d : followers) {
+    if (!has(*d.robot)) list += (list.empty() ? "" : ", ") + robot_title(*d.robot);
+  }
+  return list.empty() ? list : list + ": " + what;
+}
+
 void write_errors(std::ostream& gp, const std::vector<Drawn>& followers, const std::string& name,
                   const std::string& t_range) {
   gp << "\n# errors.png: the body-frame posture error of each follower to its reference\n"
@@ -149,18 +177,26 @@ void write_errors(std::ostream& gp, const std::vector<Drawn>& followers, const s
      << "set multiplot layout 3,1 title " << quoted("posture errors: " + name) << " noenhanced\n"
      << "set grid\nset key outside right top noenhanced\nset lmargin 12\nset rmargin 24\n"
      << "set xrange " << t_range << "\n";
+  const std::string missing = without(followers, has_errors, "no error recorded");
+  if (!missing.empty()) gp << "set title " << quoted(missing) << " noenhanced\n";
   const char* labels[] = {"x_e [m]", "y_e [m]", "{/Symbol y}_e [rad]"};
   for (int c = 0; c < 3; ++c) {
     gp << "set ylabel '" << labels[c] << "'\n"
        << (c == 2 ? "set xlabel 't [s]'\n" : "unset xlabel\n")
-       << (c == 1 ? "unset key\n" : "") << "plot ";
+       << (c == 1 ? "unset key\n" : "");
     bool first = true;
     for (const Drawn& d : followers) {
-      gp << (first ? "" : ", \\\n  ") << quoted(robot_file(*d.robot)) << " using 1:" << 5 + c
+      if (!has_errors(*d.robot)) continue;
+      gp << (first ? "plot " : ", \\\n  ") << quoted(robot_file(*d.robot)) << " using 1:" << 5 + c
          << " with lines lw 2 " << style(d.k) << " title " << quoted(robot_title(*d.robot));
       first = false;
     }
-    gp << "\n";
+    if (first) {
+      write_empty_panel(gp, "no follower has a recorded error", "[-1:1]", "2");
+    } else {
+      gp << "\n";
+    }
+    if (c == 0) gp << "unset title\n";
   }
   gp << "unset multiplot\n";
 }
@@ -175,15 +211,24 @@ void write_distance(std::ostream& gp, const std::vector<Drawn>& followers, const
      << "set format y '10^{%L}'\nset grid\nset key outside right top "
         "noenhanced\nset xrange " << t_range
      << "\n# Autoscaled, but not below 1e-15 m: under that is double rounding at metre scale\n"
-        "set yrange [1e-15 < * : *]\nplot ";
+        "set yrange [1e-15 < * : *]\n";
+  const std::string missing = without(followers, has_distance, "no distance recorded");
+  if (!missing.empty()) {
+    gp << "set title " << quoted("distance to reference: " + name + "; " + missing) << " noenhanced\n";
+  }
   bool first = true;
   for (const Drawn& d : followers) {
-    gp << (first ? "" : ", \\\n  ") << quoted(robot_file(*d.robot))
+    if (!has_distance(*d.robot)) continue;
+    gp << (first ? "plot " : ", \\\n  ") << quoted(robot_file(*d.robot))
        << " using 1:($8 > 0 ? $8 : 1/0) with lines lw 2 " << style(d.k) << " title "
        << quoted(robot_title(*d.robot));
     first = false;
   }
-  gp << "\n";
+  if (first) {
+    write_empty_panel(gp, "no follower has a recorded distance to its reference", "[1e-3:1]", "10");
+  } else {
+    gp << "\n";
+  }
 }
 
 struct Series {

@@ -1,8 +1,7 @@
 // comm/endpoint_util.hpp's MatchedSet: the matched endpoints kept from listener callbacks.
 // No DDS entity is created.
-#include <gtest/gtest.h>
-
 #include <fastdds/rtps/common/Guid.h>
+#include <gtest/gtest.h>
 
 #include "comm/endpoint_util.hpp"
 

@@ -234,6 +234,39 @@ TEST_F(TwrPlot, DrawsEveryFigureAndKeepsTheScript) {
   EXPECT_THAT(r.output, ::testing::ContainsRegex("loop +1 +100\\.0 +100\\.0 +100\\.0"));
 }
 
+// A recording whose followers have no error yet (a monitor killed 1.2 s into a loaded run
+// left one): gnuplot refuses a plot whose points are all undefined, and twr-plot failed.
+// Now each figure is drawn, the followers without data named in it.
+TEST_F(TwrPlot, FollowersWithoutAnyRecordedErrorStillGetEveryFigure) {
+  for (const std::string blank : {"2", "12"}) {  // robot 2 alone; then robots 1 and 2
+    SCOPED_TRACE("no errors for robots " + blank);
+    std::ifstream in(recording_);
+    const std::string cut = dir_ + "/cut_" + blank + ".csv";
+    std::ofstream out(cut);
+    std::string line;
+    std::getline(in, line);
+    out << line << "\n";
+    while (std::getline(in, line)) {
+      std::vector<std::string> f;
+      for (const auto field : split_fields(line)) f.emplace_back(field);
+      if (f.size() > 10 && blank.find(f[1]) != std::string::npos) f[8] = f[9] = f[10] = "";
+      for (std::size_t i = 0; i < f.size(); ++i) out << (i ? "," : "") << f[i];
+      out << "\n";
+    }
+    out.close();
+    const std::string figs = dir_ + "/figs_" + blank;
+    const Outcome r = run(plot_cmd(cut + " --out-dir " + figs));
+    ASSERT_EQ(r.code, 0) << r.output;
+    for (const char* png : {"paths.png", "errors.png", "distance.png"}) {
+      EXPECT_TRUE(is_png(fs::path(figs) / png)) << png;
+    }
+    std::ifstream gp(fs::path(figs) / "plots.gp");
+    const std::string script((std::istreambuf_iterator<char>(gp)), std::istreambuf_iterator<char>());
+    EXPECT_THAT(script, HasSubstr("robot 2 (tracks 1)"));
+    EXPECT_THAT(script, HasSubstr(": no error recorded"));
+  }
+}
+
 TEST_F(TwrPlot, DefaultOutputDirectoryIsBesideTheInput) {
   const Outcome r = run(plot_cmd(recording_));
   ASSERT_EQ(r.code, 0) << r.output;
