@@ -146,8 +146,10 @@ twr_integration_test_case(impairment.realtime_delay_compensated
 twr_integration_test_case(impairment.lossy_udp_five_robots
   Impairment.TwentyPercentNetworkLossFiveRobotsCompleteTheRun 136 150 realtime)
 # Label "lossy", left out of the default run (CMakePresets.json): over Fast DDS's test UDP
-# transport, discovery of 6 participants sometimes leaves one reader unmatched for 60 s
-# (2 of 6 full runs here), cause not found yet. Run it with: ctest --test-dir build -L lossy
+# transport, the world sometimes never discovers one of the 5 robots' participants at all
+# (its start report lists 4 participants; 1 of 10 runs on a 2-core machine, with the
+# matched-status fix of comm/endpoint_util.hpp in), cause not found yet. Run it with:
+# ctest --test-dir build -L lossy
 set_tests_properties(impairment.lossy_udp_five_robots PROPERTIES LABELS "lossy")
 twr_integration_test_case(fault.leader_killed
   Fault.LeaderKilledTheConvoyStopsBehindItSafely 137 120 realtime)
