@@ -4,9 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <cstdlib>
 #include <sstream>
 
 #include "cli/shutdown.hpp"
+#include "comm/profiles.hpp"
 #include "launch/programs.hpp"
 
 namespace twr::bench {
@@ -132,6 +134,44 @@ std::vector<double> parse_number_list(const std::string& flag, const std::string
   }
   if (out.empty()) throw std::invalid_argument(flag + ": empty list '" + text + "'");
   return out;
+}
+
+std::string qos_without_data_sharing(const std::string& dir,
+                                     const std::vector<std::string>& profiles) {
+  std::string xml = read_text(comm::profiles_path().string());
+  std::string name = "qos";
+  for (const std::string& profile : profiles) {
+    name += "-" + profile;
+    for (const char* kind : {"data_writer", "data_reader"}) {
+      const std::string open = std::string("<") + kind + " profile_name=\"" + profile + "\">";
+      const std::size_t at = xml.find(open);
+      const std::size_t qos = at == std::string::npos ? at : xml.find("<qos>", at);
+      if (qos == std::string::npos) {
+        throw std::runtime_error("no <qos> of " + std::string(kind) + " profile '" + profile +
+                                 "' in " + comm::profiles_path().string());
+      }
+      xml.insert(qos + 5, "<data_sharing><kind>OFF</kind></data_sharing>");
+    }
+  }
+  const std::string path = dir + "/" + name + "-no-data-sharing.xml";
+  std::ofstream(path) << xml;
+  return path;
+}
+
+ScopedEnv::ScopedEnv(std::string name, const std::string& value) : name_(std::move(name)) {
+  if (value.empty()) return;
+  if (const char* v = std::getenv(name_.c_str())) {
+    had_ = true;
+    old_ = v;
+  }
+  set_ = true;
+  setenv(name_.c_str(), value.c_str(), 1);
+}
+
+ScopedEnv::~ScopedEnv() {
+  if (!set_) return;
+  if (had_) setenv(name_.c_str(), old_.c_str(), 1);
+  else unsetenv(name_.c_str());
 }
 
 }  // namespace twr::bench

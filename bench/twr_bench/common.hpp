@@ -82,4 +82,25 @@ std::vector<int> parse_int_list(const std::string& text);
 // flag and the item.
 std::vector<double> parse_number_list(const std::string& flag, const std::string& text, double lo, double hi);
 
+// A copy of the convoy's QoS profiles file (comm::profiles_path()) in `dir` with
+// data-sharing OFF on the data_writer and data_reader profiles named in `profiles`
+// ("cmd", "state"): their samples take the participant's transport. Returns its path;
+// throws std::runtime_error naming a profile it cannot find.
+std::string qos_without_data_sharing(const std::string& dir, const std::vector<std::string>& profiles);
+
+// Sets an environment variable for the children spawned while it lives (empty value:
+// leaves it as it is); restores the former value after.
+class ScopedEnv {
+ public:
+  ScopedEnv(std::string name, const std::string& value);
+  ~ScopedEnv();
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  std::string name_;
+  bool set_ = false, had_ = false;
+  std::string old_;
+};
+
 }  // namespace twr::bench

@@ -21,6 +21,7 @@ struct WorldSummary {
   double steps = 0, wall_s = 0, steps_per_s = 0;
   double late = 0, overruns = 0, worst_us = 0, braked = 0;
   double loop_p50_us = 0, loop_p99_us = 0, loop_max_us = 0;
+  double cmd_hop_p50_us = std::numeric_limits<double>::quiet_NaN();  // robot write -> world
 };
 WorldSummary parse_world_log(const std::string& text);
 
@@ -38,15 +39,33 @@ struct HopRun {
          mon_max = kUnset;
   double load = 0;
   double cpu_s = kUnset;  // user + system CPU of every process of the convoy [s]
+  double loop_p50 = kUnset, cmd_p50 = kUnset;  // world.loop_p50_us, world.cmd_hop_p50_us
 };
-// `extra` DDS flags go to every process; `mode` names the run in its log files.
+// `extra` DDS flags go to every process, `follower_extra` to the follower alone; `mode`
+// names the run in its log files.
 HopRun run_hop_once(Context& ctx, double rate, double duration, int rep,
-                    const std::vector<std::string>& extra = {}, const std::string& mode = "");
+                    const std::vector<std::string>& extra = {}, const std::string& mode = "",
+                    const std::vector<std::string>& follower_extra = {},
+                    const std::string& qos_file = "");
+
+// One way to run the hop convoy, compared with the others in one invocation.
+struct HopMode {
+  std::string name;
+  std::vector<std::string> all;       // flags for every process
+  std::vector<std::string> follower;  // flags for the follower alone
+  std::vector<std::string> no_data_sharing{};  // QoS profiles whose data-sharing is OFF
+};
+// The named modes: default, thread (--executor thread), shm, udp (--transport), cmd-shm,
+// state-shm (data-sharing OFF on that profile: the SHM transport carries it); throws
+// std::invalid_argument naming an unknown one.
+HopMode hop_mode(const std::string& name);
 
 struct HopOptions {
   std::vector<int> rates{100, 1000};
   int reps = 5;
   double duration_s = 8.0;  // sim time per convoy run; the floor sends as many samples
+  // Interleaved per repetition and rate (A/B in one invocation); the first is the baseline.
+  std::vector<HopMode> modes{{"default", {}, {}}};
 };
 nlohmann::json run_hop(Context& ctx, const HopOptions& o);
 
@@ -71,6 +90,10 @@ struct ScaleOptions {
   // Set: the world and the Discovery Server (every thread) run at this nice value.
   std::optional<int> world_nice;
   std::string cpus = "1";
+  // Compare, per size and in one invocation: these modes (default, shm, udp, cmd-shm,
+  // state-shm: hop_mode()), the first the baseline.
+  std::vector<std::string> modes;
+  int reps = 1;  // repetitions of every size and variant, interleaved
 };
 nlohmann::json run_scale(Context& ctx, const ScaleOptions& o);
 

@@ -95,6 +95,12 @@ int main(int argc, char** argv) {
   hop_cmd->add_option("--reps", hop_reps, "repetitions of each (default 5; --quick 2)")->check(CLI::PositiveNumber);
   hop_cmd->add_option("--duration", hop_duration, "sim time per convoy run [s] (default 8; --quick 3)")
       ->check(CLI::PositiveNumber);
+  std::string hop_modes = "default";
+  hop_cmd->add_option("--modes", hop_modes,
+                      "convoy modes, interleaved per repetition (the first is the baseline): "
+                      "default, thread (the follower's --executor thread), shm, udp (every "
+                      "process's --transport shm / udp-loopback)")
+      ->capture_default_str();
 
   ScaleOptions scale_o;
   std::optional<std::string> scale_sizes;
@@ -134,6 +140,12 @@ int main(int argc, char** argv) {
                       "per size, interleaved: no knob, --rt-prio, --cpus, --mlockall alone, all three "
                       "(values from --rt-prio, default 50, and --cpus, default 1)");
 
+  std::string scale_modes;
+  scale_cmd->add_option("--modes", scale_modes,
+                        "compare, interleaved per size: default, shm, udp (every child's "
+                        "--transport); the first is the baseline of the ratios");
+  scale_cmd->add_option("--reps", scale_o.reps, "repetitions of every size and variant, interleaved")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   LockstepOptions lock_o;
   std::optional<int> lock_steps, lock_reps;
   std::string lock_sizes = "1,19";
@@ -329,6 +341,9 @@ int main(int argc, char** argv) {
       hop_o.rates = parse_int_list(hop_rates);
       hop_o.reps = hop_reps.value_or(quick ? 2 : 5);
       hop_o.duration_s = hop_duration.value_or(quick ? 3.0 : 8.0);
+      hop_o.modes.clear();
+      for (const std::string& m : split_list(hop_modes)) hop_o.modes.push_back(hop_mode(m));
+      if (hop_o.modes.empty()) throw std::invalid_argument("hop --modes: no mode given");
       out["hop"] = run_hop(ctx, hop_o);
     }
     if (scale_cmd->parsed() || all) {
@@ -343,6 +358,9 @@ int main(int argc, char** argv) {
         }
       }
       if (scale_transport) scale_o.transport = {"--transport", *scale_transport};
+      scale_o.modes = split_list(scale_modes);
+      if (!scale_o.modes.empty() && (scale_o.knobs || scale_transport))
+        throw std::invalid_argument("scale --modes: not with --knobs or --transport");
       if (scale_prio) scale_o.rt_prio = *scale_prio;
       if (scale_cpus) scale_o.cpus = *scale_cpus;
       if (!scale_o.knobs) {

@@ -20,6 +20,7 @@
 
 #include "bench/twr_bench/convoy.hpp"
 #include "bench/twr_bench/scale_plan.hpp"
+#include "comm/profiles.hpp"
 #include "convoy_run.hpp"
 #include "core/defaults.hpp"
 #include "core/spacing.hpp"
@@ -43,10 +44,11 @@ struct Usage {
 struct Variant {
   std::string name;                // "" (no comparison), "none", "rt-prio", ...
   std::vector<std::string> flags;  // given to every child
+  std::vector<std::string> no_data_sharing{};  // QoS profiles whose data-sharing is OFF
 };
 
 struct ScaleRun {
-  int n = 0, domain = 0;
+  int n = 0, domain = 0, rep = 1;
   Variant variant;
   std::string error, discovery;
   WorldSummary world;
@@ -309,6 +311,10 @@ ScaleRun run_scale_once(Context& ctx, int n, const ScaleOptions& o, const Varian
   }
   r.followers.resize(static_cast<std::size_t>(n));
   {
+    const ScopedEnv qos(comm::kProfilesEnvVar,
+                        variant.no_data_sharing.empty()
+                            ? ""
+                            : qos_without_data_sharing(ctx.logs, variant.no_data_sharing));
     Convoy convoy(ctx, s);
     std::optional<SteadyClock::time_point> matched, a_at, b_last;
     const double a_after = o.lockstep ? 0.0 : std::min(1.0, 0.2 * o.duration_s);
@@ -386,6 +392,16 @@ ScaleRun run_scale_once(Context& ctx, int n, const ScaleOptions& o, const Varian
 }
 
 std::vector<Variant> variants(const ScaleOptions& o) {
+  if (!o.modes.empty()) {
+    std::vector<Variant> v;
+    for (const std::string& m : o.modes) {
+      const HopMode h = hop_mode(m);
+      if (!h.follower.empty())
+        throw std::invalid_argument("scale --modes: '" + m + "' is a follower flag (hop only)");
+      v.push_back({m, concat(o.rt, h.all), h.no_data_sharing});
+    }
+    return v;
+  }
   if (!o.knobs) return {{"", o.rt}};
   const std::vector<std::string> prio{"--rt-prio", std::to_string(o.rt_prio)},
       cpus{"--cpus", o.cpus}, lock{"--mlockall"};
@@ -401,8 +417,9 @@ std::vector<Variant> variants(const ScaleOptions& o) {
 nlohmann::json run_scale(Context& ctx, const ScaleOptions& o) {
   std::vector<ScaleRun> runs;
   const std::vector<Variant> vs = variants(o);
-  const std::size_t total = o.sizes.size() * vs.size();
+  const std::size_t total = o.sizes.size() * vs.size() * static_cast<std::size_t>(o.reps);
   const std::string mode = o.lockstep ? "lockstep" : rate_name(o.rate_hz);
+  for (int rep = 1; rep <= o.reps; ++rep) {
   for (std::size_t i = 0; i < o.sizes.size(); ++i) {
     for (const Variant& v : vs) {
       const int n = o.sizes[i];
@@ -411,17 +428,19 @@ nlohmann::json run_scale(Context& ctx, const ScaleOptions& o) {
                std::to_string(n + 2) + " processes, " + num(o.duration_s) + " s of sim time, " +
                mode + "; load " + loadavg_text() + ") ...");
       runs.push_back(run_scale_once(ctx, n, o, v));
+      runs.back().rep = rep;
       const ScaleRun& r = runs.back();
       progress("scale: N=" + std::to_string(n) + ": " + (r.error.empty() ? "done" : r.error) +
                (r.collision ? " (COLLISION)" : "") + "; load " + r.load_after);
     }
+  }
   }
   Table t({"followers", "knobs", "discovery", "launch to 1st step [s]", "steps", "steps/s",
            "loop p50 [us]", "p99 [us]", "late steps", "late %", "follower CPU mean/max [%]",
            "follower PSS mean/max [MB]", "threads/follower", "world CPU [%] / PSS [MB]",
            "server CPU [%]", "circle [m]", "closest [m]", "load before/after"});
   nlohmann::json jruns = nlohmann::json::array();
-  std::map<int, const ScaleRun*> baseline;
+  std::map<std::pair<int, int>, const ScaleRun*> baseline;  // (n, rep)
   nlohmann::json targets = nlohmann::json::array();
   for (const ScaleRun& r : runs) {
     std::vector<double> cpu, pss, thr;
@@ -494,8 +513,8 @@ nlohmann::json run_scale(Context& ctx, const ScaleOptions& o) {
                      {"server_cpu_percent", jnum(scpu)},
                      {"server_pss_mb", jnum(r.server_use.pss_kb / 1024.0)},
                      {"per_follower", fj}});
-    if (r.variant.name == "none") baseline[r.n] = &r;
-    if (o.lockstep || !(r.variant.name.empty() || r.variant.name == "none")) continue;
+    if (r.variant.name == vs.front().name) baseline[{r.n, r.rep}] = &r;
+    if (o.lockstep || r.variant.name != vs.front().name) continue;
     if (r.n == 16 && o.rate_hz == 100.0) {
       const bool ok = r.error.empty() && r.world.loop_p99_us < 500.0;
       targets.push_back({{"target", "loop p99 < 0.5 ms with 16 followers at 100 Hz"},
@@ -536,29 +555,33 @@ nlohmann::json run_scale(Context& ctx, const ScaleOptions& o) {
       mode.c_str(), o.duration_s, 2.0 * core::kDefaultRobotRadius);
   t.print();
   nlohmann::json ratios = nlohmann::json::array();
-  if (o.knobs) {
-    Table k({"followers", "knobs", "loop p50 [us]", "p99 [us]", "late %", "p50 / none",
-             "p99 / none", "load before/after"});
+  if (vs.size() > 1) {
+    const std::string& base = vs.front().name;
+    Table k({"followers", "rep", "knobs", "loop p50 [us]", "p99 [us]", "late %", "p50 / " + base,
+             "p99 / " + base, "world threads", "load before/after"});
     for (const ScaleRun& r : runs) {
-      const ScaleRun* b = baseline.count(r.n) ? baseline[r.n] : nullptr;
+      const ScaleRun* b = baseline.count({r.n, r.rep}) ? baseline[{r.n, r.rep}] : nullptr;
       const double robot_steps = r.world.steps * (r.n + 1);
       const double late_pct = robot_steps > 0 ? r.world.late / robot_steps * 100.0 : kNaN;
       const double r50 =
           b && b->world.loop_p50_us > 0 ? r.world.loop_p50_us / b->world.loop_p50_us : kNaN;
       const double r99 =
           b && b->world.loop_p99_us > 0 ? r.world.loop_p99_us / b->world.loop_p99_us : kNaN;
-      k.row({std::to_string(r.n) + (r.error.empty() ? "" : " (failed)"), r.variant.name,
+      k.row({std::to_string(r.n) + (r.error.empty() ? "" : " (failed)"), std::to_string(r.rep),
+             r.variant.name,
              fmt(r.world.loop_p50_us), fmt(r.world.loop_p99_us), fmt(late_pct, 3), fmt(r50, 2),
-             fmt(r99, 2),
+             fmt(r99, 2), fmt(r.world_use.threads),
              fmt(first_load(r.load_before), 2) + "/" + fmt(first_load(r.load_after), 2)});
       ratios.push_back({{"followers", r.n},
+                        {"rep", r.rep},
+                        {"world_threads", jnum(r.world_use.threads)},
                         {"knobs", r.variant.name},
                         {"p50_ratio", jnum(r50)},
                         {"p99_ratio", jnum(r99)},
                         {"late_percent", jnum(late_pct)}});
     }
-    std::printf(
-        "knobs: the same convoy with and without each real-time knob, interleaved in this run\n\n");
+    std::printf("%s: the same convoy in each of %zu variants, interleaved in this run\n\n",
+                o.knobs ? "knobs" : "modes", vs.size());
     k.print();
   }
   return {{"rate_hz", o.rate_hz},     {"lockstep", o.lockstep},   {"duration_s", o.duration_s},
