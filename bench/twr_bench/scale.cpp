@@ -208,9 +208,11 @@ bool use_server(const ScaleOptions& o, int n) {
           static_cast<std::size_t>(n) > launch::kSimpleDiscoveryMaxFollowers);
 }
 
-ScaleRun run_scale_once(Context& ctx, int n, const ScaleOptions& o, const Variant& variant) {
+ScaleRun run_scale_once(Context& ctx, int n, const ScaleOptions& o, const Variant& variant,
+                        int rep) {
   ScaleRun r;
   r.n = n;
+  r.rep = rep;
   r.variant = variant;
   r.domain = ctx.domain();
   r.load_before = loadavg_text();
@@ -218,7 +220,8 @@ ScaleRun run_scale_once(Context& ctx, int n, const ScaleOptions& o, const Varian
   r.radius_m = scale_circle_radius(n, spacing.d0, spacing.gap_s, kSpeed, o.duration_s,
                                    core::kDefaultRobotRadius);
   const std::string tag = "scale-n" + std::to_string(n) +
-                          (variant.name.empty() ? "" : "-" + variant.name) + "-d" +
+                          (variant.name.empty() ? "" : "-" + variant.name) +
+                          (o.reps > 1 ? "-rep" + std::to_string(rep) : "") + "-d" +
                           std::to_string(r.domain);
   const auto launched = SteadyClock::now();
 
@@ -427,8 +430,7 @@ nlohmann::json run_scale(Context& ctx, const ScaleOptions& o) {
                std::to_string(runs.size() + 1) + " of " + std::to_string(total) + " (" +
                std::to_string(n + 2) + " processes, " + num(o.duration_s) + " s of sim time, " +
                mode + "; load " + loadavg_text() + ") ...");
-      runs.push_back(run_scale_once(ctx, n, o, v));
-      runs.back().rep = rep;
+      runs.push_back(run_scale_once(ctx, n, o, v, rep));
       const ScaleRun& r = runs.back();
       progress("scale: N=" + std::to_string(n) + ": " + (r.error.empty() ? "done" : r.error) +
                (r.collision ? " (COLLISION)" : "") + "; load " + r.load_after);
