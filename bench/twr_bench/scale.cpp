@@ -219,10 +219,7 @@ ScaleRun run_scale_once(Context& ctx, int n, const ScaleOptions& o, const Varian
   const core::Spacing spacing{};  // the followers' defaults
   r.radius_m = scale_circle_radius(n, spacing.d0, spacing.gap_s, kSpeed, o.duration_s,
                                    core::kDefaultRobotRadius);
-  const std::string tag = "scale-n" + std::to_string(n) +
-                          (variant.name.empty() ? "" : "-" + variant.name) +
-                          (o.reps > 1 ? "-rep" + std::to_string(rep) : "") + "-d" +
-                          std::to_string(r.domain);
+  const std::string tag = scale_run_tag(n, variant.name, o.reps, rep, r.domain);
   const auto launched = SteadyClock::now();
 
   // Discovery: SIMPLE (every process probes max-peers ids) or a Discovery Server the

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <numbers>
+#include <string>
 
 namespace twr::bench {
 
@@ -30,6 +31,15 @@ inline double scale_circle_radius(int followers, double d0, double gap_s, double
   const double needed = chain_length_m(followers, d0, gap_s, speed) + speed * duration_s +
                         chain_margin_m(robot_radius);
   return std::max(3.0, needed / (2.0 * std::numbers::pi));
+}
+
+/// The name of one scale run's logs and recording: "scale-n16-shm-rep2-d117". Unique
+/// within one invocation: the domains cycle, so the repetition is part of it (with the
+/// domain alone a later repetition appended to an earlier one's world log).
+inline std::string scale_run_tag(int followers, const std::string& variant, int reps, int rep,
+                                 int domain) {
+  return "scale-n" + std::to_string(followers) + (variant.empty() ? "" : "-" + variant) +
+         (reps > 1 ? "-rep" + std::to_string(rep) : "") + "-d" + std::to_string(domain);
 }
 
 }  // namespace twr::bench

@@ -23,6 +23,14 @@ twr::sim::Proximity closest(int followers, double radius, double duration) {
                                [](const twr::sim::Row&) {});
 }
 
+// Repetitions cycle through the same domains: each run's log must still be its own.
+TEST(ScalePlan, RunTagsAreUniqueOverRepetitionsOnOneDomain) {
+  using twr::bench::scale_run_tag;
+  EXPECT_NE(scale_run_tag(16, "default", 3, 1, 116), scale_run_tag(16, "default", 3, 3, 116));
+  EXPECT_NE(scale_run_tag(16, "default", 2, 1, 116), scale_run_tag(16, "shm", 2, 1, 116));
+  EXPECT_EQ(scale_run_tag(16, "", 1, 1, 80), "scale-n16-d80");  // one run: the former name
+}
+
 TEST(ScalePlan, ChainLengthCountsEveryGapAtSpeed) {
   EXPECT_DOUBLE_EQ(twr::bench::chain_length_m(250, 0.5, 0.5, 1.0), 250.0);
   EXPECT_DOUBLE_EQ(twr::bench::chain_length_m(0, 0.5, 0.5, 1.0), 0.0);
