@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <cstdlib>
+#include <fstream>
 #include <sstream>
 
 #include "cli/shutdown.hpp"
@@ -170,8 +170,10 @@ ScopedEnv::ScopedEnv(std::string name, const std::string& value) : name_(std::mo
 
 ScopedEnv::~ScopedEnv() {
   if (!set_) return;
-  if (had_) setenv(name_.c_str(), old_.c_str(), 1);
-  else unsetenv(name_.c_str());
+  if (had_)
+    setenv(name_.c_str(), old_.c_str(), 1);
+  else
+    unsetenv(name_.c_str());
 }
 
 }  // namespace twr::bench

@@ -86,7 +86,8 @@ std::vector<double> parse_number_list(const std::string& flag, const std::string
 // data-sharing OFF on the data_writer and data_reader profiles named in `profiles`
 // ("cmd", "state"): their samples take the participant's transport. Returns its path;
 // throws std::runtime_error naming a profile it cannot find.
-std::string qos_without_data_sharing(const std::string& dir, const std::vector<std::string>& profiles);
+std::string qos_without_data_sharing(const std::string& dir,
+                                     const std::vector<std::string>& profiles);
 
 // Sets an environment variable for the children spawned while it lives (empty value:
 // leaves it as it is); restores the former value after.

@@ -9,6 +9,7 @@
 #include <map>
 #include <regex>
 #include <thread>
+
 #include "comm/profiles.hpp"
 #include "convoy_run.hpp"
 
@@ -140,18 +141,31 @@ HopRun run_hop_once(Context& ctx, double rate, double duration, int rep,
 namespace {
 
 nlohmann::json to_json(const HopRun& r) {
-  return {{"rate_hz", r.rate},
-          {"domain", r.domain},
-          {"load", r.load},
-          {"error", r.error},
-          {"own_state_hop", {{"p50_us", jnum(r.hop_p50)}, {"p99_us", jnum(r.hop_p99)}, {"max_us", jnum(r.hop_max)}}},
-          {"own_jitter_us", {{"stddev", jnum(r.jitter_sd)}, {"p99_minus_p50", jnum(r.jitter_p99_p50)}}},
-          {"monitor_state_hop", {{"n", jnum(r.mon_n)}, {"p50_us", jnum(r.mon_p50)}, {"p90_us", jnum(r.mon_p90)},
-                                 {"p99_us", jnum(r.mon_p99)}, {"p999_us", jnum(r.mon_p999)}, {"max_us", jnum(r.mon_max)}}},
-          {"world", {{"steps", r.world.steps}, {"cmd_hop_p50_us", jnum(r.world.cmd_hop_p50_us)}, {"late_steps", r.world.late}, {"overruns", r.world.overruns},
-                     {"worst_late_us", r.world.worst_us}, {"loop_p50_us", r.world.loop_p50_us},
-                     {"loop_p99_us", r.world.loop_p99_us}, {"loop_max_us", r.world.loop_max_us},
-                     {"matched_s", jnum(r.world.matched_s.value_or(kNaN))}}}};
+  return {
+      {"rate_hz", r.rate},
+      {"domain", r.domain},
+      {"load", r.load},
+      {"error", r.error},
+      {"own_state_hop",
+       {{"p50_us", jnum(r.hop_p50)}, {"p99_us", jnum(r.hop_p99)}, {"max_us", jnum(r.hop_max)}}},
+      {"own_jitter_us", {{"stddev", jnum(r.jitter_sd)}, {"p99_minus_p50", jnum(r.jitter_p99_p50)}}},
+      {"monitor_state_hop",
+       {{"n", jnum(r.mon_n)},
+        {"p50_us", jnum(r.mon_p50)},
+        {"p90_us", jnum(r.mon_p90)},
+        {"p99_us", jnum(r.mon_p99)},
+        {"p999_us", jnum(r.mon_p999)},
+        {"max_us", jnum(r.mon_max)}}},
+      {"world",
+       {{"steps", r.world.steps},
+        {"cmd_hop_p50_us", jnum(r.world.cmd_hop_p50_us)},
+        {"late_steps", r.world.late},
+        {"overruns", r.world.overruns},
+        {"worst_late_us", r.world.worst_us},
+        {"loop_p50_us", r.world.loop_p50_us},
+        {"loop_p99_us", r.world.loop_p99_us},
+        {"loop_max_us", r.world.loop_max_us},
+        {"matched_s", jnum(r.world.matched_s.value_or(kNaN))}}}};
 }
 
 }  // namespace
@@ -163,8 +177,8 @@ nlohmann::json run_hop(Context& ctx, const HopOptions& o) {
   const std::size_t nm = o.modes.size();
   std::vector<std::string> qos_files;
   for (const HopMode& m : o.modes)
-    qos_files.push_back(m.no_data_sharing.empty() ? ""
-                                                  : qos_without_data_sharing(ctx.logs, m.no_data_sharing));
+    qos_files.push_back(
+        m.no_data_sharing.empty() ? "" : qos_without_data_sharing(ctx.logs, m.no_data_sharing));
   const int total = o.reps * static_cast<int>(o.rates.size() * nm);
   int done = 0;
   for (int rep = 1; rep <= o.reps; ++rep) {
@@ -178,8 +192,7 @@ nlohmann::json run_hop(Context& ctx, const HopOptions& o) {
                                   std::to_string(done) + " of " + std::to_string(total) + ")";
         progress("hop: " + where + ": convoy (world + leader + 1 follower + monitor) ...");
         hops[rate][m].push_back(run_hop_once(ctx, rate, o.duration_s, rep, mode.all,
-                                             nm > 1 ? mode.name : "", mode.follower,
-                                             qos_files[m]));
+                                             nm > 1 ? mode.name : "", mode.follower, qos_files[m]));
         if (!hops[rate][m].back().error.empty())
           progress("hop: " + where + ": " + hops[rate][m].back().error);
       }
@@ -193,10 +206,27 @@ nlohmann::json run_hop(Context& ctx, const HopOptions& o) {
   out["duration_s"] = o.duration_s;
   out["targets"] = {{"p50_ratio_max", 1.1}, {"p99_ratio_max", 1.5}};
   nlohmann::json per_rate = nlohmann::json::array();
-  Table runs({"rate", "mode", "rep", "own hop p50 [us]", "p99", "max", "jitter sd",
-              "jitter p99-p50", "monitor hop p50/p90/p99/p99.9", "floor p50 [us]", "p90", "p99",
-              "p99.9", "max", "floor jitter sd", "p99-p50", "loop p50/p99 [us]", "cmd hop p50",
-              "late", "overruns", "load"});
+  Table runs({"rate",
+              "mode",
+              "rep",
+              "own hop p50 [us]",
+              "p99",
+              "max",
+              "jitter sd",
+              "jitter p99-p50",
+              "monitor hop p50/p90/p99/p99.9",
+              "floor p50 [us]",
+              "p90",
+              "p99",
+              "p99.9",
+              "max",
+              "floor jitter sd",
+              "p99-p50",
+              "loop p50/p99 [us]",
+              "cmd hop p50",
+              "late",
+              "overruns",
+              "load"});
   Table summary({"rate", "mode", "runs ok", "own hop p50 [us]", "floor p50 [us]", "ratio p50",
                  "target p50", "own hop p99 [us]", "floor p99 [us]", "ratio p99", "target p99",
                  "monitor hop p50", "loop p50", "cmd hop p50", "p50 / " + o.modes[0].name,
@@ -235,16 +265,28 @@ nlohmann::json run_hop(Context& ctx, const HopOptions& o) {
           cmd50.push_back(h.world.cmd_hop_p50_us);
         }
         jr.push_back(to_json(h));
-        runs.row({rate_name(rate), o.modes[m].name,
-                  std::to_string(i + 1) + (h.error.empty() ? "" : " (failed)"), fmt(h.hop_p50),
-                  fmt(h.hop_p99), fmt(h.hop_max), fmt(h.jitter_sd, 1), fmt(h.jitter_p99_p50),
-                  fmt(h.mon_p50) + "/" + fmt(h.mon_p90) + "/" + fmt(h.mon_p99) + "/" +
-                      fmt(h.mon_p999),
-                  fmt(f.p50_us), fmt(f.p90_us), fmt(f.p99_us), fmt(f.p999_us), fmt(f.max_us),
-                  fmt(f.jitter_sd_us, 1), fmt(f.jitter_p99_p50_us),
-                  fmt(h.world.loop_p50_us) + "/" + fmt(h.world.loop_p99_us),
-                  fmt(h.world.cmd_hop_p50_us), fmt(h.world.late), fmt(h.world.overruns),
-                  fmt(h.load, 2)});
+        runs.row(
+            {rate_name(rate),
+             o.modes[m].name,
+             std::to_string(i + 1) + (h.error.empty() ? "" : " (failed)"),
+             fmt(h.hop_p50),
+             fmt(h.hop_p99),
+             fmt(h.hop_max),
+             fmt(h.jitter_sd, 1),
+             fmt(h.jitter_p99_p50),
+             fmt(h.mon_p50) + "/" + fmt(h.mon_p90) + "/" + fmt(h.mon_p99) + "/" + fmt(h.mon_p999),
+             fmt(f.p50_us),
+             fmt(f.p90_us),
+             fmt(f.p99_us),
+             fmt(f.p999_us),
+             fmt(f.max_us),
+             fmt(f.jitter_sd_us, 1),
+             fmt(f.jitter_p99_p50_us),
+             fmt(h.world.loop_p50_us) + "/" + fmt(h.world.loop_p99_us),
+             fmt(h.world.cmd_hop_p50_us),
+             fmt(h.world.late),
+             fmt(h.world.overruns),
+             fmt(h.load, 2)});
       }
       const double mh50 = median(hp50), mh99 = median(hp99);
       const double r50 = mh50 / mf50, r99 = mh99 / mf99;
@@ -259,10 +301,12 @@ nlohmann::json run_hop(Context& ctx, const HopOptions& o) {
                    fmt(median(mon50)), fmt(median(loop50)), fmt(median(cmd50)), fmt(vs50, 2),
                    fmt(vsloop, 2)});
       jm.push_back({{"mode", o.modes[m].name},
-                    {"median", {{"own_hop_p50_us", jnum(mh50)}, {"own_hop_p99_us", jnum(mh99)},
-                                {"monitor_hop_p50_us", jnum(median(mon50))},
-                                {"loop_p50_us", jnum(median(loop50))},
-                                {"cmd_hop_p50_us", jnum(median(cmd50))}}},
+                    {"median",
+                     {{"own_hop_p50_us", jnum(mh50)},
+                      {"own_hop_p99_us", jnum(mh99)},
+                      {"monitor_hop_p50_us", jnum(median(mon50))},
+                      {"loop_p50_us", jnum(median(loop50))},
+                      {"cmd_hop_p50_us", jnum(median(cmd50))}}},
                     {"ratio_p50", jnum(r50)},
                     {"ratio_p99", jnum(r99)},
                     {"p50_vs_first_mode", jnum(vs50)},
@@ -277,8 +321,8 @@ nlohmann::json run_hop(Context& ctx, const HopOptions& o) {
                          {"modes", jm}};
     // One mode: its figures at the top level too, as before modes existed.
     if (nm == 1) {
-      for (const char* k : {"median", "ratio_p50", "ratio_p99", "p50_target_met",
-                            "p99_target_met", "runs"})
+      for (const char* k :
+           {"median", "ratio_p50", "ratio_p99", "p50_target_met", "p99_target_met", "runs"})
         entry[k] = jm[0][k];
       entry["median"]["floor_p50_us"] = jnum(mf50);
       entry["median"]["floor_p99_us"] = jnum(mf99);
@@ -286,16 +330,18 @@ nlohmann::json run_hop(Context& ctx, const HopOptions& o) {
     per_rate.push_back(entry);
   }
   out["rates"] = per_rate;
-  std::printf("hop: the follower's own state hop (world stamps state k just before write() -> the "
-              "follower's listener callback; from its TrackerStatus: p50/p99/max only) against the "
-              "floor at the same rate, interleaved, %d rep(s), %g s each; loop = the world's state "
-              "k published -> the command answering it, cmd hop = a robot's write -> the world "
-              "has it (both robots)\n\n",
-              o.reps, o.duration_s);
+  std::printf(
+      "hop: the follower's own state hop (world stamps state k just before write() -> the "
+      "follower's listener callback; from its TrackerStatus: p50/p99/max only) against the "
+      "floor at the same rate, interleaved, %d rep(s), %g s each; loop = the world's state "
+      "k published -> the command answering it, cmd hop = a robot's write -> the world "
+      "has it (both robots)\n\n",
+      o.reps, o.duration_s);
   runs.print();
-  std::printf("hop: medians over repetitions; targets: p50 within 1.1x and p99 within 1.5x of the "
-              "floor; x / %s = the median over repetitions of the ratio within one repetition\n\n",
-              o.modes[0].name.c_str());
+  std::printf(
+      "hop: medians over repetitions; targets: p50 within 1.1x and p99 within 1.5x of the "
+      "floor; x / %s = the median over repetitions of the ratio within one repetition\n\n",
+      o.modes[0].name.c_str());
   summary.print();
   return out;
 }

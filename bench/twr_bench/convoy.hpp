@@ -51,8 +51,8 @@ HopRun run_hop_once(Context& ctx, double rate, double duration, int rep,
 // One way to run the hop convoy, compared with the others in one invocation.
 struct HopMode {
   std::string name;
-  std::vector<std::string> all;       // flags for every process
-  std::vector<std::string> follower;  // flags for the follower alone
+  std::vector<std::string> all;                // flags for every process
+  std::vector<std::string> follower;           // flags for the follower alone
   std::vector<std::string> no_data_sharing{};  // QoS profiles whose data-sharing is OFF
 };
 // The named modes: default, thread (--executor thread), shm, udp (--transport), cmd-shm,

@@ -96,10 +96,11 @@ int main(int argc, char** argv) {
   hop_cmd->add_option("--duration", hop_duration, "sim time per convoy run [s] (default 8; --quick 3)")
       ->check(CLI::PositiveNumber);
   std::string hop_modes = "default";
-  hop_cmd->add_option("--modes", hop_modes,
-                      "convoy modes, interleaved per repetition (the first is the baseline): "
-                      "default, thread (the follower's --executor thread), shm, udp (every "
-                      "process's --transport shm / udp-loopback)")
+  hop_cmd
+      ->add_option("--modes", hop_modes,
+                   "convoy modes, interleaved per repetition (the first is the baseline): "
+                   "default, thread (the follower's --executor thread), shm, udp (every "
+                   "process's --transport shm / udp-loopback)")
       ->capture_default_str();
 
   ScaleOptions scale_o;
@@ -144,8 +145,10 @@ int main(int argc, char** argv) {
   scale_cmd->add_option("--modes", scale_modes,
                         "compare, interleaved per size: default, shm, udp (every child's "
                         "--transport); the first is the baseline of the ratios");
-  scale_cmd->add_option("--reps", scale_o.reps, "repetitions of every size and variant, interleaved")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+  scale_cmd
+      ->add_option("--reps", scale_o.reps, "repetitions of every size and variant, interleaved")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   LockstepOptions lock_o;
   std::optional<int> lock_steps, lock_reps;
   std::string lock_sizes = "1,19";

@@ -420,19 +420,19 @@ nlohmann::json run_scale(Context& ctx, const ScaleOptions& o) {
   const std::size_t total = o.sizes.size() * vs.size() * static_cast<std::size_t>(o.reps);
   const std::string mode = o.lockstep ? "lockstep" : rate_name(o.rate_hz);
   for (int rep = 1; rep <= o.reps; ++rep) {
-  for (std::size_t i = 0; i < o.sizes.size(); ++i) {
-    for (const Variant& v : vs) {
-      const int n = o.sizes[i];
-      progress("scale: N=" + std::to_string(n) + (v.name.empty() ? "" : ", " + v.name) + ", " +
-               std::to_string(runs.size() + 1) + " of " + std::to_string(total) + " (" +
-               std::to_string(n + 2) + " processes, " + num(o.duration_s) + " s of sim time, " +
-               mode + "; load " + loadavg_text() + ") ...");
-      runs.push_back(run_scale_once(ctx, n, o, v, rep));
-      const ScaleRun& r = runs.back();
-      progress("scale: N=" + std::to_string(n) + ": " + (r.error.empty() ? "done" : r.error) +
-               (r.collision ? " (COLLISION)" : "") + "; load " + r.load_after);
+    for (std::size_t i = 0; i < o.sizes.size(); ++i) {
+      for (const Variant& v : vs) {
+        const int n = o.sizes[i];
+        progress("scale: N=" + std::to_string(n) + (v.name.empty() ? "" : ", " + v.name) + ", " +
+                 std::to_string(runs.size() + 1) + " of " + std::to_string(total) + " (" +
+                 std::to_string(n + 2) + " processes, " + num(o.duration_s) + " s of sim time, " +
+                 mode + "; load " + loadavg_text() + ") ...");
+        runs.push_back(run_scale_once(ctx, n, o, v, rep));
+        const ScaleRun& r = runs.back();
+        progress("scale: N=" + std::to_string(n) + ": " + (r.error.empty() ? "done" : r.error) +
+                 (r.collision ? " (COLLISION)" : "") + "; load " + r.load_after);
+      }
     }
-  }
   }
   Table t({"followers", "knobs", "discovery", "launch to 1st step [s]", "steps", "steps/s",
            "loop p50 [us]", "p99 [us]", "late steps", "late %", "follower CPU mean/max [%]",
@@ -567,9 +567,8 @@ nlohmann::json run_scale(Context& ctx, const ScaleOptions& o) {
       const double r99 =
           b && b->world.loop_p99_us > 0 ? r.world.loop_p99_us / b->world.loop_p99_us : kNaN;
       k.row({std::to_string(r.n) + (r.error.empty() ? "" : " (failed)"), std::to_string(r.rep),
-             r.variant.name,
-             fmt(r.world.loop_p50_us), fmt(r.world.loop_p99_us), fmt(late_pct, 3), fmt(r50, 2),
-             fmt(r99, 2), fmt(r.world_use.threads),
+             r.variant.name, fmt(r.world.loop_p50_us), fmt(r.world.loop_p99_us), fmt(late_pct, 3),
+             fmt(r50, 2), fmt(r99, 2), fmt(r.world_use.threads),
              fmt(first_load(r.load_before), 2) + "/" + fmt(first_load(r.load_after), 2)});
       ratios.push_back({{"followers", r.n},
                         {"rep", r.rep},
