@@ -301,6 +301,27 @@ int main(int argc, char** argv) {
     }
   }
 
+  // Bad --modes exit 2 before any run starts.
+  try {
+    if (hop_cmd->parsed()) {
+      hop_o.modes.clear();
+      for (const std::string& m : split_list(hop_modes)) hop_o.modes.push_back(hop_mode(m));
+      if (hop_o.modes.empty()) throw std::invalid_argument("hop --modes: no mode given");
+    }
+    if (scale_cmd->parsed()) {
+      scale_o.modes = split_list(scale_modes);
+      if (!scale_o.modes.empty() && (scale_o.knobs || scale_transport))
+        throw std::invalid_argument("scale --modes: not with --knobs or --transport");
+      for (const std::string& m : scale_o.modes) {
+        if (!hop_mode(m).follower.empty())
+          throw std::invalid_argument("scale --modes: '" + m + "' is a follower flag (hop only)");
+      }
+    }
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "twr-bench: %s\n", e.what());
+    return 2;
+  }
+
   if (peer_cmd->parsed()) {
     try {
       return floor_peer_main(peer_domain, peer_rate, peer_samples, peer_warmup);
@@ -344,9 +365,6 @@ int main(int argc, char** argv) {
       hop_o.rates = parse_int_list(hop_rates);
       hop_o.reps = hop_reps.value_or(quick ? 2 : 5);
       hop_o.duration_s = hop_duration.value_or(quick ? 3.0 : 8.0);
-      hop_o.modes.clear();
-      for (const std::string& m : split_list(hop_modes)) hop_o.modes.push_back(hop_mode(m));
-      if (hop_o.modes.empty()) throw std::invalid_argument("hop --modes: no mode given");
       out["hop"] = run_hop(ctx, hop_o);
     }
     if (scale_cmd->parsed() || all) {
@@ -361,9 +379,6 @@ int main(int argc, char** argv) {
         }
       }
       if (scale_transport) scale_o.transport = {"--transport", *scale_transport};
-      scale_o.modes = split_list(scale_modes);
-      if (!scale_o.modes.empty() && (scale_o.knobs || scale_transport))
-        throw std::invalid_argument("scale --modes: not with --knobs or --transport");
       if (scale_prio) scale_o.rt_prio = *scale_prio;
       if (scale_cpus) scale_o.cpus = *scale_cpus;
       if (!scale_o.knobs) {
