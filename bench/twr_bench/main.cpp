@@ -95,6 +95,13 @@ int main(int argc, char** argv) {
   hop_cmd->add_option("--reps", hop_reps, "repetitions of each (default 5; --quick 2)")->check(CLI::PositiveNumber);
   hop_cmd->add_option("--duration", hop_duration, "sim time per convoy run [s] (default 8; --quick 3)")
       ->check(CLI::PositiveNumber);
+  std::string hop_modes = "default";
+  hop_cmd
+      ->add_option("--modes", hop_modes,
+                   "convoy modes, interleaved per repetition (the first is the baseline): "
+                   "default, thread (the follower's --executor thread), shm, udp (every "
+                   "process's --transport shm / udp-loopback)")
+      ->capture_default_str();
 
   ScaleOptions scale_o;
   std::optional<std::string> scale_sizes;
@@ -134,6 +141,14 @@ int main(int argc, char** argv) {
                       "per size, interleaved: no knob, --rt-prio, --cpus, --mlockall alone, all three "
                       "(values from --rt-prio, default 50, and --cpus, default 1)");
 
+  std::string scale_modes;
+  scale_cmd->add_option("--modes", scale_modes,
+                        "compare, interleaved per size: default, shm, udp (every child's "
+                        "--transport); the first is the baseline of the ratios");
+  scale_cmd
+      ->add_option("--reps", scale_o.reps, "repetitions of every size and variant, interleaved")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   LockstepOptions lock_o;
   std::optional<int> lock_steps, lock_reps;
   std::string lock_sizes = "1,19";
@@ -284,6 +299,27 @@ int main(int argc, char** argv) {
                    secure_modes.c_str());
       return 2;
     }
+  }
+
+  // Bad --modes exit 2 before any run starts.
+  try {
+    if (hop_cmd->parsed()) {
+      hop_o.modes.clear();
+      for (const std::string& m : split_list(hop_modes)) hop_o.modes.push_back(hop_mode(m));
+      if (hop_o.modes.empty()) throw std::invalid_argument("hop --modes: no mode given");
+    }
+    if (scale_cmd->parsed()) {
+      scale_o.modes = split_list(scale_modes);
+      if (!scale_o.modes.empty() && (scale_o.knobs || scale_transport))
+        throw std::invalid_argument("scale --modes: not with --knobs or --transport");
+      for (const std::string& m : scale_o.modes) {
+        if (!hop_mode(m).follower.empty())
+          throw std::invalid_argument("scale --modes: '" + m + "' is a follower flag (hop only)");
+      }
+    }
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "twr-bench: %s\n", e.what());
+    return 2;
   }
 
   if (peer_cmd->parsed()) {
