@@ -266,6 +266,17 @@ void RobotNode::retarget(std::uint32_t target) {
   reader.reset();  // the old target's reader, outside the lock its callback takes
 }
 
+// The participants this robot's participant discovered, for its error messages: a robot
+// that never hears the world says whether it saw the world's participant at all.
+std::string RobotNode::discovered() const {
+  std::string names;
+  std::size_t n = 0;
+  for (const comm::PeerInfo& p : participant_.peers()) {
+    names += (n++ ? ", " : ": ") + p.name;
+  }
+  return " [" + std::to_string(n) + " participant(s) discovered" + names + "]";
+}
+
 int RobotNode::run(const Signals& signals) {
   unsigned resumes_seen = signals.resumes ? signals.resumes() : 0;
   for (;;) {
@@ -286,7 +297,7 @@ int RobotNode::run(const Signals& signals) {
         case protocol::Exit::Kind::kIdInUse:
           throw IdInUse(exit->why);
         case protocol::Exit::Kind::kError:
-          throw std::runtime_error(exit->why);
+          throw std::runtime_error(exit->why + discovered());
         case protocol::Exit::Kind::kEnd:
           break;
       }

@@ -107,6 +107,7 @@ class RobotNode {
   int run(const Signals& signals);
 
  private:
+  std::string discovered() const;
   struct StateEvent {
     bool own;
     twr::RobotState state;

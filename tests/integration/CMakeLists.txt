@@ -165,6 +165,9 @@ twr_integration_test_case(fault.holding_robot_stays
   Fault.AHoldingRobotStaysInTheWorldAndStandsStill 144 120 realtime)
 twr_integration_test_case(fault.sigterm_writes_hold
   Fault.ARobotStoppedBySigtermHoldsAtOnce 145 120 realtime)
+# A robot without a world names what it discovered: domain 169.
+twr_integration_test_case(fault.no_world_names_what_it_discovered
+  Fault.ARobotWithoutAWorldNamesTheParticipantsItDiscovered 169 60)
 twr_integration_test_case(fault.slow_follower_stops
   Fault.AFollowerAtATenthOfAHertzStopsAtOnce 146 120 realtime)
 # The world's rules (protocol/world_loop.hpp): domains 160-164.

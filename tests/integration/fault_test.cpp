@@ -56,6 +56,23 @@ class Fault : public ConvoyTest {
   }
 };
 
+// A robot that never hears the world says, in its error, which participants it did
+// discover: here the leader's, and no world's (none was started).
+TEST_F(Fault, ARobotWithoutAWorldNamesTheParticipantsItDiscovered) {
+  const auto dir = test_dir("fault_no_world");
+  ProcessGroup g(dir);
+  g.start("leader", with_domain({TWR_LEADER_BIN, "--start-timeout", "20"}));
+  g.start("follower-1", with_domain({TWR_FOLLOWER_BIN, "--id", "1", "--start-timeout", "3"}));
+  ASSERT_TRUE(g.wait_for("follower-1", 30s)) << g.report();
+  EXPECT_EQ(g.exit_code("follower-1"), 1) << g.report();
+  const std::string log = g.log("follower-1");
+  EXPECT_NE(log.find("no state from the world on domain " + test_domain() + " within 3 s"), std::string::npos)
+      << log;
+  EXPECT_NE(log.find("participant(s) discovered: twr-leader"), std::string::npos) << log;
+  g.signal("leader", SIGTERM);
+  ASSERT_TRUE(g.wait_all(30s)) << g.report();
+}
+
 TEST_F(Fault, LeaderKilledTheConvoyStopsBehindItSafely) {
   // Leader + 2 followers (2c, gap 1 s, d0 1 m) on a circle; the leader is SIGKILLed at
   // about t = 4 s. Its robot is braked when its command times out; the followers stop
