@@ -146,10 +146,11 @@ twr_integration_test_case(impairment.realtime_delay_compensated
 twr_integration_test_case(impairment.lossy_udp_five_robots
   Impairment.TwentyPercentNetworkLossFiveRobotsCompleteTheRun 136 150 realtime)
 # Label "lossy", left out of the default run (CMakePresets.json): over Fast DDS's test UDP
-# transport, the world sometimes never discovers one of the 5 robots' participants at all
-# (its start report lists 4 participants; 1 of 10 runs on a 2-core machine, with the
-# matched-status fix of comm/endpoint_util.hpp in), cause not found yet. Run it with:
-# ctest --test-dir build -L lossy
+# transport, participant discovery (SPDP) sometimes stays incomplete and one-sided for
+# the whole start timeout: in one failed run the world saw 4 of the 5 robots, no robot saw
+# the world, and the followers saw 1 to 4 of the others (the start reports of twr-sim and
+# of each robot; about 1 run in 6 on a 2-core machine, with the matched-status fix of
+# comm/endpoint_util.hpp in). Cause not found yet. Run it with: ctest --test-dir build -L lossy
 set_tests_properties(impairment.lossy_udp_five_robots PROPERTIES LABELS "lossy")
 twr_integration_test_case(fault.leader_killed
   Fault.LeaderKilledTheConvoyStopsBehindItSafely 137 120 realtime)
