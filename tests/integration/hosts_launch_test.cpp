@@ -15,7 +15,6 @@
 #include <regex>
 #include <set>
 #include <string>
-#include <thread>
 
 #include "convoy_fixture.hpp"
 #include "netns_rig.hpp"
@@ -125,15 +124,8 @@ TEST_F(LaunchAcrossHosts, SigtermToTheLauncherStopsEveryRemoteChild) {
   g.start("server", hosts.on("a", {TWR_DISCOVERY_SERVER_SCRIPT, Hosts::address(0), "11811"}));
   const auto yaml = write_file(dir, hosts, "mode: realtime, rate_hz: 100, duration_s: 600");
   g.start("convoy", {TWR_CONVOY_BIN, "run", yaml.string(), "--out-dir", (dir / "out").string()});
-  // Wait (bounded) until the world has recorded a second of sim time (100 steps of three
-  // robots), then SIGTERM the launcher only.
-  const auto rows = [&] {
-    const std::string csv = read_file(dir / "out" / "world.csv");
-    return std::count(csv.begin(), csv.end(), '\n');
-  };
-  const auto end = std::chrono::steady_clock::now() + 60s;
-  while (std::chrono::steady_clock::now() < end && rows() < 300) std::this_thread::sleep_for(100ms);
-  ASSERT_GE(rows(), 300) << g.report();
+  // Once the world has recorded a second of sim time, SIGTERM the launcher only.
+  ASSERT_TRUE(wait_for_recorded_time(dir / "out" / "world.csv", 1.0, 60s)) << g.report();
   // Every child the launcher reported runs in its host's namespace.
   const auto pids = reported_pids(g.log("convoy"));
   ASSERT_EQ(pids.size(), 5u) << g.report();

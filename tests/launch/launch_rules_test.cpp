@@ -25,10 +25,11 @@ namespace fs = std::filesystem;
 
 // --- validate --------------------------------------------------------------------------
 
-FollowerSpec spec(int id, std::optional<int> target = std::nullopt) {
+FollowerSpec spec(int id, std::optional<int> target = std::nullopt, std::vector<std::string> args = {}) {
   FollowerSpec s;
   s.id = id;
   s.target = target;
+  s.extra_args = std::move(args);
   return s;
 }
 
@@ -165,15 +166,9 @@ TEST(LaunchFile, SecurityIsRelativeToTheFileAndEachChildGetsItsOwnBundle) {
 
 TEST(Grants, AFollowerReadsItsTargetAndWhenItRetargetsTheChainAhead) {
   LaunchConfig c;
-  FollowerSpec f1, f2, f3, f4;
-  f1.id = 1;
-  f2.id = 2;
-  f2.extra_args = {"--on-target-lost", "retarget"};
-  f3.id = 3;
-  f3.target = 1;
-  f3.extra_args = {"--on-target-lost=retarget"};
-  f4.id = 4;
-  f4.extra_args = {"--on-target-lost", "hold"};
+  const FollowerSpec f1 = spec(1), f2 = spec(2, std::nullopt, {"--on-target-lost", "retarget"}),
+                     f3 = spec(3, 1, {"--on-target-lost=retarget"}),
+                     f4 = spec(4, std::nullopt, {"--on-target-lost", "hold"});
   c.follower_specs = {f1, f2, f3, f4};
   EXPECT_FALSE(retargets(f1));
   EXPECT_TRUE(retargets(f2));
@@ -208,14 +203,7 @@ TEST(Grants, MissingGrantsNameEachFollowerAndTopic) {
   LaunchConfig c;
   c.followers = 4;
   c.security = dir.string();
-  FollowerSpec f1, f2, f3, f4;
-  f1.id = 1;
-  f2.id = 2;
-  f2.extra_args = {"--on-target-lost", "retarget"};
-  f3.id = 3;
-  f3.target = 1;
-  f4.id = 4;
-  c.follower_specs = {f1, f2, f3, f4};
+  c.follower_specs = {spec(1), spec(2, std::nullopt, {"--on-target-lost", "retarget"}), spec(3, 1), spec(4)};
   EXPECT_EQ(
       missing_grants(c),
       (std::vector<std::string>{"follower-3 may not read twr/1/state",
