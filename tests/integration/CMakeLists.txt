@@ -43,10 +43,13 @@ add_dependencies(twr_integration_test twr_test_cmd_writer)
 
 # Isolation (scripts/isolated): each test on a network namespace and a
 # /dev/shm of its own, when configure can make them (root). Isolated tests never see each
-# other, so they need no common lock and two run at once: a real-time one (lock
-# "realtime", never two at once) at niceness 0 beside one of the others (lock "cpu": a
-# lockstep convoy runs as fast as the CPU lets it, and two at once starve their passive
-# monitors of samples) at niceness 10.
+# other, so they need no common lock and three run at once (CMakePresets.json: jobs 3):
+# - real-time tests (argument "realtime") at niceness 0, two at once at most: each takes one
+#   of the locks "realtime_a" and "realtime_b", in turn as they are registered;
+# - real-time tests whose figures are timings (argument "realtime_alone": step deadlines,
+#   braking within so many steps) take both, so no other real-time convoy runs beside them;
+# - every other test (lock "cpu": a lockstep convoy runs as fast as the CPU lets it, and two
+#   at once starve their passive monitors of samples) at niceness 10, one at a time.
 # Without isolation every test takes the "dds" lock: one at a time, as its /dev/shm check
 # must see only its own processes. -DTWR_ISOLATE_TESTS=OFF forces that mode.
 option(TWR_ISOLATE_TESTS "Run each multi-process test in namespaces of its own when possible" ON)
@@ -65,12 +68,30 @@ else()
 endif()
 
 # twr_integration_test_case(NAME FILTER DOMAIN TIMEOUT [LOCKS...])
+# LOCKS: "realtime" or "realtime_alone" (above), or any other resource lock.
 # hosts.* tests make network namespaces of their own and run outside scripts/isolated.
+set_property(GLOBAL PROPERTY twr_realtime_pool a)
 function(twr_integration_test_case name filter domain timeout)
   set(locks ${ARGN})
+  set(realtime OFF)
+  if("realtime" IN_LIST locks OR "realtime_alone" IN_LIST locks)
+    set(realtime ON)
+  endif()
+  if("realtime_alone" IN_LIST locks OR (NOT twr_isolated AND realtime) OR name MATCHES "^hosts\\.")
+    list(APPEND locks realtime_a realtime_b)
+  elseif(realtime)
+    get_property(pool GLOBAL PROPERTY twr_realtime_pool)
+    list(APPEND locks realtime_${pool})
+    if(pool STREQUAL "a")
+      set_property(GLOBAL PROPERTY twr_realtime_pool b)
+    else()
+      set_property(GLOBAL PROPERTY twr_realtime_pool a)
+    endif()
+  endif()
+  list(REMOVE_ITEM locks realtime realtime_alone)
   if(twr_isolated AND NOT name MATCHES "^hosts\\.")
     set(nice 0)
-    if(NOT "realtime" IN_LIST locks)
+    if(NOT realtime)
       set(nice 10)
       list(APPEND locks cpu)
     endif()
@@ -79,9 +100,6 @@ function(twr_integration_test_case name filter domain timeout)
   else()
     add_test(NAME ${name} COMMAND twr_integration_test --gtest_filter=${filter})
     list(APPEND locks dds)
-    if(twr_isolated)
-      list(APPEND locks realtime)  # real-time convoys beside isolated tests
-    endif()
   endif()
   list(REMOVE_DUPLICATES locks)
   set_tests_properties(${name} PROPERTIES TIMEOUT ${timeout} LABELS "integration"
@@ -97,13 +115,13 @@ twr_integration_test_case(lockstep.five_followers_circle
   Lockstep.FiveFollowersOnACircleKeepTheirReferences 121 300)
 twr_integration_test_case(lockstep.twelve_processes
   Lockstep.TwelveProcessesDiscoverEachOtherAndRun500Steps 122 240)
-# Real-time tests also take the "realtime" lock (never two at once).
+# Real-time tests whose figures are timings: no other real-time convoy beside them.
 twr_integration_test_case(realtime.paper_chain_of_three
-  RealTime.ChainOfThreeConvergesOnThePaperScenario 123 120 realtime)
+  RealTime.ChainOfThreeConvergesOnThePaperScenario 123 120 realtime_alone)
 twr_integration_test_case(realtime.control_50hz_world_200hz
-  RealTime.FiftyHertzControlAgainstA200HzWorldConverges 124 120 realtime)
+  RealTime.FiftyHertzControlAgainstA200HzWorldConverges 124 120 realtime_alone)
 twr_integration_test_case(realtime.silent_follower_brakes
-  RealTime.ASilentFollowerIsBrakedWithinTheTimeoutPlusOneStep 125 120 realtime)
+  RealTime.ASilentFollowerIsBrakedWithinTheTimeoutPlusOneStep 125 120 realtime_alone)
 twr_integration_test_case(monitor.headless_json
   Monitor.HeadlessJsonMatchesTheWorldsRecording 126 120)
 twr_integration_test_case(monitor.dashboard_tmux
@@ -142,9 +160,9 @@ twr_integration_test_case(launcher.test_frozen_follower
 twr_integration_test_case(impairment.lockstep_equals_offline
   Impairment.LockstepWithDelayJitterAndLossEqualsOfflineByteForByte 134 180)
 twr_integration_test_case(impairment.realtime_delay_compensated
-  Impairment.RealTimeDelayActsOnTheWallClockAndCompensationConverges 135 120 realtime)
+  Impairment.RealTimeDelayActsOnTheWallClockAndCompensationConverges 135 120 realtime_alone)
 twr_integration_test_case(impairment.lossy_udp_five_robots
-  Impairment.TwentyPercentNetworkLossFiveRobotsCompleteTheRun 136 150 realtime)
+  Impairment.TwentyPercentNetworkLossFiveRobotsCompleteTheRun 136 150 realtime_alone)
 # Label "lossy", left out of the default run (CMakePresets.json): over Fast DDS's test UDP
 # transport, participant discovery (SPDP) sometimes stays incomplete and one-sided for
 # the whole start timeout: in one failed run the world saw 4 of the 5 robots, no robot saw

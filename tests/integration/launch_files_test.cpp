@@ -41,7 +41,7 @@ TEST_F(LaunchFiles, StopAndGo) { run("stop_and_go"); }
 TEST_F(LaunchFiles, FigureEight) { run("figure8", "28"); }
 // Likewise (2.5 m at 0.8 m/s): the leader at about 20.4 s, the third follower by 24 s.
 TEST_F(LaunchFiles, Demo) { run("demo", "28"); }
-TEST_F(LaunchFiles, ChainOfTwenty) { run("chain20", "10"); }
+TEST_F(LaunchFiles, ChainOfTwenty) { run("chain20", "6"); }
 // The paper's point robots converge onto each other by design (radius 0): its file checks
 // convergence, not the closest approach.
 TEST_F(LaunchFiles, Paper) { run("paper"); }
