@@ -16,11 +16,12 @@ namespace fdds = eprosima::fastdds::dds;
 // One type support per type, made on first use (serialize/deserialize are const and
 // keep no state, so threads may share them).
 fdds::TypeSupport& support(TypeId type) {
-  static std::array<fdds::TypeSupport, 5> all = {
+  static std::array<fdds::TypeSupport, 6> all = {
       detail::make_type_support(TypeId::kRobotState),
       detail::make_type_support(TypeId::kVelocityCommand),
       detail::make_type_support(TypeId::kTrackerStatus), detail::make_type_support(TypeId::kRoster),
-      detail::make_type_support(TypeId::kWorldStatus)};
+      detail::make_type_support(TypeId::kWorldStatus),
+      detail::make_type_support(TypeId::kStateBatch)};
   return all.at(static_cast<std::size_t>(type));
 }
 }  // namespace

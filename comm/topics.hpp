@@ -15,6 +15,9 @@ std::string state_topic(std::uint32_t id);
 std::string cmd_topic(std::uint32_t id);
 // "twr/<id>/status": twr::TrackerStatus, written by follower <id>.
 std::string status_topic(std::uint32_t id);
+// "twr/world/states": twr::StateBatch, written by sim_world with --state-batch (profile
+// "state"): every robot's state of one step, instead of the per-robot state topics.
+std::string state_batch_topic();
 // "twr/roster": twr::Roster, written by sim_world.
 std::string roster_topic();
 // "twr/world/status": twr::WorldStatus, written by sim_world (profile "status").

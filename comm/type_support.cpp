@@ -31,6 +31,8 @@ fdds::TypeSupport make_type_support(TypeId type) {
       return fdds::TypeSupport(new twr::RosterPubSubType());
     case TypeId::kWorldStatus:
       return fdds::TypeSupport(new twr::WorldStatusPubSubType());
+    case TypeId::kStateBatch:
+      return fdds::TypeSupport(new twr::StateBatchPubSubType());
   }
   return fdds::TypeSupport(new twr::RobotStatePubSubType());
 }

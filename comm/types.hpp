@@ -5,7 +5,7 @@
 
 namespace twr::comm {
 
-enum class TypeId { kRobotState, kVelocityCommand, kTrackerStatus, kRoster, kWorldStatus };
+enum class TypeId { kRobotState, kVelocityCommand, kTrackerStatus, kRoster, kWorldStatus, kStateBatch };
 
 template <class T>
 struct TopicTypeOf;  // defined only for the topic types below
@@ -29,6 +29,11 @@ struct TopicTypeOf<twr::Roster> {
 template <>
 struct TopicTypeOf<twr::WorldStatus> {
   static constexpr TypeId kId = TypeId::kWorldStatus;
+};
+
+template <>
+struct TopicTypeOf<twr::StateBatch> {
+  static constexpr TypeId kId = TypeId::kStateBatch;
 };
 
 template <class T>

@@ -476,6 +476,10 @@ void validate(const LaunchConfig& c) {
     fail("security: " + c.security +
          " has no bundles/ (give the directory scripts/make-pki wrote; each process gets its own bundle from it)");
   }
+  if (c.state_batch && !c.security.empty()) {
+    fail("world.state_batch true with security " + c.security +
+         ": the permissions grant states per robot topic (twr/<id>/state), not twr/world/states");
+  }
   if (c.transport == "shm" && (c.discovery == "server" || !c.discovery_server.empty())) {
     fail("a Discovery Server needs a UDP transport (got transport shm with " +
          (c.discovery_server.empty() ? std::string("discovery server") : "discovery_server " + c.discovery_server) + ")");

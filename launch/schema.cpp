@@ -152,6 +152,13 @@ const std::array kKeys{
               .unit = "m",
               .help = "distance between robots at a line start",
               .number_field = [](LaunchConfig& c) -> double& { return c.line_spacing_m; }},
+    SchemaKey{.path = "world.state_batch",
+              .type = KeyType::kBool,
+              .flag = "--state-batch",
+              .help = "every robot's state in one twr/world/states sample per step instead of "
+                      "twr/<id>/state per robot; the launcher sets it on every child "
+                      "(docs/scale.md \"Batched states\"; not with security)",
+              .bool_field = [](LaunchConfig& c) -> bool& { return c.state_batch; }},
     SchemaKey{
         .path = "world.args",
         .type = KeyType::kList,

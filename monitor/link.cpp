@@ -1,11 +1,13 @@
 #include "monitor/link.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "comm/cdr.hpp"
 #include "comm/clock.hpp"
 #include "comm/topics.hpp"
 #include "guard/message_check.hpp"
+#include "guard/state_batch.hpp"
 
 namespace twr::monitor {
 
@@ -69,8 +71,12 @@ void SampleLog::close() {
 }
 
 Link::Link(int domain, const comm::Transport& transport, Model& model, SampleLog* log,
-           recording::Recorder* recorder)
-    : model_(model), log_(log), recorder_(recorder), participant_(domain, "twr-monitor", transport) {
+           recording::Recorder* recorder, bool state_batch)
+    : model_(model),
+      log_(log),
+      recorder_(recorder),
+      participant_(domain, "twr-monitor", transport),
+      state_batch_(state_batch) {
   roster_ = std::make_unique<comm::Reader<twr::Roster>>(participant_, comm::roster_topic(),
                                                         comm::kRosterProfile, comm::ReaderOptions{},
                                                         [this](const twr::Roster& r) {
@@ -84,12 +90,49 @@ Link::Link(int domain, const comm::Transport& transport, Model& model, SampleLog
         record(recorder_, comm::world_status_topic(), w);
         model_.on_world(w);
       });
+  if (state_batch_) {
+    batch_ = std::make_unique<comm::Reader<twr::StateBatch>>(
+        participant_, comm::state_batch_topic(), comm::kStateProfile, comm::ReaderOptions{},
+        [this](const twr::StateBatch& b) { on_batch(b); });
+  }
+}
+
+void Link::on_batch(const twr::StateBatch& b) {
+  record(recorder_, comm::state_batch_topic(), b);
+  const std::int64_t t = comm::monotonic_ns();
+  const std::vector<std::uint32_t> roster = model_.roster_ids();
+  for (const twr::RobotState& s : b.states()) {
+    const std::uint32_t id = s.id();
+    // Before the first roster every entry is looked at; after it, only the roster's robots.
+    if (!roster.empty() && std::find(roster.begin(), roster.end(), id) == roster.end()) {
+      model_.on_dropped(id, "state", twr::DROP_WRONG_ID, t);
+      continue;
+    }
+    if (const auto fault = guard::entry_fault(b, s)) {
+      model_.on_dropped(id, "state", *fault, t);
+      continue;
+    }
+    auto it = batch_guards_.find(id);
+    if (it == batch_guards_.end()) {
+      guard::StateLimits limits;
+      limits.check_stamps = participant_.transport().kind != comm::TransportKind::kUdpInterface;
+      it = batch_guards_.emplace(id, RunGuard<guard::StateGuard>{guard::StateGuard(id, limits)}).first;
+    }
+    const guard::Verdict v = it->second.check(s, epoch_.load(), t);
+    if (v.kind == guard::Verdict::kDrop) {
+      model_.on_dropped(id, "state", v.reason, t);
+      continue;
+    }
+    model_.on_state(s, t);
+    if (log_) log_->state(s, t);
+  }
 }
 
 Link::~Link() { stop(); }
 
 void Link::stop() {
   // Callbacks stop before the model and log they use can go away.
+  batch_.reset();
   statuses_.clear();
   commands_.clear();
   states_.clear();
@@ -109,7 +152,7 @@ void Link::sync() {
         RunGuard<guard::StateGuard>{guard::StateGuard(id, state_limits)}));
     command_guards_.push_back(std::make_unique<RunGuard<guard::CommandGuard>>(
         RunGuard<guard::CommandGuard>{guard::CommandGuard(id, command_limits)}));
-    states_.push_back(std::make_unique<comm::Reader<twr::RobotState>>(
+    if (!state_batch_) states_.push_back(std::make_unique<comm::Reader<twr::RobotState>>(
         participant_, comm::state_topic(id), comm::kStateProfile, comm::ReaderOptions{},
         [this, id, g = state_guards_.back().get(), topic = comm::state_topic(id)](const twr::RobotState& s) {
           record(recorder_, topic, s);

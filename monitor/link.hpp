@@ -2,10 +2,14 @@
 // The monitor's DDS side: it reads every topic of the convoy and writes none. Readers
 // for a robot's state, command and status are created (on the main thread) once the
 // robot appears in the roster. States and commands pass guard:: checks first; the
-// model counts what they drop (bad_samples) and never shows it.
+// model counts what they drop (bad_samples) and never shows it. With state_batch, one
+// reader of twr/world/states (twr-sim --state-batch) takes every robot's state instead:
+// each entry is checked as a sample of its robot's state topic, and an entry of a robot
+// the roster does not list is dropped (wrong id).
 
 #include <atomic>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -52,7 +56,7 @@ class Link {
   /// `recorder`, when set, gets every sample of every topic as received (before the
   /// guard's checks), serialized again by its type support (comm/cdr.hpp).
   Link(int domain, const comm::Transport& transport, Model& model, SampleLog* log,
-       recording::Recorder* recorder = nullptr);
+       recording::Recorder* recorder = nullptr, bool state_batch = false);
   ~Link();
   /// Creates the readers of robots that joined the roster. Call from the main thread.
   void sync();
@@ -84,6 +88,10 @@ class Link {
   std::vector<std::unique_ptr<RunGuard<guard::CommandGuard>>> command_guards_;
   std::unique_ptr<comm::Reader<twr::Roster>> roster_;
   std::unique_ptr<comm::Reader<twr::WorldStatus>> world_;
+  void on_batch(const twr::StateBatch& b);  // the batch reader's listener only
+  bool state_batch_;
+  std::map<std::uint32_t, RunGuard<guard::StateGuard>> batch_guards_;  // on_batch only
+  std::unique_ptr<comm::Reader<twr::StateBatch>> batch_;
   std::vector<std::unique_ptr<comm::Reader<twr::RobotState>>> states_;
   std::vector<std::unique_ptr<comm::Reader<twr::VelocityCommand>>> commands_;
   std::vector<std::unique_ptr<comm::Reader<twr::TrackerStatus>>> statuses_;

@@ -27,6 +27,8 @@ void add_monitor_flags(CLI::App& app, MonitorFlags& f) {
                  "a robot with no state for this long is LOST [s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_flag("--state-batch", f.state_batch,
+               "read every robot's state from twr/world/states (twr-sim --state-batch)");
   cli::add_dds_flags(app, f.dds);
 }
 
@@ -39,13 +41,14 @@ std::vector<std::string> monitor_args(const MonitorOptions& o) {
         std::pair{"--mcap", &o.mcap_path}}) {
     if (!path->empty()) a.insert(a.end(), {flag, *path});
   }
+  if (o.state_batch) a.push_back("--state-batch");
   const std::vector<std::string> dds = cli::dds_args(o.dds);
   a.insert(a.end(), dds.begin(), dds.end());
   return a;
 }
 
 MonitorOptions monitor_options_of(const MonitorFlags& f) {
-  return {f.headless, f.until_finished, f.json_path, f.csv_path, f.mcap_path, f.dds};
+  return {f.headless, f.until_finished, f.json_path, f.csv_path, f.mcap_path, f.dds, f.state_batch};
 }
 
 }  // namespace twr::monitor

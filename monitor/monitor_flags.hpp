@@ -20,6 +20,7 @@ struct MonitorFlags {
   std::string json_path, csv_path, mcap_path, mcap_compression = "zstd";
   double mcap_chunk_ms = 100;
   Thresholds thresholds;
+  bool state_batch = false;  ///< --state-batch
 };
 void add_monitor_flags(CLI::App& app, MonitorFlags& flags);
 
@@ -28,6 +29,7 @@ struct MonitorOptions {
   bool headless = false, until_finished = false;
   std::string json_path, csv_path, mcap_path;  ///< empty: none
   cli::DdsFlags dds;
+  bool state_batch = false;  ///< --state-batch
   bool operator==(const MonitorOptions&) const = default;
 };
 /// twr-monitor's argv for `o` (without the program).

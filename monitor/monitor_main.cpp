@@ -59,6 +59,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "twr-monitor: error: stdout is not a terminal; use --headless\n");
     return twr::cli::kExitConfig;
   }
+  if (flags.state_batch && !dds.secure.empty()) {
+    std::fprintf(stderr,
+                 "twr-monitor: error: --state-batch with --secure '%s': the security permissions "
+                 "grant states per robot topic (twr/<id>/state), not twr/world/states\n",
+                 dds.secure.c_str());
+    return twr::cli::kExitConfig;
+  }
   if (headless && !duration && !until_finished) {
     std::fprintf(stderr, "twr-monitor: error: --headless needs --duration S or --until-finished\n");
     return twr::cli::kExitConfig;
@@ -87,7 +94,8 @@ int main(int argc, char** argv) {
     }
     twr::cli::apply_rt_flags(dds.rt);
     twr::monitor::Link link(dds.domain, twr::cli::transport(dds, "monitor"), model,
-                            log ? &*log : nullptr, recorder ? &*recorder : nullptr);
+                            log ? &*log : nullptr, recorder ? &*recorder : nullptr,
+                            flags.state_batch);
     const std::int64_t start = twr::comm::monotonic_ns();
     auto elapsed = [&] { return static_cast<double>(twr::comm::monotonic_ns() - start) * 1e-9; };
     std::optional<double> ended_at;

@@ -74,6 +74,7 @@ std::optional<Output> output_for(const twr::comm::Participant& p, const std::str
   if (type == "twr::WorldStatus" && status) {
     return make_output<twr::WorldStatus>(p, topic, c::kStatusProfile);
   }
+  if (type == "twr::StateBatch") return make_output<twr::StateBatch>(p, topic, c::kStateProfile);
   if (type == "twr::Roster") return make_output<twr::Roster>(p, topic, c::kRosterProfile);
   return std::nullopt;
 }

@@ -24,6 +24,9 @@ void add_node_flags(CLI::App& app, NodeFlags& f) {
                  "robot it tracked (the world's roster names it)")
       ->check(CLI::IsMember({"hold", "retarget"}))
       ->capture_default_str();
+  app.add_flag("--state-batch", f.state_batch,
+               "read the world's states from twr/world/states (twr-sim --state-batch) instead "
+               "of twr/<id>/state");
   cli::add_dds_flags(app, f.dds);
   cli::add_loop_flags(app, f.loop);
 }
@@ -41,6 +44,12 @@ NodeConfig node_config(const NodeFlags& f, std::string process_name, std::uint32
   rules.resume_on_new_world = f.on_world_restart == "resume";
   rules.retarget_on_lost = f.on_target_lost == "retarget";
   rules.rate_hz = f.loop.rate;
+  if (f.state_batch && !f.dds.secure.empty()) {
+    throw std::invalid_argument("--state-batch with --secure '" + f.dds.secure +
+                                "': the security permissions grant states per robot topic "
+                                "(twr/<id>/state), not twr/world/states");
+  }
+  node.state_batch = f.state_batch;
   node.transport = cli::transport(f.dds, id == 0 ? "leader" : "follower-" + std::to_string(id));
   node.executor = f.loop.executor == "thread" ? Executor::kThread : Executor::kListener;
   return node;

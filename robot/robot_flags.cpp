@@ -31,6 +31,7 @@ std::vector<std::string> leader_args(const LeaderOptions& o) {
                              "--radius",  cli::exact_text(o.radius)};
   if (!o.waypoints_file.empty()) a.insert(a.end(), {"--waypoints", o.waypoints_file});
   add_wait_args(a, o.wait);
+  if (o.state_batch) a.push_back("--state-batch");
   const std::vector<std::string> dds = cli::dds_args(o.dds);
   a.insert(a.end(), dds.begin(), dds.end());
   return a;
@@ -38,7 +39,7 @@ std::vector<std::string> leader_args(const LeaderOptions& o) {
 
 LeaderOptions leader_options_of(const LeaderFlags& f) {
   return {f.profile.profile, f.profile.speed, f.profile.radius, f.profile.waypoints_file,
-          f.node.dds, wait_options_of(f.node)};
+          f.node.dds, wait_options_of(f.node), f.node.state_batch};
 }
 
 void add_follower_flags(CLI::App& app, FollowerFlags& f) {
@@ -68,6 +69,7 @@ std::vector<std::string> follower_args(const FollowerOptions& o) {
     if (i.compensate) a.push_back("--compensate");
   }
   add_wait_args(a, o.wait);
+  if (o.state_batch) a.push_back("--state-batch");
   const std::vector<std::string> dds = cli::dds_args(o.dds);
   a.insert(a.end(), dds.begin(), dds.end());
   return a;
@@ -84,6 +86,7 @@ FollowerOptions follower_options_of(const FollowerFlags& f) {
   o.impairment = f.impairment;
   o.dds = f.node.dds;
   o.wait = wait_options_of(f.node);
+  o.state_batch = f.node.state_batch;
   return o;
 }
 

@@ -39,6 +39,7 @@ struct LeaderOptions {
   std::string waypoints_file;  ///< empty: none
   cli::DdsFlags dds;
   WaitOptions wait{};  ///< passed only where it differs from the defaults
+  bool state_batch = false;  ///< --state-batch
   bool operator==(const LeaderOptions&) const = default;
 };
 /// twr-leader's argv for `o` (without the program).
@@ -68,6 +69,7 @@ struct FollowerOptions {
   cli::ImpairmentFlags impairment;
   cli::DdsFlags dds;
   WaitOptions wait{};  ///< passed only where it differs from the defaults
+  bool state_batch = false;  ///< --state-batch
   bool operator==(const FollowerOptions&) const = default;
 };
 /// twr-follower's argv for `o` (without the program); the impairment flags only when

@@ -105,12 +105,19 @@ RobotNode::RobotNode(const NodeConfig& config, ControlFn control, InputFn on_inp
   roster_reader_ = std::make_unique<comm::Reader<twr::Roster>>(
       participant_, comm::roster_topic(), comm::kRosterProfile, comm::ReaderOptions{},
       [this](const twr::Roster& r) { post(r, drain_on_listener()); });
-  own_reader_ = std::make_unique<comm::Reader<twr::RobotState>>(
-      participant_, comm::state_topic(config.loop.id), comm::kStateProfile, comm::ReaderOptions{},
-      [this](const twr::RobotState& s) {
-        post(StateEvent{true, s}, drain_on_listener());
-      });
-  if (config.loop.target) {
+  if (config.state_batch) {
+    // One reader for every state: the own and the target's entries come in one sample.
+    batch_reader_ = std::make_unique<comm::Reader<twr::StateBatch>>(
+        participant_, comm::state_batch_topic(), comm::kStateProfile, comm::ReaderOptions{},
+        [this](const twr::StateBatch& b) { post(BatchEvent{b}, drain_on_listener()); });
+  } else {
+    own_reader_ = std::make_unique<comm::Reader<twr::RobotState>>(
+        participant_, comm::state_topic(config.loop.id), comm::kStateProfile, comm::ReaderOptions{},
+        [this](const twr::RobotState& s) {
+          post(StateEvent{true, s}, drain_on_listener());
+        });
+  }
+  if (config.loop.target && !config.state_batch) {
     target_reader_ = std::make_unique<comm::Reader<twr::RobotState>>(
         participant_, comm::state_topic(*config.loop.target), comm::kStateProfile,
         comm::ReaderOptions{}, [this](const twr::RobotState& s) {
@@ -124,6 +131,7 @@ RobotNode::RobotNode(const NodeConfig& config, ControlFn control, InputFn on_inp
 
 RobotNode::~RobotNode() {
   // Stop the callbacks before the state they use goes away, then the node's thread.
+  batch_reader_.reset();
   target_reader_.reset();
   own_reader_.reset();
   roster_reader_.reset();
@@ -194,6 +202,7 @@ protocol::Actions RobotNode::handle(Event& e, std::int64_t now) {
     if (guard.check(s->state, now).kind == guard::Verdict::kDrop) return loop_.on_dropped(now);
     return loop_.on_state(s->own, from_idl(s->state), now);
   }
+  if (auto* b = std::get_if<BatchEvent>(&e)) return handle_batch(b->batch, now);
   if (auto* r = std::get_if<twr::Roster>(&e)) return handle_roster(*r, now);
   if (auto* c = std::get_if<ClaimEvent>(&e)) {
     const twr::TrackerStatus& st = c->status;
@@ -254,6 +263,7 @@ void RobotNode::perform(const protocol::Actions& a) {
 
 void RobotNode::retarget(std::uint32_t target) {
   config_.loop.target = target;
+  if (config_.state_batch) return;  // the new target's entry is in the same batch
   auto reader = std::make_unique<comm::Reader<twr::RobotState>>(
       participant_, comm::state_topic(target), comm::kStateProfile, comm::ReaderOptions{},
       [this](const twr::RobotState& s) {

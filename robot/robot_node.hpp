@@ -64,6 +64,8 @@ struct NodeConfig {
   protocol::LoopConfig loop;
   comm::Transport transport;
   Executor executor = Executor::kListener;
+  /// Read every state from twr/world/states (twr::StateBatch) instead of twr/<id>/state.
+  bool state_batch = false;
 };
 
 /// A new run of the world began (a new roster epoch after the first), or the robot
@@ -112,6 +114,9 @@ class RobotNode {
     bool own;
     twr::RobotState state;
   };
+  struct BatchEvent {  // NodeConfig::state_batch
+    twr::StateBatch batch;
+  };
   struct ClaimEvent {
     twr::TrackerStatus status;
   };
@@ -120,14 +125,15 @@ class RobotNode {
     int signal;
   };
   struct ResumeEvent {};
-  using Event =
-      std::variant<StateEvent, twr::Roster, ClaimEvent, TickEvent, StopEvent, ResumeEvent>;
+  using Event = std::variant<StateEvent, BatchEvent, twr::Roster, ClaimEvent, TickEvent,
+                             StopEvent, ResumeEvent>;
 
   // Queues `e`; drains the queue on this thread if `here` and no thread drains it now.
   void post(Event e, bool here);
   void drain();
   protocol::Actions handle(Event& e, std::int64_t now);
   protocol::Actions handle_roster(const twr::Roster& roster, std::int64_t now);
+  protocol::Actions handle_batch(const twr::StateBatch& batch, std::int64_t now);  // node_batch.cpp
   void perform(const protocol::Actions& a);
   void write_status(const protocol::Status& s);  // node_status.cpp
   void worker_loop();
@@ -167,6 +173,7 @@ class RobotNode {
   std::unique_ptr<comm::Reader<twr::Roster>> roster_reader_;
   std::unique_ptr<comm::Reader<twr::TrackerStatus>> claim_reader_;
   std::unique_ptr<comm::Reader<twr::RobotState>> own_reader_, target_reader_;
+  std::unique_ptr<comm::Reader<twr::StateBatch>> batch_reader_;  // state_batch: instead of those
 };
 
 }  // namespace twr::robot

@@ -56,6 +56,9 @@ struct LiveConfig {
   double noise_pos_m = 0.0;         ///< std dev of the published x, y [m]
   double noise_psi_rad = 0.0;       ///< std dev of the published psi [rad]
   std::uint64_t seed = 1;           ///< for the noise
+  /// One twr::StateBatch per step on twr/world/states instead of a state per robot on
+  /// twr/<id>/state (docs/scale.md "Batched states"); the robots and monitors read it.
+  bool state_batch = false;
   bool progress = true;             ///< a progress line on stderr every few seconds
   /// Polled by the world: true ends the run, stopped (twr-sim: after SIGINT/SIGTERM).
   /// Empty: never.

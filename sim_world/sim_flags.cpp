@@ -38,6 +38,9 @@ void add_sim_flags(CLI::App& app, SimFlags& f) {
   app.add_option("--noise-psi", f.noise_psi, "live: std dev of the published heading [rad]")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--seed", f.seed, "live: seed of the state noise")->capture_default_str();
+  app.add_flag("--state-batch", f.state_batch,
+               "live: every robot's state in one twr/world/states sample per step, instead of "
+               "twr/<id>/state per robot (the robots and monitors need --state-batch too)");
   app.add_option("--monitors", f.monitors,
                  "live: start stepping only once this many monitors read every robot's state")
       ->check(CLI::Range(0, 16))
@@ -114,6 +117,7 @@ std::vector<std::string> sim_args(const SimOptions& o) {
   if (o.duration) a.insert(a.end(), {"--duration", cli::exact_text(*o.duration)});
   a.insert(a.end(), {"--monitors", std::to_string(o.monitors)});
   if (!o.record.empty()) a.insert(a.end(), {"--record", o.record});
+  if (o.state_batch) a.push_back("--state-batch");
   const SimFlags defaults;
   if (o.start_timeout != defaults.start_timeout)
     a.insert(a.end(), {"--start-timeout", cli::exact_text(o.start_timeout)});
@@ -135,6 +139,7 @@ SimOptions sim_options_of(const SimFlags& f) {
   o.duration = f.duration;
   o.monitors = f.monitors;
   o.record = f.record;
+  o.state_batch = f.state_batch;
   o.dds = f.dds;
   o.start_timeout = f.start_timeout;
   o.silence_timeout = f.silence_timeout;

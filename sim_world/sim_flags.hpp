@@ -42,6 +42,7 @@ struct SimFlags {
   double noise_pos = 0.0;
   double noise_psi = 0.0;
   std::uint64_t seed = 1;
+  bool state_batch = false;
   bool dt_given = false;
   cli::DdsFlags dds;
   cli::ControllerFlags controller;
@@ -68,6 +69,7 @@ struct SimOptions {
   std::optional<double> duration;
   int monitors = 0;
   std::string record;  ///< empty: none
+  bool state_batch = false;  ///< --state-batch
   cli::DdsFlags dds;
   /// --start-timeout and --silence-timeout, passed only where they differ from SimFlags'.
   double start_timeout = SimFlags{}.start_timeout;

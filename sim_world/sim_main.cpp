@@ -113,6 +113,11 @@ int run_live_command(const Flags& f, const twr::sim::Scenario& scenario) {
     throw std::invalid_argument("--remove-after is for real time (got " + twr::cli::number_text(f.remove_after) +
                                 " with --lockstep, where a silent robot aborts the run)");
   }
+  if (f.state_batch && !f.dds.secure.empty()) {
+    throw std::invalid_argument("--state-batch with --secure '" + f.dds.secure +
+                                "': the security permissions grant states per robot topic "
+                                "(twr/<id>/state); the batch would show every robot's state to every reader");
+  }
   const double dt = realtime ? 1.0 / f.rate : f.dt;
   twr::sim::LiveConfig c;
   c.domain = f.dds.domain;
@@ -140,6 +145,7 @@ int run_live_command(const Flags& f, const twr::sim::Scenario& scenario) {
   c.noise_pos_m = f.noise_pos;
   c.noise_psi_rad = f.noise_psi;
   c.seed = f.seed;
+  c.state_batch = f.state_batch;
   c.stop_requested = [] { return twr::cli::shutdown_requested(); };  // SIGINT/SIGTERM
   std::fprintf(stderr, "twr-sim: %s, %zu robots, %s, dt %g s, %s, domain %d\n",
                scenario.name.c_str(), scenario.robots.size(),

@@ -41,6 +41,7 @@ WorldLink::WorldLink(const LiveConfig& c, bool lockstep, CommandSink sink)
     if (!record_) throw std::runtime_error("--record: cannot open '" + c.record_path + "'");
     std::fprintf(record_.get(), "%s\n", lockstep ? kCsvHeader : kRealtimeCsvHeader);
   }
+  if (c.state_batch) batch_.emplace(participant_, comm::state_batch_topic(), comm::kStateProfile);
   states_.reserve(c.robots.size());
   last_states_.resize(c.robots.size());
   removed_.assign(c.robots.size(), 0);
@@ -52,7 +53,7 @@ WorldLink::WorldLink(const LiveConfig& c, bool lockstep, CommandSink sink)
     guards_.emplace_back(static_cast<std::uint32_t>(r.id), limits);
   for (std::size_t i = 0; i < c.robots.size(); ++i) {
     const auto id = static_cast<std::uint32_t>(c.robots[i].id);
-    states_.emplace_back(participant_, comm::state_topic(id), comm::kStateProfile);
+    if (!c.state_batch) states_.emplace_back(participant_, comm::state_topic(id), comm::kStateProfile);
     commands_.emplace_back(participant_, comm::cmd_topic(id), comm::kCmdProfile,
                            comm::ReaderOptions{},
                            [this, sink, i](const twr::VelocityCommand& cmd, const comm::SampleOrigin& from) {
@@ -109,7 +110,11 @@ bool WorldLink::wait_for_discovery() {
   for (;;) {
     std::ostringstream missing;
     std::vector<std::vector<std::string>> readers(size());
-    for (std::size_t i = 0; i < size(); ++i) readers[i] = states_[i].matched_participants();
+    for (std::size_t i = 0; i < size(); ++i)
+      readers[i] = batch_ ? batch_->matched_participants() : states_[i].matched_participants();
+    const auto state_topic = [this](std::size_t i) {
+      return batch_ ? batch_->topic() : states_[i].topic();
+    };
     for (std::size_t i = 0; i < size(); ++i) {
       const ScenarioRobot& r = config_.robots[i];
       const std::size_t target = r.target < 0 ? i : index.at(r.target);
@@ -118,13 +123,18 @@ bool WorldLink::wait_for_discovery() {
         missing << "\n  " << robot_label(i) << ": no writer on " << commands_[i].topic();
       } else if (!protocol::robot_matched(writers, readers[i], r.target < 0 ? nullptr : &readers[target])) {
         missing << "\n  " << robot_label(i) << ": no participant both writes " << commands_[i].topic()
-                << " and reads " << states_[i].topic()
-                << (r.target < 0 ? std::string() : " and " + states_[target].topic());
+                << " and reads " << state_topic(i)
+                << (r.target < 0 || batch_ ? std::string() : " and " + state_topic(target));
       }
-      if (states_[i].matched() < state_readers_[i]) {
+      if (!batch_ && states_[i].matched() < state_readers_[i]) {
         missing << "\n  " << robot_label(i) << ": " << states_[i].matched() << " of "
                 << state_readers_[i] << " readers on " << states_[i].topic();
       }
+    }
+    // The batch topic: every robot and every monitor reads it.
+    if (const int want = static_cast<int>(size()) + config_.monitors; batch_ && batch_->matched() < want) {
+      missing << "\n  " << batch_->matched() << " of " << want << " readers (1 per robot + "
+              << config_.monitors << " monitor(s)) on " << batch_->topic();
     }
     if (missing.str().empty()) {
       const double took = std::chrono::duration<double>(Clock::now() - started).count();
@@ -164,17 +174,19 @@ std::string WorldLink::discovery_report() const {
       if (prefix == hex) out << " " << (e.writer ? "writes " : "reads ") << e.topic << ";";
     }
   }
+  const auto named = [&](const std::vector<std::string>& prefixes) {
+    std::string list;
+    for (const std::string& p : prefixes) {
+      const auto it = names.find(p);
+      list += (list.empty() ? "" : ", ") + (it == names.end() ? p : it->second);
+    }
+    return list.empty() ? std::string("none") : list;
+  };
+  if (batch_) out << "\n  matched on " << batch_->topic() << ": " << named(batch_->matched_participants());
   for (std::size_t i = 0; i < size(); ++i) {
-    const auto named = [&](const std::vector<std::string>& prefixes) {
-      std::string list;
-      for (const std::string& p : prefixes) {
-        const auto it = names.find(p);
-        list += (list.empty() ? "" : ", ") + (it == names.end() ? p : it->second);
-      }
-      return list.empty() ? std::string("none") : list;
-    };
-    out << "\n  matched on " << states_[i].topic() << ": " << named(states_[i].matched_participants())
-        << "; on " << commands_[i].topic() << ": " << named(commands_[i].matched_participants());
+    out << "\n  matched on ";
+    if (!batch_) out << states_[i].topic() << ": " << named(states_[i].matched_participants()) << "; on ";
+    out << commands_[i].topic() << ": " << named(commands_[i].matched_participants());
   }
   return out.str();
 }
@@ -182,6 +194,11 @@ std::string WorldLink::discovery_report() const {
 void WorldLink::publish_states(const World& world, std::uint64_t k) {
   const bool noisy = config_.noise_pos_m > 0.0 || config_.noise_psi_rad > 0.0;
   const auto s = world.states();
+  if (batch_) {
+    last_batch_.seq(k);
+    last_batch_.sim_time(world.time());
+    last_batch_.states().clear();
+  }
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (removed_[i]) continue;
     twr::RobotState msg;
@@ -199,13 +216,27 @@ void WorldLink::publish_states(const World& world, std::uint64_t k) {
     msg.psi(p.psi);
     msg.u(s[i].velocity.u);
     msg.r(s[i].velocity.r);
+    if (batch_) {
+      last_batch_.states().push_back(msg);
+      continue;
+    }
     msg.stamp_ns(comm::monotonic_ns());
     states_[i].write(msg);
     last_states_[i] = msg;
   }
+  if (batch_) write_batch();
+}
+
+void WorldLink::write_batch() {
+  // One stamp for the batch and every entry: the time of its one write.
+  const std::int64_t now = comm::monotonic_ns();
+  last_batch_.stamp_ns(now);
+  for (twr::RobotState& e : last_batch_.states()) e.stamp_ns(now);
+  batch_->write(last_batch_);
 }
 
 void WorldLink::republish_states() {
+  if (batch_) return write_batch();
   for (std::size_t i = 0; i < last_states_.size(); ++i) {
     last_states_[i].stamp_ns(comm::monotonic_ns());
     states_[i].write(last_states_[i]);

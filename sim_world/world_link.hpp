@@ -1,6 +1,7 @@
 #pragma once
 // The live world's DDS side, shared by the lockstep and real-time loops: the roster, one
-// state writer and one command reader per robot, the world status, the discovery gate and
+// state writer (or, with LiveConfig::state_batch, one batch writer for all) and one
+// command reader per robot, the world status, the discovery gate and
 // the recording.
 
 #include <cstdint>
@@ -39,7 +40,9 @@ class WorldLink {
   void publish_roster(twr::RunState state, const std::string& detail);
   /// Blocks until every robot's endpoints have matched, per robot: one participant writes
   /// its cmd topic and reads its state topic (a follower's also its target's), and every
-  /// state topic has its readers (1 + followers + monitors). Returns false once
+  /// state topic has its readers (1 + followers + monitors); with state_batch: one
+  /// participant writes its cmd topic and reads twr/world/states, which has 1 reader per
+  /// robot + monitors. Returns false once
   /// LiveConfig::stop_requested says so; throws std::runtime_error naming the missing
   /// endpoints on timeout.
   bool wait_for_discovery();
@@ -77,6 +80,8 @@ class WorldLink {
   std::string discovery_report() const;
 
  private:
+  void write_batch();  // last_batch_, stamped now
+
   LiveConfig config_;
   bool lockstep_;
   std::vector<int> state_readers_;  // expected readers per state topic
@@ -90,6 +95,8 @@ class WorldLink {
   comm::Writer<twr::WorldStatus> status_;
   std::vector<comm::Writer<twr::RobotState>> states_;
   std::vector<twr::RobotState> last_states_;  // as published, for republish_states()
+  std::optional<comm::Writer<twr::StateBatch>> batch_;  // state_batch: instead of states_
+  twr::StateBatch last_batch_;                          // as published, for republish_states()
   std::vector<char> removed_;                 // robots that left (remove_robot)
   mutable std::mutex guards_mutex_;
   std::vector<guard::CommandGuard> guards_;  // per robot index; guards_mutex_

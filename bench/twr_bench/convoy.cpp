@@ -73,8 +73,9 @@ HopMode hop_mode(const std::string& name) {
   if (name == "udp") return {name, {"--transport", "udp-loopback"}, {}};
   if (name == "cmd-shm") return {name, {}, {}, {"cmd"}};
   if (name == "state-shm") return {name, {}, {}, {"state"}};
+  if (name == "batch") return {name, {"--state-batch"}, {}};
   throw std::invalid_argument("--modes: unknown mode '" + name +
-                              "' (expected default, thread, shm, udp, cmd-shm or state-shm)");
+                              "' (expected default, thread, shm, udp, cmd-shm, state-shm or batch)");
 }
 
 HopRun run_hop_once(Context& ctx, double rate, double duration, int rep,

@@ -56,7 +56,8 @@ struct HopMode {
   std::vector<std::string> no_data_sharing{};  // QoS profiles whose data-sharing is OFF
 };
 // The named modes: default, thread (--executor thread), shm, udp (--transport), cmd-shm,
-// state-shm (data-sharing OFF on that profile: the SHM transport carries it); throws
+// state-shm (data-sharing OFF on that profile: the SHM transport carries it), batch
+// (--state-batch: one twr/world/states sample per step for every robot); throws
 // std::invalid_argument naming an unknown one.
 HopMode hop_mode(const std::string& name);
 

@@ -1,5 +1,5 @@
 # Multi-process integration tests. Each test gets its own DDS domain id (100-199 are the
-# tests'; this directory uses 120-139 and 150-199), a TIMEOUT, and namespaces of its own or
+# tests'; this directory uses 116-117, 120-139 and 150-199), a TIMEOUT, and namespaces of its own or
 # the "dds" resource lock (below), so that its /dev/shm check sees only its own processes.
 # Test-only: writes crafted bad samples on one robot's topics (bad_input_test.cpp).
 add_executable(twr-injector injector_main.cpp)
@@ -97,6 +97,10 @@ twr_integration_test_case(lockstep.five_followers_circle
   Lockstep.FiveFollowersOnACircleKeepTheirReferences 121 300)
 twr_integration_test_case(lockstep.twelve_processes
   Lockstep.TwelveProcessesDiscoverEachOtherAndRun500Steps 122 240)
+twr_integration_test_case(lockstep.batch_paper_equals_offline
+  Lockstep.BatchedStatesPaperRunEqualsOfflineByteForByte 116 180)
+twr_integration_test_case(lockstep.batch_equals_topics
+  Lockstep.BatchedStatesEqualPerRobotTopicsAndTheMonitorSeesEveryRobot 117 240)
 # Real-time tests also take the "realtime" lock (never two at once).
 twr_integration_test_case(realtime.paper_chain_of_three
   RealTime.ChainOfThreeConvergesOnThePaperScenario 123 120 realtime)

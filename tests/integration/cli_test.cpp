@@ -203,6 +203,15 @@ TEST(CommandLine, BadDiscoveryAndSecurityFlagsAreNamedAndExitWithTwo) {
       {{TWR_FOLLOWER_BIN, "--id", "1", "--multicast"},
        "--multicast needs --transport udp:<interface>"},
       {{TWR_LEADER_BIN, "--identity", "world"}, "--identity world needs --secure DIR"},
+      // The permissions grant states per robot topic: no batch topic under security.
+      {{TWR_SIM_BIN, "--state-batch", "--secure", bundle.string()},
+       "--state-batch with --secure '" + bundle.string() + "'"},
+      {{TWR_FOLLOWER_BIN, "--id", "1", "--state-batch", "--secure", bundle.string()},
+       "--state-batch with --secure '" + bundle.string() + "'"},
+      {{TWR_LEADER_BIN, "--state-batch", "--secure", bundle.string()},
+       "--state-batch with --secure '" + bundle.string() + "'"},
+      {{TWR_MONITOR_BIN, "--headless", "--until-finished", "--state-batch", "--secure", bundle.string()},
+       "--state-batch with --secure '" + bundle.string() + "'"},
       // Ports past 65535: refused before Fast DDS starts (it would fail inside).
       {{TWR_SIM_BIN, "--domain", "232", "--max-peers", "106"},
        "--max-peers 106 on --domain 232: participant ids up to 105 need UDP port 65621, past "

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "convoy_fixture.hpp"
 
 namespace twr::test {
@@ -115,6 +117,73 @@ TEST_F(Lockstep, TwelveProcessesDiscoverEachOtherAndRun500Steps) {
   const Record rec = parse_record(read_file(record));
   EXPECT_EQ(rec.robots.size(), 12u);
   EXPECT_EQ(rec.rows, 501u * 12u);
+}
+
+// --state-batch (one twr/world/states sample per step) changes how states travel, not
+// what they are: the paper run still equals the offline one byte for byte.
+TEST_F(Lockstep, BatchedStatesPaperRunEqualsOfflineByteForByte) {
+  const auto dir = test_dir("lockstep_batch_paper");
+  {
+    ProcessGroup offline(dir / "offline");
+    offline.start("offline", {TWR_SIM_BIN, "--offline", "--scenario", "paper", "--controller",
+                              "2c", "--csv", (dir / "offline.csv").string()});
+    ASSERT_TRUE(offline.wait_all(60s));
+    ASSERT_EQ(offline.exit_code("offline"), 0) << offline.report();
+  }
+  const std::string expected = read_file(dir / "offline.csv");
+  ASSERT_GT(expected.size(), 100000u);
+  const auto record = dir / "live.csv";
+  ProcessGroup g(dir / "run");
+  run_convoy(g, {"--scenario", "paper", "--record", record.string(), "--state-batch"},
+             {"--profile", "paper", "--state-batch"},
+             {"--controller", "2c", "--gap-s", "0", "--d0", "0", "--state-batch"}, 1, 120s);
+  ASSERT_EQ(g.exit_code("world"), 0) << g.report();
+  EXPECT_EQ(g.exit_code("leader"), 0) << g.report();
+  EXPECT_EQ(g.exit_code("follower-1"), 0) << g.report();
+  const std::string live = read_file(record);
+  EXPECT_EQ(std::count(live.begin(), live.end(), '\n'), 6284 * 2 + 1);
+  EXPECT_TRUE(live == expected) << "batched live recording differs from the offline run";
+}
+
+// Four followers with state noise (the same draws in the same order): the batched run's
+// recording equals the per-robot-topic run's byte for byte, and a monitor reading the
+// batch sees every robot's states, none dropped.
+TEST_F(Lockstep, BatchedStatesEqualPerRobotTopicsAndTheMonitorSeesEveryRobot) {
+  const auto dir = test_dir("lockstep_batch_line");
+  std::string recorded[2];
+  for (int batch = 0; batch < 2; ++batch) {
+    SCOPED_TRACE(batch ? "batch" : "per-robot topics");
+    const std::string name = batch ? "batch" : "topics";
+    const auto record = dir / (name + ".csv");
+    const auto report = dir / (name + ".json");
+    std::vector<std::string> world{"--scenario", "line", "--followers", "4", "--duration", "2",
+                                   "--noise-pos", "0.01", "--noise-psi", "0.01", "--monitors", "1",
+                                   "--record", record.string()};
+    std::vector<std::string> leader{"--profile", "circle", "--radius", "3"};
+    std::vector<std::string> follower{"--controller", "2c"};
+    std::vector<std::string> monitor{TWR_MONITOR_BIN, "--headless", "--until-finished", "--json",
+                                     report.string()};
+    if (batch) {
+      for (auto* argv : {&world, &leader, &follower, &monitor}) argv->push_back("--state-batch");
+    }
+    ProcessGroup g(dir / name);
+    g.start("monitor", with_domain(monitor));
+    run_convoy(g, world, leader, follower, 4, 180s);
+    ASSERT_EQ(g.exit_code("world"), 0) << g.report();
+    ASSERT_EQ(g.exit_code("monitor"), 0) << g.report();
+    recorded[batch] = read_file(record);
+    const Record rec = parse_record(recorded[batch]);
+    EXPECT_EQ(rec.rows, 2001u * 5u);
+    const nlohmann::json j = nlohmann::json::parse(read_file(report));
+    ASSERT_EQ(j["robots"].size(), 5u);
+    for (const auto& r : j["robots"]) {
+      SCOPED_TRACE("robot " + r["id"].dump());
+      EXPECT_GT(r["states"].get<double>(), 100.0);
+      EXPECT_EQ(r["bad_samples"].get<double>(), 0.0);
+      EXPECT_EQ(r["last_state"]["seq"].get<double>(), 2000.0);
+    }
+  }
+  EXPECT_TRUE(recorded[0] == recorded[1]) << "the batched run differs from the per-robot-topic run";
 }
 
 }  // namespace

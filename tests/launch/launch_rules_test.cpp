@@ -164,6 +164,23 @@ TEST(LaunchFile, SecurityIsRelativeToTheFileAndEachChildGetsItsOwnBundle) {
   }
 }
 
+TEST(LaunchFile, StateBatchWithSecurityIsRefusedNamingBoth) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "launch_state_batch";
+  fs::create_directories(dir / "pki" / "bundles");
+  std::ofstream(dir / "batch.yaml") << "world: {state_batch: true}\n";
+  const LaunchConfig batch = read_launch_file((dir / "batch.yaml").string());
+  EXPECT_TRUE(batch.state_batch);
+  EXPECT_NO_THROW(validate(batch));
+  std::ofstream(dir / "secure.yaml") << "security: pki\nworld: {state_batch: true}\n";
+  try {
+    validate(read_launch_file((dir / "secure.yaml").string()));
+    FAIL() << "world.state_batch with security was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("world.state_batch true with security"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Grants, AFollowerReadsItsTargetAndWhenItRetargetsTheChainAhead) {
   LaunchConfig c;
   const FollowerSpec f1 = spec(1), f2 = spec(2, std::nullopt, {"--on-target-lost", "retarget"}),
