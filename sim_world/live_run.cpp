@@ -116,6 +116,7 @@ void LiveRun::on_command(std::size_t i, const twr::VelocityCommand& cmd, std::ui
   switch (loop_.verdict()) {
     case protocol::Verdict::kAnswer:
       loop_hist_.add(static_cast<double>(now - cmd.state_stamp_ns()) * 1e-3);
+      if (c.state_seq == step_written_k_) step_hist_.add(static_cast<double>(now - step_written_ns_) * 1e-3);
       [[fallthrough]];
     case protocol::Verdict::kKept:
       cmd_hop_.add(static_cast<double>(now - cmd.stamp_ns()) * 1e-3);
@@ -167,6 +168,8 @@ void LiveRun::execute_locked(const std::vector<Action>& actions, std::int64_t no
           if (!link_->removed(i)) present_.push_back(world_.states()[i]);
         }
         track_proximity(present_, world_.time(), proximity_);
+        step_written_ns_ = comm::monotonic_ns();
+        step_written_k_ = a.k;
         link_->publish_states(world_, a.k);
         break;
       case Action::kResend:
@@ -288,6 +291,7 @@ LiveSummary LiveRun::finish() {
     }
     s.loop = percentiles(loop_hist_);
     s.cmd_hop = percentiles(cmd_hop_);
+    s.step_loop = percentiles(step_hist_);
     s.proximity = proximity_;
     s.max_cmd_writers = max_writers_;
   }

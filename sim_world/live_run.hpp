@@ -73,6 +73,11 @@ class LiveRun {
   twr::WorldStatus status_;
   core::LatencyHistogram loop_hist_;  // state stamp -> command received [us]
   core::LatencyHistogram cmd_hop_;    // command stamp -> command received [us]
+  // The step's first state write -> command received [us]: the same start for every robot,
+  // per-robot topics or one batch (the loop's start is each robot's own state stamp).
+  core::LatencyHistogram step_hist_;
+  std::int64_t step_written_ns_ = 0;  // just before the states of step step_written_k_
+  std::uint64_t step_written_k_ = 0;
   Proximity proximity_;
   std::unique_ptr<WorldLink> link_;  // last: its readers call on_command
 };

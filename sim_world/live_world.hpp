@@ -82,6 +82,7 @@ struct LiveSummary {
   };
   Percentiles loop;     ///< state k published -> the command answering k received
   Percentiles cmd_hop;  ///< a robot's command write -> the world has it (one way)
+  Percentiles step_loop;  ///< step k's first state write -> a command answering k received
   std::vector<std::uint64_t> late_per_robot;  ///< real-time, in roster order
   Proximity proximity;
   bool collision = false;

@@ -42,6 +42,11 @@ WorldSummary parse_world_log(const std::string& text) {
     w.loop_p99_us = std::stod(m[2]);
     w.loop_max_us = std::stod(m[3]);
   }
+  static const std::regex step(R"(step loop \(.*\) p50 ([0-9]+) us, p99 ([0-9]+) us)");
+  if (std::regex_search(text, m, step)) {
+    w.step_p50_us = std::stod(m[1]);
+    w.step_p99_us = std::stod(m[2]);
+  }
   static const std::regex cmd_hop(R"(command hop \(robot write -> world has it\) p50 ([0-9]+))");
   if (std::regex_search(text, m, cmd_hop)) w.cmd_hop_p50_us = std::stod(m[1]);
   return w;

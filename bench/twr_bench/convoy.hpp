@@ -22,6 +22,8 @@ struct WorldSummary {
   double late = 0, overruns = 0, worst_us = 0, braked = 0;
   double loop_p50_us = 0, loop_p99_us = 0, loop_max_us = 0;
   double cmd_hop_p50_us = std::numeric_limits<double>::quiet_NaN();  // robot write -> world
+  // The step's first state write -> the command (the loop starts at each robot's own state).
+  double step_p50_us = std::numeric_limits<double>::quiet_NaN(), step_p99_us = step_p50_us;
 };
 WorldSummary parse_world_log(const std::string& text);
 

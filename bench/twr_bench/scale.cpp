@@ -494,6 +494,8 @@ nlohmann::json run_scale(Context& ctx, const ScaleOptions& o) {
                      {"wall_s", r.world.wall_s},
                      {"steps_per_s", r.world.steps_per_s},
                      {"loop_p50_us", r.world.loop_p50_us},
+                     {"step_p50_us", jnum(r.world.step_p50_us)},
+                     {"step_p99_us", jnum(r.world.step_p99_us)},
                      {"loop_p99_us", r.world.loop_p99_us},
                      {"loop_max_us", r.world.loop_max_us},
                      {"late_steps", r.world.late},
@@ -557,7 +559,8 @@ nlohmann::json run_scale(Context& ctx, const ScaleOptions& o) {
   if (vs.size() > 1) {
     const std::string& base = vs.front().name;
     Table k({"followers", "rep", "knobs", "loop p50 [us]", "p99 [us]", "late %", "p50 / " + base,
-             "p99 / " + base, "world threads", "load before/after"});
+             "p99 / " + base, "step p50 / p99 [us]", "step p50 / " + base, "world threads",
+             "load before/after"});
     for (const ScaleRun& r : runs) {
       const ScaleRun* b = baseline.count({r.n, r.rep}) ? baseline[{r.n, r.rep}] : nullptr;
       const double robot_steps = r.world.steps * (r.n + 1);
@@ -566,9 +569,12 @@ nlohmann::json run_scale(Context& ctx, const ScaleOptions& o) {
           b && b->world.loop_p50_us > 0 ? r.world.loop_p50_us / b->world.loop_p50_us : kNaN;
       const double r99 =
           b && b->world.loop_p99_us > 0 ? r.world.loop_p99_us / b->world.loop_p99_us : kNaN;
+      const double s50 =
+          b && b->world.step_p50_us > 0 ? r.world.step_p50_us / b->world.step_p50_us : kNaN;
       k.row({std::to_string(r.n) + (r.error.empty() ? "" : " (failed)"), std::to_string(r.rep),
              r.variant.name, fmt(r.world.loop_p50_us), fmt(r.world.loop_p99_us), fmt(late_pct, 3),
-             fmt(r50, 2), fmt(r99, 2), fmt(r.world_use.threads),
+             fmt(r50, 2), fmt(r99, 2), fmt(r.world.step_p50_us) + " / " + fmt(r.world.step_p99_us),
+             fmt(s50, 2), fmt(r.world_use.threads),
              fmt(first_load(r.load_before), 2) + "/" + fmt(first_load(r.load_after), 2)});
       ratios.push_back({{"followers", r.n},
                         {"rep", r.rep},
@@ -576,6 +582,7 @@ nlohmann::json run_scale(Context& ctx, const ScaleOptions& o) {
                         {"knobs", r.variant.name},
                         {"p50_ratio", jnum(r50)},
                         {"p99_ratio", jnum(r99)},
+                        {"step_p50_ratio", jnum(s50)},
                         {"late_percent", jnum(late_pct)}});
     }
     std::printf("%s: the same convoy in each of %zu variants, interleaved in this run\n\n",

@@ -52,7 +52,8 @@ TEST(StateBatchPick, TakesTheOwnAndTheTargetsEntriesByIdInAnyOrder) {
 }
 
 TEST(StateBatchPick, TheLeaderTakesOnlyItsOwn) {
-  const BatchPick p = pick_entries(batch(0, 3), 0, std::nullopt);
+  const twr::StateBatch b = batch(0, 3);  // the pick points into it
+  const BatchPick p = pick_entries(b, 0, std::nullopt);
   ASSERT_NE(p.own, nullptr);
   EXPECT_EQ(p.own->id(), 0u);
   EXPECT_EQ(p.target, nullptr);

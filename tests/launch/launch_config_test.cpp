@@ -264,7 +264,7 @@ TEST(LaunchFile, NamesFileLineColumnAndAllowedValues) {
       // line 4, key at column 3
       {"domain: 1\nworld:\n  mode: realtime\n  rat_hz: 200\n",
        "4:3: unknown key 'rat_hz' in world (allowed: mode, rate_hz, dt, duration_s, scenario, line_spacing_m, "
-       "args, restart, runner)"},
+       "state_batch, args, restart, runner)"},
       {"domian: 3\n",
        "1:1: unknown key 'domian' at the top level (allowed: domain, transport, security, discovery, discovery_server, "
        "runner, world, leader, followers, monitor, output, grace_s, force, expect)"},

@@ -103,7 +103,7 @@ TEST(LaunchSchema, PathsAreUniqueAndEachMapIsARow) {
   }
   EXPECT_EQ(keys_of("world"),
             (std::vector<std::string_view>{"mode", "rate_hz", "dt", "duration_s", "scenario",
-                                           "line_spacing_m", "args", "restart", "runner"}));
+                                           "line_spacing_m", "state_batch", "args", "restart", "runner"}));
 }
 
 TEST(LaunchSchema, AValueJustOutsideARangeIsRefusedNamingTheKey) {
