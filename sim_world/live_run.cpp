@@ -116,7 +116,8 @@ void LiveRun::on_command(std::size_t i, const twr::VelocityCommand& cmd, std::ui
   switch (loop_.verdict()) {
     case protocol::Verdict::kAnswer:
       loop_hist_.add(static_cast<double>(now - cmd.state_stamp_ns()) * 1e-3);
-      if (c.state_seq == step_written_k_) step_hist_.add(static_cast<double>(now - step_written_ns_) * 1e-3);
+      if (const auto& [k, ns] = step_written_[c.state_seq % kStepRing]; k == c.state_seq && ns > 0)
+        step_hist_.add(static_cast<double>(now - ns) * 1e-3);
       [[fallthrough]];
     case protocol::Verdict::kKept:
       cmd_hop_.add(static_cast<double>(now - cmd.stamp_ns()) * 1e-3);
@@ -168,8 +169,7 @@ void LiveRun::execute_locked(const std::vector<Action>& actions, std::int64_t no
           if (!link_->removed(i)) present_.push_back(world_.states()[i]);
         }
         track_proximity(present_, world_.time(), proximity_);
-        step_written_ns_ = comm::monotonic_ns();
-        step_written_k_ = a.k;
+        step_written_[a.k % kStepRing] = {a.k, comm::monotonic_ns()};
         link_->publish_states(world_, a.k);
         break;
       case Action::kResend:

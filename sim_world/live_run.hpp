@@ -7,6 +7,7 @@
 
 #include <twr.h>
 
+#include <array>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -76,8 +77,9 @@ class LiveRun {
   // The step's first state write -> command received [us]: the same start for every robot,
   // per-robot topics or one batch (the loop's start is each robot's own state stamp).
   core::LatencyHistogram step_hist_;
-  std::int64_t step_written_ns_ = 0;  // just before the states of step step_written_k_
-  std::uint64_t step_written_k_ = 0;
+  // When the last kStepRing steps' states were written: {k, just before the first write}.
+  static constexpr std::size_t kStepRing = 64;
+  std::array<std::pair<std::uint64_t, std::int64_t>, kStepRing> step_written_{};
   Proximity proximity_;
   std::unique_ptr<WorldLink> link_;  // last: its readers call on_command
 };

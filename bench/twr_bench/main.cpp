@@ -100,7 +100,8 @@ int main(int argc, char** argv) {
       ->add_option("--modes", hop_modes,
                    "convoy modes, interleaved per repetition (the first is the baseline): "
                    "default, thread (the follower's --executor thread), shm, udp (every "
-                   "process's --transport shm / udp-loopback)")
+                   "process's --transport shm / udp-loopback), cmd-shm, state-shm, batch "
+                   "(every process's --state-batch)")
       ->capture_default_str();
 
   ScaleOptions scale_o;
@@ -144,7 +145,8 @@ int main(int argc, char** argv) {
   std::string scale_modes;
   scale_cmd->add_option("--modes", scale_modes,
                         "compare, interleaved per size: default, shm, udp (every child's "
-                        "--transport); the first is the baseline of the ratios");
+                        "--transport), cmd-shm, state-shm, batch (every child's --state-batch); "
+                        "the first is the baseline of the ratios");
   scale_cmd
       ->add_option("--reps", scale_o.reps, "repetitions of every size and variant, interleaved")
       ->check(CLI::PositiveNumber)
