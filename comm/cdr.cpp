@@ -19,7 +19,8 @@ fdds::TypeSupport& support(TypeId type) {
   static std::array<fdds::TypeSupport, 6> all = {
       detail::make_type_support(TypeId::kRobotState),
       detail::make_type_support(TypeId::kVelocityCommand),
-      detail::make_type_support(TypeId::kTrackerStatus), detail::make_type_support(TypeId::kRoster),
+      detail::make_type_support(TypeId::kTrackerStatus),
+      detail::make_type_support(TypeId::kRoster),
       detail::make_type_support(TypeId::kWorldStatus),
       detail::make_type_support(TypeId::kStateBatch)};
   return all.at(static_cast<std::size_t>(type));

@@ -5,7 +5,14 @@
 
 namespace twr::comm {
 
-enum class TypeId { kRobotState, kVelocityCommand, kTrackerStatus, kRoster, kWorldStatus, kStateBatch };
+enum class TypeId {
+  kRobotState,
+  kVelocityCommand,
+  kTrackerStatus,
+  kRoster,
+  kWorldStatus,
+  kStateBatch
+};
 
 template <class T>
 struct TopicTypeOf;  // defined only for the topic types below

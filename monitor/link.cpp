@@ -116,7 +116,8 @@ void Link::on_batch(const twr::StateBatch& b) {
     if (it == batch_guards_.end()) {
       guard::StateLimits limits;
       limits.check_stamps = participant_.transport().kind != comm::TransportKind::kUdpInterface;
-      it = batch_guards_.emplace(id, RunGuard<guard::StateGuard>{guard::StateGuard(id, limits)}).first;
+      it = batch_guards_.emplace(id, RunGuard<guard::StateGuard>{guard::StateGuard(id, limits)})
+               .first;
     }
     const guard::Verdict v = it->second.check(s, epoch_.load(), t);
     if (v.kind == guard::Verdict::kDrop) {
@@ -152,16 +153,18 @@ void Link::sync() {
         RunGuard<guard::StateGuard>{guard::StateGuard(id, state_limits)}));
     command_guards_.push_back(std::make_unique<RunGuard<guard::CommandGuard>>(
         RunGuard<guard::CommandGuard>{guard::CommandGuard(id, command_limits)}));
-    if (!state_batch_) states_.push_back(std::make_unique<comm::Reader<twr::RobotState>>(
-        participant_, comm::state_topic(id), comm::kStateProfile, comm::ReaderOptions{},
-        [this, id, g = state_guards_.back().get(), topic = comm::state_topic(id)](const twr::RobotState& s) {
-          record(recorder_, topic, s);
-          const std::int64_t t = comm::monotonic_ns();
-          const guard::Verdict v = g->check(s, epoch_.load(), t);
-          if (v.kind == guard::Verdict::kDrop) return model_.on_dropped(id, "state", v.reason, t);
-          model_.on_state(s, t);
-          if (log_) log_->state(s, t);
-        }));
+    if (!state_batch_)
+      states_.push_back(std::make_unique<comm::Reader<twr::RobotState>>(
+          participant_, comm::state_topic(id), comm::kStateProfile, comm::ReaderOptions{},
+          [this, id, g = state_guards_.back().get(),
+           topic = comm::state_topic(id)](const twr::RobotState& s) {
+            record(recorder_, topic, s);
+            const std::int64_t t = comm::monotonic_ns();
+            const guard::Verdict v = g->check(s, epoch_.load(), t);
+            if (v.kind == guard::Verdict::kDrop) return model_.on_dropped(id, "state", v.reason, t);
+            model_.on_state(s, t);
+            if (log_) log_->state(s, t);
+          }));
     commands_.push_back(std::make_unique<comm::Reader<twr::VelocityCommand>>(
         participant_, comm::cmd_topic(id), comm::kCmdProfile, comm::ReaderOptions{},
         [this, id, g = command_guards_.back().get(), topic = comm::cmd_topic(id)](const twr::VelocityCommand& c) {

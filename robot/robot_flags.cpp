@@ -38,8 +38,8 @@ std::vector<std::string> leader_args(const LeaderOptions& o) {
 }
 
 LeaderOptions leader_options_of(const LeaderFlags& f) {
-  return {f.profile.profile, f.profile.speed, f.profile.radius, f.profile.waypoints_file,
-          f.node.dds, wait_options_of(f.node), f.node.state_batch};
+  return {f.profile.profile, f.profile.speed,         f.profile.radius,  f.profile.waypoints_file,
+          f.node.dds,        wait_options_of(f.node), f.node.state_batch};
 }
 
 void add_follower_flags(CLI::App& app, FollowerFlags& f) {

@@ -125,8 +125,8 @@ class RobotNode {
     int signal;
   };
   struct ResumeEvent {};
-  using Event = std::variant<StateEvent, BatchEvent, twr::Roster, ClaimEvent, TickEvent,
-                             StopEvent, ResumeEvent>;
+  using Event = std::variant<StateEvent, BatchEvent, twr::Roster, ClaimEvent, TickEvent, StopEvent,
+                             ResumeEvent>;
 
   // Queues `e`; drains the queue on this thread if `here` and no thread drains it now.
   void post(Event e, bool here);

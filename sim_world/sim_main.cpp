@@ -114,9 +114,10 @@ int run_live_command(const Flags& f, const twr::sim::Scenario& scenario) {
                                 " with --lockstep, where a silent robot aborts the run)");
   }
   if (f.state_batch && !f.dds.secure.empty()) {
-    throw std::invalid_argument("--state-batch with --secure '" + f.dds.secure +
-                                "': the security permissions grant states per robot topic "
-                                "(twr/<id>/state); the batch would show every robot's state to every reader");
+    throw std::invalid_argument(
+        "--state-batch with --secure '" + f.dds.secure +
+        "': the security permissions grant states per robot topic "
+        "(twr/<id>/state); the batch would show every robot's state to every reader");
   }
   const double dt = realtime ? 1.0 / f.rate : f.dt;
   twr::sim::LiveConfig c;
@@ -177,9 +178,10 @@ int run_live_command(const Flags& f, const twr::sim::Scenario& scenario) {
                "N %llu\n", s.loop.p90, s.loop.p999, static_cast<unsigned long long>(s.loop.n),
                s.cmd_hop.p50, s.cmd_hop.p90, s.cmd_hop.p99, s.cmd_hop.p999, s.cmd_hop.max,
                static_cast<unsigned long long>(s.cmd_hop.n));
-  std::fprintf(stderr, "twr-sim: step loop (the step's first state write -> command received) "
-               "p50 %.0f us, p99 %.0f us, N %llu\n", s.step_loop.p50, s.step_loop.p99,
-               static_cast<unsigned long long>(s.step_loop.n));
+  std::fprintf(stderr,
+               "twr-sim: step loop (the step's first state write -> command received) "
+               "p50 %.0f us, p99 %.0f us, N %llu\n",
+               s.step_loop.p50, s.step_loop.p99, static_cast<unsigned long long>(s.step_loop.n));
   if (s.max_cmd_writers > 1) {
     std::fprintf(stderr, "twr-sim: up to %zu writers at once on one robot's command topic\n", s.max_cmd_writers);
   }

@@ -53,7 +53,8 @@ WorldLink::WorldLink(const LiveConfig& c, bool lockstep, CommandSink sink)
     guards_.emplace_back(static_cast<std::uint32_t>(r.id), limits);
   for (std::size_t i = 0; i < c.robots.size(); ++i) {
     const auto id = static_cast<std::uint32_t>(c.robots[i].id);
-    if (!c.state_batch) states_.emplace_back(participant_, comm::state_topic(id), comm::kStateProfile);
+    if (!c.state_batch)
+      states_.emplace_back(participant_, comm::state_topic(id), comm::kStateProfile);
     commands_.emplace_back(participant_, comm::cmd_topic(id), comm::kCmdProfile,
                            comm::ReaderOptions{},
                            [this, sink, i](const twr::VelocityCommand& cmd, const comm::SampleOrigin& from) {
@@ -122,8 +123,8 @@ bool WorldLink::wait_for_discovery() {
       if (writers.empty()) {
         missing << "\n  " << robot_label(i) << ": no writer on " << commands_[i].topic();
       } else if (!protocol::robot_matched(writers, readers[i], r.target < 0 ? nullptr : &readers[target])) {
-        missing << "\n  " << robot_label(i) << ": no participant both writes " << commands_[i].topic()
-                << " and reads " << state_topic(i)
+        missing << "\n  " << robot_label(i) << ": no participant both writes "
+                << commands_[i].topic() << " and reads " << state_topic(i)
                 << (r.target < 0 || batch_ ? std::string() : " and " + state_topic(target));
       }
       if (!batch_ && states_[i].matched() < state_readers_[i]) {
@@ -132,7 +133,8 @@ bool WorldLink::wait_for_discovery() {
       }
     }
     // The batch topic: every robot and every monitor reads it.
-    if (const int want = static_cast<int>(size()) + config_.monitors; batch_ && batch_->matched() < want) {
+    if (const int want = static_cast<int>(size()) + config_.monitors;
+        batch_ && batch_->matched() < want) {
       missing << "\n  " << batch_->matched() << " of " << want << " readers (1 per robot + "
               << config_.monitors << " monitor(s)) on " << batch_->topic();
     }
@@ -182,10 +184,12 @@ std::string WorldLink::discovery_report() const {
     }
     return list.empty() ? std::string("none") : list;
   };
-  if (batch_) out << "\n  matched on " << batch_->topic() << ": " << named(batch_->matched_participants());
+  if (batch_)
+    out << "\n  matched on " << batch_->topic() << ": " << named(batch_->matched_participants());
   for (std::size_t i = 0; i < size(); ++i) {
     out << "\n  matched on ";
-    if (!batch_) out << states_[i].topic() << ": " << named(states_[i].matched_participants()) << "; on ";
+    if (!batch_)
+      out << states_[i].topic() << ": " << named(states_[i].matched_participants()) << "; on ";
     out << commands_[i].topic() << ": " << named(commands_[i].matched_participants());
   }
   return out.str();

@@ -79,8 +79,9 @@ HopMode hop_mode(const std::string& name) {
   if (name == "cmd-shm") return {name, {}, {}, {"cmd"}};
   if (name == "state-shm") return {name, {}, {}, {"state"}};
   if (name == "batch") return {name, {"--state-batch"}, {}};
-  throw std::invalid_argument("--modes: unknown mode '" + name +
-                              "' (expected default, thread, shm, udp, cmd-shm, state-shm or batch)");
+  throw std::invalid_argument(
+      "--modes: unknown mode '" + name +
+      "' (expected default, thread, shm, udp, cmd-shm, state-shm or batch)");
 }
 
 HopRun run_hop_once(Context& ctx, double rate, double duration, int rep,

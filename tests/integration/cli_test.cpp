@@ -210,7 +210,8 @@ TEST(CommandLine, BadDiscoveryAndSecurityFlagsAreNamedAndExitWithTwo) {
        "--state-batch with --secure '" + bundle.string() + "'"},
       {{TWR_LEADER_BIN, "--state-batch", "--secure", bundle.string()},
        "--state-batch with --secure '" + bundle.string() + "'"},
-      {{TWR_MONITOR_BIN, "--headless", "--until-finished", "--state-batch", "--secure", bundle.string()},
+      {{TWR_MONITOR_BIN, "--headless", "--until-finished", "--state-batch", "--secure",
+        bundle.string()},
        "--state-batch with --secure '" + bundle.string() + "'"},
       // Ports past 65535: refused before Fast DDS starts (it would fail inside).
       {{TWR_SIM_BIN, "--domain", "232", "--max-peers", "106"},

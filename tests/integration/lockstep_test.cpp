@@ -7,12 +7,11 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "convoy_fixture.hpp"
 
@@ -125,8 +124,8 @@ TEST_F(Lockstep, BatchedStatesPaperRunEqualsOfflineByteForByte) {
   const auto dir = test_dir("lockstep_batch_paper");
   {
     ProcessGroup offline(dir / "offline");
-    offline.start("offline", {TWR_SIM_BIN, "--offline", "--scenario", "paper", "--controller",
-                              "2c", "--csv", (dir / "offline.csv").string()});
+    offline.start("offline", {TWR_SIM_BIN, "--offline", "--scenario", "paper", "--controller", "2c",
+                              "--csv", (dir / "offline.csv").string()});
     ASSERT_TRUE(offline.wait_all(60s));
     ASSERT_EQ(offline.exit_code("offline"), 0) << offline.report();
   }
@@ -156,9 +155,10 @@ TEST_F(Lockstep, BatchedStatesEqualPerRobotTopicsAndTheMonitorSeesEveryRobot) {
     const std::string name = batch ? "batch" : "topics";
     const auto record = dir / (name + ".csv");
     const auto report = dir / (name + ".json");
-    std::vector<std::string> world{"--scenario", "line", "--followers", "4", "--duration", "2",
-                                   "--noise-pos", "0.01", "--noise-psi", "0.01", "--monitors", "1",
-                                   "--record", record.string()};
+    std::vector<std::string> world{
+        "--scenario",  "line",         "--followers", "4",    "--duration", "2",
+        "--noise-pos", "0.01",         "--noise-psi", "0.01", "--monitors", "1",
+        "--record",    record.string()};
     std::vector<std::string> leader{"--profile", "circle", "--radius", "3"};
     std::vector<std::string> follower{"--controller", "2c"};
     std::vector<std::string> monitor{TWR_MONITOR_BIN, "--headless", "--until-finished", "--json",
