@@ -1,5 +1,5 @@
 # Multi-process integration tests. Each test gets its own DDS domain id (100-199 are the
-# tests'; this directory uses 116-117, 120-139 and 150-199), a TIMEOUT, and namespaces of its own or
+# tests'; this directory uses 116-118, 120-139 and 150-199), a TIMEOUT, and namespaces of its own or
 # the "dds" resource lock (below), so that its /dev/shm check sees only its own processes.
 # Test-only: writes crafted bad samples on one robot's topics (bad_input_test.cpp).
 add_executable(twr-injector injector_main.cpp)
@@ -166,6 +166,8 @@ twr_integration_test_case(fault.frozen_follower
   Fault.AFollowerFrozenForOneSecondIsBrakedAndRecovers 140 120 realtime)
 twr_integration_test_case(fault.retarget_removed_robot
   Fault.ARobotRemovedFromTheWorldIsReplacedByItsTargetForTheRobotBehind 141 120 realtime)
+twr_integration_test_case(fault.retarget_removed_robot_batch
+  Fault.WithBatchedStatesARemovedRobotIsReplacedByItsTarget 118 120 realtime)
 twr_integration_test_case(fault.holding_robot_stays
   Fault.AHoldingRobotStaysInTheWorldAndStandsStill 144 120 realtime)
 twr_integration_test_case(fault.sigterm_writes_hold

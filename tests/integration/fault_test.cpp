@@ -54,6 +54,7 @@ class Fault : public ConvoyTest {
     launch::remove_orphaned_segments(shm_before_);
     ConvoyTest::TearDown();
   }
+  void removed_robot_is_replaced(bool batch);
 };
 
 // A robot that never hears the world says, in its error, which participants it did
@@ -280,22 +281,30 @@ TEST_F(Fault, WorldKilledRobotsHoldThenResumeOrStayAsConfigured) {
   EXPECT_GT(std::abs(r2.back().u), 0.3);
 }
 
-TEST_F(Fault, ARobotRemovedFromTheWorldIsReplacedByItsTargetForTheRobotBehind) {
+// With `batch`, every process reads (and the world writes) one twr/world/states sample per
+// step: the re-target is another entry of the same batch.
+void Fault::removed_robot_is_replaced(bool batch) {
   // Leader + 3 followers; the world removes a robot whose commands stopped for 1 s
   // (--remove-after 1). Follower 2 is SIGKILLed at about t = 3 s: robot 2 leaves the world
   // and the roster gives robot 3 its target, robot 1. Follower 3 (--on-target-lost
   // retarget) tracks robot 1 from then on (the default, hold, would stop it).
-  const auto dir = test_dir("fault_retarget");
+  const auto dir = test_dir(batch ? "fault_retarget_batch" : "fault_retarget");
+  const std::vector<std::string> mode = batch ? std::vector<std::string>{"--state-batch"}
+                                              : std::vector<std::string>{};
+  const auto with_mode = [&](std::vector<std::string> argv) {
+    argv.insert(argv.end(), mode.begin(), mode.end());
+    return with_domain(argv);
+  };
   const auto record = dir / "live.csv";
   ProcessGroup g(dir);
-  g.start("world", with_domain({TWR_SIM_BIN, "--start-timeout", "60", "--scenario", "line", "--followers", "3",
+  g.start("world", with_mode({TWR_SIM_BIN, "--start-timeout", "60", "--scenario", "line", "--followers", "3",
                                 "--rate", "100", "--duration", "14", "--line-spacing", "1", "--remove-after", "1",
                                 "--record", record.string()}));
-  g.start("leader", with_domain({TWR_LEADER_BIN, "--profile", "circle", "--radius", "4"}));
+  g.start("leader", with_mode({TWR_LEADER_BIN, "--profile", "circle", "--radius", "4"}));
   for (int i = 1; i <= 3; ++i) {
     std::vector<std::string> f{TWR_FOLLOWER_BIN, "--id", std::to_string(i), "--d0", "1"};
     if (i == 3) f.insert(f.end(), {"--on-target-lost", "retarget"});
-    g.start("follower-" + std::to_string(i), with_domain(f));
+    g.start("follower-" + std::to_string(i), with_mode(f));
   }
   ASSERT_TRUE(wait_for_recorded_time(record, 3.0, 60s)) << g.report();
   g.signal("follower-2", SIGKILL);
@@ -320,6 +329,12 @@ TEST_F(Fault, ARobotRemovedFromTheWorldIsReplacedByItsTargetForTheRobotBehind) {
   EXPECT_GT(d, 0.9);
   EXPECT_LT(d, 2.5);
 }
+
+TEST_F(Fault, ARobotRemovedFromTheWorldIsReplacedByItsTargetForTheRobotBehind) {
+  removed_robot_is_replaced(false);
+}
+
+TEST_F(Fault, WithBatchedStatesARemovedRobotIsReplacedByItsTarget) { removed_robot_is_replaced(true); }
 
 TEST_F(Fault, AHoldingRobotStaysInTheWorldAndStandsStill) {
   // Leader + 3 followers holding when their target leaves (the default); the world
