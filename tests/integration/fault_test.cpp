@@ -289,17 +289,18 @@ void Fault::removed_robot_is_replaced(bool batch) {
   // and the roster gives robot 3 its target, robot 1. Follower 3 (--on-target-lost
   // retarget) tracks robot 1 from then on (the default, hold, would stop it).
   const auto dir = test_dir(batch ? "fault_retarget_batch" : "fault_retarget");
-  const std::vector<std::string> mode = batch ? std::vector<std::string>{"--state-batch"}
-                                              : std::vector<std::string>{};
+  const std::vector<std::string> mode =
+      batch ? std::vector<std::string>{"--state-batch"} : std::vector<std::string>{};
   const auto with_mode = [&](std::vector<std::string> argv) {
     argv.insert(argv.end(), mode.begin(), mode.end());
     return with_domain(argv);
   };
   const auto record = dir / "live.csv";
   ProcessGroup g(dir);
-  g.start("world", with_mode({TWR_SIM_BIN, "--start-timeout", "60", "--scenario", "line", "--followers", "3",
-                                "--rate", "100", "--duration", "14", "--line-spacing", "1", "--remove-after", "1",
-                                "--record", record.string()}));
+  g.start("world",
+          with_mode({TWR_SIM_BIN, "--start-timeout", "60", "--scenario", "line", "--followers", "3",
+                     "--rate", "100", "--duration", "14", "--line-spacing", "1", "--remove-after",
+                     "1", "--record", record.string()}));
   g.start("leader", with_mode({TWR_LEADER_BIN, "--profile", "circle", "--radius", "4"}));
   for (int i = 1; i <= 3; ++i) {
     std::vector<std::string> f{TWR_FOLLOWER_BIN, "--id", std::to_string(i), "--d0", "1"};
@@ -334,7 +335,9 @@ TEST_F(Fault, ARobotRemovedFromTheWorldIsReplacedByItsTargetForTheRobotBehind) {
   removed_robot_is_replaced(false);
 }
 
-TEST_F(Fault, WithBatchedStatesARemovedRobotIsReplacedByItsTarget) { removed_robot_is_replaced(true); }
+TEST_F(Fault, WithBatchedStatesARemovedRobotIsReplacedByItsTarget) {
+  removed_robot_is_replaced(true);
+}
 
 TEST_F(Fault, AHoldingRobotStaysInTheWorldAndStandsStill) {
   // Leader + 3 followers holding when their target leaves (the default); the world
