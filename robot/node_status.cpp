@@ -15,8 +15,9 @@ void RobotNode::write_status(const protocol::Status& st) {
   // merged() keeps the own topic's last drop when it has any.
   const bool own_last = own_guard_.drops().total > 0 || target_guard_.drops().total == 0;
   const std::optional<std::uint32_t> target = loop_.target();
-  const std::string topic =
-      own_last || !target ? comm::state_topic(config_.loop.id) : comm::state_topic(*target);
+  const std::string topic = config_.state_batch   ? comm::state_batch_topic()
+                            : own_last || !target ? comm::state_topic(config_.loop.id)
+                                                  : comm::state_topic(*target);
   guard::to_idl(drops, topic.c_str(), s.state_drops());
   s.claim_ns(claim_ns_);
   s.pid(pid_);

@@ -1,5 +1,5 @@
 # Multi-process integration tests. Each test gets its own DDS domain id (100-199 are the
-# tests'; this directory uses 116-118, 120-139 and 150-199), a TIMEOUT, and namespaces of its own or
+# tests'; this directory uses 116-119, 120-139 and 150-199), a TIMEOUT, and namespaces of its own or
 # the "dds" resource lock (below), so that its /dev/shm check sees only its own processes.
 # Test-only: writes crafted bad samples on one robot's topics (bad_input_test.cpp).
 add_executable(twr-injector injector_main.cpp)
@@ -206,6 +206,8 @@ set_tests_properties(fault.cyclone_cmd_writer_locks_nothing PROPERTIES
 # Bad input: domains 170-173.
 twr_integration_test_case(bad_input.samples
   BadInput.CraftedSamplesAreDroppedCountedAndMoveNoRobot 170 120)
+twr_integration_test_case(bad_input.forged_batches
+  BadInput.ForgedBatchEntriesAreDroppedCountedAndMoveNoRobot 119 180)
 twr_integration_test_case(bad_input.duplicate_id_second
   BadInput.ASecondFollowerWithATakenIdRefusesToStart 171 60)
 twr_integration_test_case(bad_input.duplicate_id_at_once

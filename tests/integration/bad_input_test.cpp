@@ -125,6 +125,66 @@ TEST_F(BadInput, CraftedSamplesAreDroppedCountedAndMoveNoRobot) {
       << g.log("world");
 }
 
+TEST_F(BadInput, ForgedBatchEntriesAreDroppedCountedAndMoveNoRobot) {
+  // Given the paper's lockstep run with --state-batch and an injector writing forged
+  // batches on twr/world/states at every 150th step from 500 to 5000 (robot 1's entry
+  // with a NaN, under another id, beside an entry of a robot not in the roster, with a
+  // seq other than its batch's); then the recording still equals the offline run, the
+  // follower counts each forged entry it would have used by reason, and the monitor shows
+  // only the roster's robots.
+  const auto dir = test_dir("bad_batches");
+  {
+    ProcessGroup offline(dir / "offline");
+    offline.start("offline", {TWR_SIM_BIN, "--offline", "--scenario", "paper", "--controller", "2c",
+                              "--csv", (dir / "offline.csv").string()});
+    ASSERT_TRUE(offline.wait_all(60s));
+    ASSERT_EQ(offline.exit_code("offline"), 0) << offline.report();
+  }
+  ProcessGroup g(dir);
+  g.start("monitor", with_domain({TWR_MONITOR_BIN, "--headless", "--until-finished", "--json",
+                                  (dir / "report.json").string(), "--state-batch"}));
+  g.start("injector", with_domain({TWR_INJECTOR_BIN, "--batch", "--robot", "1", "--from-seq", "500",
+                                   "--to-seq", "5000", "--every", "150"}));
+  start_convoy(g,
+               {"--lockstep", "--monitors", "2", "--scenario", "paper", "--record",
+                (dir / "live.csv").string(), "--state-batch"},
+               {"--profile", "paper", "--state-batch"},
+               {"--controller", "2c", "--gap-s", "0", "--d0", "0", "--state-batch"}, 1);
+  ASSERT_TRUE(g.wait_all(120s)) << g.report();
+  for (const char* name : {"world", "leader", "follower-1", "monitor", "injector"}) {
+    EXPECT_EQ(g.exit_code(name), 0) << name << "\n" << g.report();
+  }
+  EXPECT_TRUE(read_file(dir / "live.csv") == read_file(dir / "offline.csv"))
+      << "a forged batch changed the run";
+
+  const Injected sent = parse_injected(g.log("injector"));
+  const std::string log = g.log("injector");
+  const auto extra_at = log.find("extra 1 ");
+  ASSERT_NE(extra_at, std::string::npos) << log;
+  EXPECT_GE(std::stoi(log.substr(extra_at + 8)), 1) << log;
+  for (const std::size_t reason :
+       {twr::DROP_NON_FINITE, twr::DROP_OUT_OF_LIMITS, twr::DROP_WRONG_ID}) {
+    EXPECT_GE(sent.states[reason], 1) << "reason " << reason << "\n" << log;
+  }
+  const nlohmann::json j = nlohmann::json::parse(read_file(dir / "report.json"));
+  ASSERT_EQ(j["robots"].size(), 2u) << "a robot not in the roster was shown\n" << j.dump(2);
+  for (const auto& r : j["robots"]) {
+    if (r["id"] != 1) continue;
+    ASSERT_TRUE(r.contains("state_drops")) << r.dump(2);
+    const nlohmann::json& d = r["state_drops"];
+    // Exact per reason; a forged copy of step k that meets a robot already at k + 1 is
+    // also a seq going back (its own or its target's entry), so those are not judged.
+    EXPECT_EQ(d["non_finite"], sent.states[twr::DROP_NON_FINITE]) << d.dump();
+    EXPECT_EQ(d["out_of_limits"], sent.states[twr::DROP_OUT_OF_LIMITS]) << d.dump();
+    EXPECT_EQ(d["wrong_id"], sent.states[twr::DROP_WRONG_ID]) << d.dump();
+    EXPECT_EQ(d["future_stamp"], 0) << d.dump();
+    EXPECT_EQ(d["last"].get<std::string>().rfind("twr/world/states: ", 0), 0u) << d.dump();
+    // The monitor drops robot 1's NaN and disagreeing entries too.
+    EXPECT_GE(r["bad_samples"].get<int>(),
+              sent.states[twr::DROP_NON_FINITE] + sent.states[twr::DROP_OUT_OF_LIMITS]);
+  }
+}
+
 TEST_F(BadInput, ASecondFollowerWithATakenIdRefusesToStart) {
   const auto dir = test_dir("duplicate_second");
   ProcessGroup g(dir);

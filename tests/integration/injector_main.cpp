@@ -13,6 +13,14 @@
 // also reads every state topic of the roster, so a world started with --monitors waits
 // for it. Exits when the roster says the run ended; prints "state|command <reason> <n>" per
 // twr::DropReason value.
+//
+// With --batch (twr-sim --state-batch) it reads twr/world/states instead and writes
+// forged batches there, copied from the newest genuine batch k once the robot has
+// answered k, cycling through: the robot's entry with a NaN x ("state 0"), the robot's
+// entry under another id, so that the batch has none for the robot ("state 2"), an extra
+// entry for a robot not in the roster, the rest genuine ("extra 1": the robot does not use
+// it, a monitor drops it), and the robot's entry with a seq other than the batch's
+// ("state 1"); no commands.
 
 #include <CLI/CLI.hpp>
 #include <array>
@@ -21,8 +29,8 @@
 #include <limits>
 #include <memory>
 #include <optional>
-#include <utility>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "comm/clock.hpp"
@@ -31,6 +39,7 @@
 #include "comm/topics.hpp"
 #include "comm/writer.hpp"
 #include "guard/sample_guard.hpp"
+#include "guard/state_batch.hpp"
 
 namespace {
 
@@ -94,6 +103,71 @@ twr::VelocityCommand bad_command(twr::VelocityCommand c, twr::DropReason kind,
   return c;
 }
 
+// The forged batch of `kind` (0..3, see the top) from genuine batch `b`.
+twr::StateBatch bad_batch(twr::StateBatch b, int kind, std::uint32_t robot) {
+  for (twr::RobotState& e : b.states()) {
+    if (e.id() != robot) continue;
+    if (kind == 0) e.x(kNaN);
+    if (kind == 1) e.id(robot + 7);
+    if (kind == 3) e.seq(e.seq() + 1);
+    if (kind == 2) {
+      twr::RobotState extra = e;
+      extra.id(robot + 7);
+      b.states().push_back(extra);
+      break;
+    }
+  }
+  return b;
+}
+
+// --batch: see the top. Returns the exit code.
+int run_batch(twr::comm::Participant& p, unsigned robot, std::uint64_t from, std::uint64_t to,
+              unsigned every, double timeout_s) {
+  twr::comm::Writer<twr::StateBatch> out(p, twr::comm::state_batch_topic(),
+                                         twr::comm::kStateProfile);
+  twr::comm::Reader<twr::StateBatch> in(p, twr::comm::state_batch_topic(),
+                                        twr::comm::kStateProfile);
+  twr::comm::Reader<twr::Roster> roster(p, twr::comm::roster_topic(), twr::comm::kRosterProfile);
+  twr::comm::Reader<twr::VelocityCommand> cmd_in(p, twr::comm::cmd_topic(robot),
+                                                 twr::comm::kCmdProfile);
+  twr::guard::StateGuard filter(robot);
+  twr::guard::CommandGuard cmd_filter(robot);
+  std::optional<twr::StateBatch> batch;
+  std::optional<twr::VelocityCommand> cmd;
+  std::array<int, 4> sent{};
+  std::uint64_t next = from;
+  int kind = 0;
+  const std::int64_t end = twr::comm::monotonic_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
+  bool finished = false;
+  while (!finished && twr::comm::monotonic_ns() < end) {
+    for (twr::Roster r; roster.take(r);) {
+      finished = r.state() == twr::RUN_FINISHED || r.state() == twr::RUN_ABORTED;
+    }
+    const std::int64_t now = twr::comm::monotonic_ns();
+    for (twr::StateBatch b; in.take(b);) {  // its own forgeries too: the checks keep them out
+      const twr::guard::BatchPick pick = twr::guard::pick_entries(b, robot, std::nullopt);
+      if (pick.own && b.states().size() <= 256 &&
+          filter.check(*pick.own, now).kind == twr::guard::Verdict::kNew) {
+        batch = b;
+      }
+    }
+    for (twr::VelocityCommand c; cmd_in.take(c);) {
+      if (cmd_filter.check(c, now).kind == twr::guard::Verdict::kNew) cmd = c;
+    }
+    if (batch && cmd && cmd->state_seq() >= batch->seq() && batch->seq() >= next &&
+        batch->seq() < to) {
+      out.write(bad_batch(*batch, kind, robot));
+      ++sent[static_cast<std::size_t>(kind)];
+      kind = (kind + 1) % 4;
+      next = batch->seq() + every;
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  std::printf("state 0 %d\nstate 2 %d\nextra 1 %d\nstate 1 %d\n", sent[0], sent[1], sent[2],
+              sent[3]);
+  return finished ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -108,9 +182,12 @@ int main(int argc, char** argv) {
   app.add_option("--to-seq", to);
   app.add_option("--every", every)->check(CLI::PositiveNumber);
   app.add_option("--timeout", timeout_s);
+  bool batch = false;
+  app.add_flag("--batch", batch, "forge batches on twr/world/states (twr-sim --state-batch)");
   CLI11_PARSE(app, argc, argv);
 
   twr::comm::Participant p(domain, "twr-injector");
+  if (batch) return run_batch(p, robot, from, to, every, timeout_s);
   twr::comm::Writer<twr::RobotState> state_out(p, twr::comm::state_topic(robot),
                                                twr::comm::kStateProfile);
   twr::comm::Writer<twr::VelocityCommand> cmd_out(p, twr::comm::cmd_topic(robot),
