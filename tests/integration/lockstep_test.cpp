@@ -142,6 +142,25 @@ TEST_F(Lockstep, BatchedStatesPaperRunEqualsOfflineByteForByte) {
   const std::string live = read_file(record);
   EXPECT_EQ(std::count(live.begin(), live.end(), '\n'), 6284 * 2 + 1);
   EXPECT_TRUE(live == expected) << "batched live recording differs from the offline run";
+
+  // The launcher's --state-batch (world.state_batch) reaches every child, and its monitor
+  // still hears every robot.
+  const auto out = dir / "convoy";
+  ProcessGroup launched(dir / "launcher");
+  launched.start(
+      "convoy", {TWR_CONVOY_BIN, "run", "--lockstep", "--followers", "2", "--duration", "1",
+                 "--state-batch", "--force", "--domain", test_domain(), "--out-dir", out.string()});
+  ASSERT_TRUE(launched.wait_all(120s)) << launched.report();
+  ASSERT_EQ(launched.exit_code("convoy"), 0) << launched.report();
+  for (const char* child : {"world", "leader", "follower-1", "follower-2", "monitor"}) {
+    const std::string log = read_file(out / "logs" / (std::string(child) + ".log"));
+    EXPECT_NE(log.substr(0, log.find('\n')).find(" --state-batch"), std::string::npos)
+        << child << ": " << log.substr(0, log.find('\n'));
+  }
+  const nlohmann::json summary = nlohmann::json::parse(read_file(out / "summary.json"));
+  ASSERT_EQ(summary["robots"].size(), 3u) << summary.dump(2);
+  for (const auto& r : summary["robots"])
+    EXPECT_GT(r["states_received"].get<double>(), 0) << r.dump();
 }
 
 // Four followers with state noise (the same draws in the same order): the batched run's

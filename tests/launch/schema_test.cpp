@@ -200,6 +200,7 @@ TEST(ChildArgs, TheWorldsFlagsReadBackAsTheOptions) {
   realtime.dds = some_dds();
   realtime.start_timeout = 150.0;  // a large convoy's (launch/discovery.hpp)
   realtime.silence_timeout = 25.0;
+  realtime.state_batch = true;
   EXPECT_EQ(sim::sim_options_of(parse(sim::add_sim_flags, sim::sim_args(realtime))), realtime);
   sim::SimOptions lockstep;
   lockstep.lockstep = true;
@@ -209,8 +210,9 @@ TEST(ChildArgs, TheWorldsFlagsReadBackAsTheOptions) {
 }
 
 TEST(ChildArgs, TheLeadersFlagsReadBackAsTheOptions) {
-  robot::LeaderOptions o{"waypoints", 0.8, -2.5, write_temp("points.yaml", "points: [[1, 0]]\n"),
-                         some_dds(), {150.0, 25.0}};
+  robot::LeaderOptions o{
+      "waypoints", 0.8,           -2.5, write_temp("points.yaml", "points: [[1, 0]]\n"),
+      some_dds(),  {150.0, 25.0}, true};
   EXPECT_EQ(robot::leader_options_of(parse(robot::add_leader_flags, robot::leader_args(o))), o);
   const robot::LeaderOptions plain;
   EXPECT_EQ(robot::leader_options_of(parse(robot::add_leader_flags, robot::leader_args(plain))),
@@ -228,6 +230,7 @@ TEST(ChildArgs, AFollowersFlagsReadBackAsTheOptions) {
   o.impairment = {0.05, 0.01, 12.5, 7, true};
   o.dds = some_dds();
   o.wait = {150.0, 25.0};
+  o.state_batch = true;
   EXPECT_EQ(robot::follower_options_of(parse(robot::add_follower_flags, robot::follower_args(o))),
             o);
   robot::FollowerOptions plain;  // no target, no rate, no impairment: none passed
@@ -237,7 +240,7 @@ TEST(ChildArgs, AFollowersFlagsReadBackAsTheOptions) {
 }
 
 TEST(ChildArgs, TheMonitorsFlagsReadBackAsTheOptions) {
-  monitor::MonitorOptions o{true, true, "m.json", "s.csv", "r.mcap", some_dds()};
+  monitor::MonitorOptions o{true, true, "m.json", "s.csv", "r.mcap", some_dds(), true};
   monitor::MonitorFlags parsed = parse(monitor::add_monitor_flags, monitor::monitor_args(o));
   EXPECT_EQ(monitor::monitor_options_of(parsed), o);
   monitor::MonitorOptions dashboard{false, false, "m.json", "", "r.mcap", {}};
