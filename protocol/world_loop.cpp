@@ -301,6 +301,11 @@ const std::vector<Action>& WorldLoop::tick(std::int64_t now) {
   return out_;
 }
 
+int batch_readers_missing(int matched, std::size_t robots, int monitors) {
+  const long want = static_cast<long>(robots) + std::max(monitors, 0);
+  return static_cast<int>(std::max(0L, want - matched));
+}
+
 bool robot_matched(const std::vector<ParticipantKey>& cmd_writers,
                    const std::vector<ParticipantKey>& own_state_readers,
                    const std::vector<ParticipantKey>* target_state_readers) {

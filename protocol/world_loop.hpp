@@ -223,4 +223,10 @@ bool robot_matched(const std::vector<ParticipantKey>& cmd_writers,
                    const std::vector<ParticipantKey>& own_state_readers,
                    const std::vector<ParticipantKey>* target_state_readers);
 
+/// The batch topic's rule (twr-sim --state-batch, twr/world/states): the world steps once
+/// every robot is matched by robot_matched() with the batch's readers as its own and its
+/// target's state readers, and the batch topic has `matched` >= robots + monitors readers
+/// (every robot and every monitor reads it). How many readers are still missing (0: none).
+int batch_readers_missing(int matched, std::size_t robots, int monitors);
+
 }  // namespace twr::protocol

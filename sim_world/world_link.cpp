@@ -133,10 +133,11 @@ bool WorldLink::wait_for_discovery() {
       }
     }
     // The batch topic: every robot and every monitor reads it.
-    if (const int want = static_cast<int>(size()) + config_.monitors;
-        batch_ && batch_->matched() < want) {
-      missing << "\n  " << batch_->matched() << " of " << want << " readers (1 per robot + "
-              << config_.monitors << " monitor(s)) on " << batch_->topic();
+    if (batch_ &&
+        protocol::batch_readers_missing(batch_->matched(), size(), config_.monitors) > 0) {
+      missing << "\n  " << batch_->matched() << " of " << size() + config_.monitors
+              << " readers (1 per robot + " << config_.monitors << " monitor(s)) on "
+              << batch_->topic();
     }
     if (missing.str().empty()) {
       const double took = std::chrono::duration<double>(Clock::now() - started).count();

@@ -412,5 +412,26 @@ TEST(RobotMatched, OneParticipantMustWriteTheCommandsAndReadTheStates) {
   EXPECT_TRUE(robot_matched({follower}, {follower}, &with_follower));
 }
 
+// --state-batch: one topic carries every state, so a robot's own and target's readers are
+// the batch's; a robot's participant must still both write its commands and read it.
+TEST(RobotMatched, WithBatchedStatesTheBatchsReadersStandForBoth) {
+  const ParticipantKey leader = "01", follower = "02", monitor = "03";
+  const std::vector<ParticipantKey> batch_readers{leader, monitor};
+  EXPECT_FALSE(robot_matched({follower}, batch_readers, &batch_readers));  // not yet reading
+  const std::vector<ParticipantKey> all{leader, monitor, follower};
+  EXPECT_TRUE(robot_matched({follower}, all, &all));
+  EXPECT_TRUE(robot_matched({leader}, all, nullptr));
+  EXPECT_FALSE(robot_matched({}, all, &all));  // readers alone: no robot writes its commands
+}
+
+TEST(BatchReadersMissing, EveryRobotAndEveryMonitorReadsTheBatch) {
+  EXPECT_EQ(batch_readers_missing(0, 3, 1), 4);
+  EXPECT_EQ(batch_readers_missing(3, 3, 1), 1);  // the monitor is missing
+  EXPECT_EQ(batch_readers_missing(4, 3, 1), 0);
+  EXPECT_EQ(batch_readers_missing(5, 3, 1), 0);  // an extra reader (a tool) does not hold it
+  EXPECT_EQ(batch_readers_missing(2, 2, 0), 0);
+  EXPECT_EQ(batch_readers_missing(1, 2, 0), 1);
+}
+
 }  // namespace
 }  // namespace twr::protocol
