@@ -116,6 +116,8 @@ void LiveRun::on_command(std::size_t i, const twr::VelocityCommand& cmd, std::ui
   switch (loop_.verdict()) {
     case protocol::Verdict::kAnswer:
       loop_hist_.add(static_cast<double>(now - cmd.state_stamp_ns()) * 1e-3);
+      if (const auto& [k, ns] = step_written_[c.state_seq % kStepRing]; k == c.state_seq && ns > 0)
+        step_hist_.add(static_cast<double>(now - ns) * 1e-3);
       [[fallthrough]];
     case protocol::Verdict::kKept:
       cmd_hop_.add(static_cast<double>(now - cmd.stamp_ns()) * 1e-3);
@@ -167,6 +169,7 @@ void LiveRun::execute_locked(const std::vector<Action>& actions, std::int64_t no
           if (!link_->removed(i)) present_.push_back(world_.states()[i]);
         }
         track_proximity(present_, world_.time(), proximity_);
+        step_written_[a.k % kStepRing] = {a.k, comm::monotonic_ns()};
         link_->publish_states(world_, a.k);
         break;
       case Action::kResend:
@@ -288,6 +291,7 @@ LiveSummary LiveRun::finish() {
     }
     s.loop = percentiles(loop_hist_);
     s.cmd_hop = percentiles(cmd_hop_);
+    s.step_loop = percentiles(step_hist_);
     s.proximity = proximity_;
     s.max_cmd_writers = max_writers_;
   }

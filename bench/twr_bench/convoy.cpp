@@ -42,6 +42,11 @@ WorldSummary parse_world_log(const std::string& text) {
     w.loop_p99_us = std::stod(m[2]);
     w.loop_max_us = std::stod(m[3]);
   }
+  static const std::regex step(R"(step loop \(.*\) p50 ([0-9]+) us, p99 ([0-9]+) us)");
+  if (std::regex_search(text, m, step)) {
+    w.step_p50_us = std::stod(m[1]);
+    w.step_p99_us = std::stod(m[2]);
+  }
   static const std::regex cmd_hop(R"(command hop \(robot write -> world has it\) p50 ([0-9]+))");
   if (std::regex_search(text, m, cmd_hop)) w.cmd_hop_p50_us = std::stod(m[1]);
   return w;
@@ -73,8 +78,10 @@ HopMode hop_mode(const std::string& name) {
   if (name == "udp") return {name, {"--transport", "udp-loopback"}, {}};
   if (name == "cmd-shm") return {name, {}, {}, {"cmd"}};
   if (name == "state-shm") return {name, {}, {}, {"state"}};
-  throw std::invalid_argument("--modes: unknown mode '" + name +
-                              "' (expected default, thread, shm, udp, cmd-shm or state-shm)");
+  if (name == "batch") return {name, {"--state-batch"}, {}};
+  throw std::invalid_argument(
+      "--modes: unknown mode '" + name +
+      "' (expected default, thread, shm, udp, cmd-shm, state-shm or batch)");
 }
 
 HopRun run_hop_once(Context& ctx, double rate, double duration, int rep,

@@ -1,5 +1,5 @@
 # Multi-process integration tests. Each test gets its own DDS domain id (100-199 are the
-# tests'; this directory uses 120-139 and 150-199), a TIMEOUT, and namespaces of its own or
+# tests'; this directory uses 116-119, 120-139 and 150-199), a TIMEOUT, and namespaces of its own or
 # the "dds" resource lock (below), so that its /dev/shm check sees only its own processes.
 # Test-only: writes crafted bad samples on one robot's topics (bad_input_test.cpp).
 add_executable(twr-injector injector_main.cpp)
@@ -115,6 +115,10 @@ twr_integration_test_case(lockstep.five_followers_circle
   Lockstep.FiveFollowersOnACircleKeepTheirReferences 121 300)
 twr_integration_test_case(lockstep.twelve_processes
   Lockstep.TwelveProcessesDiscoverEachOtherAndRun500Steps 122 240)
+twr_integration_test_case(lockstep.batch_paper_equals_offline
+  Lockstep.BatchedStatesPaperRunEqualsOfflineByteForByte 116 180)
+twr_integration_test_case(lockstep.batch_equals_topics
+  Lockstep.BatchedStatesEqualPerRobotTopicsAndTheMonitorSeesEveryRobot 117 240)
 # Real-time tests whose figures are timings: no other real-time convoy beside them.
 twr_integration_test_case(realtime.paper_chain_of_three
   RealTime.ChainOfThreeConvergesOnThePaperScenario 123 120 realtime_alone)
@@ -180,6 +184,8 @@ twr_integration_test_case(fault.frozen_follower
   Fault.AFollowerFrozenForOneSecondIsBrakedAndRecovers 140 120 realtime)
 twr_integration_test_case(fault.retarget_removed_robot
   Fault.ARobotRemovedFromTheWorldIsReplacedByItsTargetForTheRobotBehind 141 120 realtime)
+twr_integration_test_case(fault.retarget_removed_robot_batch
+  Fault.WithBatchedStatesARemovedRobotIsReplacedByItsTarget 118 120 realtime)
 twr_integration_test_case(fault.holding_robot_stays
   Fault.AHoldingRobotStaysInTheWorldAndStandsStill 144 120 realtime)
 twr_integration_test_case(fault.sigterm_writes_hold
@@ -218,6 +224,8 @@ set_tests_properties(fault.cyclone_cmd_writer_locks_nothing PROPERTIES
 # Bad input: domains 170-173.
 twr_integration_test_case(bad_input.samples
   BadInput.CraftedSamplesAreDroppedCountedAndMoveNoRobot 170 120)
+twr_integration_test_case(bad_input.forged_batches
+  BadInput.ForgedBatchEntriesAreDroppedCountedAndMoveNoRobot 119 180)
 twr_integration_test_case(bad_input.duplicate_id_second
   BadInput.ASecondFollowerWithATakenIdRefusesToStart 171 60)
 twr_integration_test_case(bad_input.duplicate_id_at_once
