@@ -82,13 +82,7 @@ TEST_F(BadInput, CraftedSamplesAreDroppedCountedAndMoveNoRobot) {
   // then the recording still equals the offline run (no robot moved on a bad sample),
   // and the follower's status and the world's status count each one by reason.
   const auto dir = test_dir("bad_samples");
-  {
-    ProcessGroup offline(dir / "offline");
-    offline.start("offline", {TWR_SIM_BIN, "--offline", "--scenario", "paper", "--controller", "2c",
-                              "--csv", (dir / "offline.csv").string()});
-    ASSERT_TRUE(offline.wait_all(60s));
-    ASSERT_EQ(offline.exit_code("offline"), 0) << offline.report();
-  }
+  ASSERT_NO_FATAL_FAILURE(write_offline_paper(dir));
   ProcessGroup g(dir);
   g.start("monitor", with_domain({TWR_MONITOR_BIN, "--headless", "--until-finished", "--json",
                                   (dir / "report.json").string()}));
@@ -133,13 +127,7 @@ TEST_F(BadInput, ForgedBatchEntriesAreDroppedCountedAndMoveNoRobot) {
   // follower counts each forged entry it would have used by reason, and the monitor shows
   // only the roster's robots.
   const auto dir = test_dir("bad_batches");
-  {
-    ProcessGroup offline(dir / "offline");
-    offline.start("offline", {TWR_SIM_BIN, "--offline", "--scenario", "paper", "--controller", "2c",
-                              "--csv", (dir / "offline.csv").string()});
-    ASSERT_TRUE(offline.wait_all(60s));
-    ASSERT_EQ(offline.exit_code("offline"), 0) << offline.report();
-  }
+  ASSERT_NO_FATAL_FAILURE(write_offline_paper(dir));
   ProcessGroup g(dir);
   g.start("monitor", with_domain({TWR_MONITOR_BIN, "--headless", "--until-finished", "--json",
                                   (dir / "report.json").string(), "--state-batch"}));

@@ -134,6 +134,16 @@ class ConvoyTest : public ::testing::Test {
     }
   }
 
+  // The paper scenario run offline with controller 2c (the lockstep runs' reference),
+  // written to `dir`/offline.csv (its own process group in `dir`/offline).
+  static void write_offline_paper(const std::filesystem::path& dir) {
+    ProcessGroup offline(dir / "offline");
+    offline.start("offline", {TWR_SIM_BIN, "--offline", "--scenario", "paper", "--controller", "2c",
+                              "--csv", (dir / "offline.csv").string()});
+    ASSERT_TRUE(offline.wait_all(std::chrono::seconds(60)));
+    ASSERT_EQ(offline.exit_code("offline"), 0) << offline.report();
+  }
+
   std::set<std::string> shm_before_;
 };
 

@@ -24,10 +24,13 @@
 
 #include <CLI/CLI.hpp>
 #include <array>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <thread>
 #include <utility>
@@ -120,48 +123,68 @@ twr::StateBatch bad_batch(twr::StateBatch b, int kind, std::uint32_t robot) {
   return b;
 }
 
-// --batch: see the top. Returns the exit code.
+// --batch: see the top. Returns the exit code. Event-driven: the readers' callbacks keep
+// the newest genuine batch and command and the run's end, and the loop wakes on each.
 int run_batch(twr::comm::Participant& p, unsigned robot, std::uint64_t from, std::uint64_t to,
               unsigned every, double timeout_s) {
-  twr::comm::Writer<twr::StateBatch> out(p, twr::comm::state_batch_topic(),
-                                         twr::comm::kStateProfile);
-  twr::comm::Reader<twr::StateBatch> in(p, twr::comm::state_batch_topic(),
-                                        twr::comm::kStateProfile);
-  twr::comm::Reader<twr::Roster> roster(p, twr::comm::roster_topic(), twr::comm::kRosterProfile);
-  twr::comm::Reader<twr::VelocityCommand> cmd_in(p, twr::comm::cmd_topic(robot),
-                                                 twr::comm::kCmdProfile);
+  std::mutex mutex;
+  std::condition_variable arrived;
   twr::guard::StateGuard filter(robot);
   twr::guard::CommandGuard cmd_filter(robot);
   std::optional<twr::StateBatch> batch;
   std::optional<twr::VelocityCommand> cmd;
+  bool finished = false;
+  const auto changed = [&](auto&& update) {
+    {
+      std::lock_guard lock(mutex);
+      update();
+    }
+    arrived.notify_all();
+  };
+  twr::comm::Writer<twr::StateBatch> out(p, twr::comm::state_batch_topic(),
+                                         twr::comm::kStateProfile);
+  // Its own forgeries arrive too: the checks keep them out.
+  twr::comm::Reader<twr::StateBatch> in(
+      p, twr::comm::state_batch_topic(), twr::comm::kStateProfile, {},
+      [&](const twr::StateBatch& b) {
+        changed([&] {
+          const twr::guard::BatchPick pick = twr::guard::pick_entries(b, robot, std::nullopt);
+          if (pick.own && b.states().size() <= 256 &&
+              filter.check(*pick.own, twr::comm::monotonic_ns()).kind == twr::guard::Verdict::kNew)
+            batch = b;
+        });
+      });
+  twr::comm::Reader<twr::Roster> roster(
+      p, twr::comm::roster_topic(), twr::comm::kRosterProfile, {}, [&](const twr::Roster& r) {
+        changed(
+            [&] { finished = r.state() == twr::RUN_FINISHED || r.state() == twr::RUN_ABORTED; });
+      });
+  twr::comm::Reader<twr::VelocityCommand> cmd_in(
+      p, twr::comm::cmd_topic(robot), twr::comm::kCmdProfile, {},
+      [&](const twr::VelocityCommand& c) {
+        changed([&] {
+          if (cmd_filter.check(c, twr::comm::monotonic_ns()).kind == twr::guard::Verdict::kNew)
+            cmd = c;
+        });
+      });
   std::array<int, 4> sent{};
   std::uint64_t next = from;
   int kind = 0;
-  const std::int64_t end = twr::comm::monotonic_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
-  bool finished = false;
-  while (!finished && twr::comm::monotonic_ns() < end) {
-    for (twr::Roster r; roster.take(r);) {
-      finished = r.state() == twr::RUN_FINISHED || r.state() == twr::RUN_ABORTED;
-    }
-    const std::int64_t now = twr::comm::monotonic_ns();
-    for (twr::StateBatch b; in.take(b);) {  // its own forgeries too: the checks keep them out
-      const twr::guard::BatchPick pick = twr::guard::pick_entries(b, robot, std::nullopt);
-      if (pick.own && b.states().size() <= 256 &&
-          filter.check(*pick.own, now).kind == twr::guard::Verdict::kNew) {
-        batch = b;
-      }
-    }
-    for (twr::VelocityCommand c; cmd_in.take(c);) {
-      if (cmd_filter.check(c, now).kind == twr::guard::Verdict::kNew) cmd = c;
-    }
-    if (batch && cmd && cmd->state_seq() >= batch->seq() && batch->seq() >= next &&
-        batch->seq() < to) {
-      out.write(bad_batch(*batch, kind, robot));
-      ++sent[static_cast<std::size_t>(kind)];
-      kind = (kind + 1) % 4;
-      next = batch->seq() + every;
-    }
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  std::unique_lock lock(mutex);
+  // Once the robot has answered batch k: k is what it holds.
+  const auto due = [&] {
+    return finished || (batch && cmd && cmd->state_seq() >= batch->seq() && batch->seq() >= next &&
+                        batch->seq() < to);
+  };
+  while (arrived.wait_until(lock, end, due) && !finished) {
+    const twr::StateBatch forged = bad_batch(*batch, kind, robot);
+    next = batch->seq() + every;
+    lock.unlock();  // the write may hand the forgery to `in` on this thread
+    out.write(forged);
+    lock.lock();
+    ++sent[static_cast<std::size_t>(kind)];
+    kind = (kind + 1) % 4;
   }
   std::printf("state 0 %d\nstate 2 %d\nextra 1 %d\nstate 1 %d\n", sent[0], sent[1], sent[2],
               sent[3]);
@@ -240,7 +263,8 @@ int main(int argc, char** argv) {
     // The bad command only once the world has stepped past the genuine one it copies:
     // then the world holds the genuine one, and a copy cannot overtake it on the way.
     if (pending && state && state->seq() > pending->first.state_seq()) {
-      cmd_out.write(bad_command(pending->first, static_cast<twr::DropReason>(pending->second), robot + 7));
+      cmd_out.write(
+          bad_command(pending->first, static_cast<twr::DropReason>(pending->second), robot + 7));
       ++cmds_sent[pending->second];
       pending.reset();
     }

@@ -35,13 +35,7 @@ class Lockstep : public ConvoyTest {
 
 TEST_F(Lockstep, PaperRunEqualsOfflineByteForByteTwice) {
   const auto dir = test_dir("lockstep_paper");
-  {
-    ProcessGroup offline(dir / "offline");
-    offline.start("offline", {TWR_SIM_BIN, "--offline", "--scenario", "paper", "--controller",
-                              "2c", "--csv", (dir / "offline.csv").string()});
-    ASSERT_TRUE(offline.wait_all(60s));
-    ASSERT_EQ(offline.exit_code("offline"), 0) << offline.report();
-  }
+  ASSERT_NO_FATAL_FAILURE(write_offline_paper(dir));
   const std::string expected = read_file(dir / "offline.csv");
   ASSERT_GT(expected.size(), 100000u);
   for (int run = 0; run < 2; ++run) {
@@ -68,8 +62,8 @@ TEST_F(Lockstep, FiveFollowersOnACircleKeepTheirReferences) {
   const auto record = dir / "live.csv";
   ProcessGroup g(dir);
   run_convoy(g,
-             {"--scenario", "line", "--followers", "5", "--line-spacing", "0.5", "--duration",
-              "20", "--record", record.string()},
+             {"--scenario", "line", "--followers", "5", "--line-spacing", "0.5", "--duration", "20",
+              "--record", record.string()},
              {"--profile", "circle", "--radius", "3", "--speed", "1"},
              {"--controller", "2c", "--gap-s", "1", "--d0", "0.5"}, 5, 240s);
   ASSERT_EQ(g.exit_code("world"), 0) << g.report();  // 3 would be a collision
@@ -106,10 +100,10 @@ TEST_F(Lockstep, TwelveProcessesDiscoverEachOtherAndRun500Steps) {
   const auto dir = test_dir("lockstep_twelve");
   const auto record = dir / "live.csv";
   ProcessGroup g(dir);
-  run_convoy(g,
-             {"--scenario", "line", "--followers", "11", "--duration", "0.5", "--record",
-              record.string()},
-             {"--profile", "circle", "--radius", "5"}, {"--controller", "2c"}, 11, 180s);
+  run_convoy(
+      g,
+      {"--scenario", "line", "--followers", "11", "--duration", "0.5", "--record", record.string()},
+      {"--profile", "circle", "--radius", "5"}, {"--controller", "2c"}, 11, 180s);
   ASSERT_EQ(g.exit_code("world"), 0) << g.report();
   for (int i = 1; i <= 11; ++i) EXPECT_EQ(g.exit_code("follower-" + std::to_string(i)), 0);
   EXPECT_EQ(g.exit_code("leader"), 0);
@@ -122,13 +116,7 @@ TEST_F(Lockstep, TwelveProcessesDiscoverEachOtherAndRun500Steps) {
 // what they are: the paper run still equals the offline one byte for byte.
 TEST_F(Lockstep, BatchedStatesPaperRunEqualsOfflineByteForByte) {
   const auto dir = test_dir("lockstep_batch_paper");
-  {
-    ProcessGroup offline(dir / "offline");
-    offline.start("offline", {TWR_SIM_BIN, "--offline", "--scenario", "paper", "--controller", "2c",
-                              "--csv", (dir / "offline.csv").string()});
-    ASSERT_TRUE(offline.wait_all(60s));
-    ASSERT_EQ(offline.exit_code("offline"), 0) << offline.report();
-  }
+  ASSERT_NO_FATAL_FAILURE(write_offline_paper(dir));
   const std::string expected = read_file(dir / "offline.csv");
   ASSERT_GT(expected.size(), 100000u);
   const auto record = dir / "live.csv";
