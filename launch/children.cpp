@@ -89,7 +89,7 @@ std::vector<ChildSpec> convoy_children(const LaunchConfig& config, const fs::pat
   if (c.scenario != "paper") world.robots_file = write_world_file(c, dir);
   world.duration = c.duration_s;
   world.monitors = 1;
-  world.state_batch = c.state_batch;
+  world.state_batch = plan.state_batch;
   world.record = (dir / "world.csv").string();
   world.dds = dds_of(c, dds, "world");
   const ConvoyWaits waits = convoy_waits(followers.size());
@@ -102,7 +102,7 @@ std::vector<ChildSpec> convoy_children(const LaunchConfig& config, const fs::pat
   const twr::robot::WaitOptions robot_waits{waits.start_s, waits.silence_s};
   twr::robot::LeaderOptions leader{
       c.profile,   c.speed,      c.radius, c.waypoints_file, dds_of(c, dds, "leader"),
-      robot_waits, c.state_batch};
+      robot_waits, plan.state_batch};
   out.push_back({"leader", argv_of(leader_bin, twr::robot::leader_args(leader), c.leader_args),
                  c.leader_restart, false});
 
@@ -120,7 +120,7 @@ std::vector<ChildSpec> convoy_children(const LaunchConfig& config, const fs::pat
                     imp.compensate};
     o.dds = dds_of(c, dds, name);
     o.wait = robot_waits;
-    o.state_batch = c.state_batch;
+    o.state_batch = plan.state_batch;
     out.push_back({name, argv_of(follower_bin, twr::robot::follower_args(o), f.extra_args),
                    f.restart, false});
   }
@@ -133,7 +133,7 @@ std::vector<ChildSpec> convoy_children(const LaunchConfig& config, const fs::pat
     monitor.csv_path = (dir / "samples.csv").string();
   }
   monitor.dds = dds_of(c, dds, "monitor");
-  monitor.state_batch = c.state_batch;
+  monitor.state_batch = plan.state_batch;
   out.push_back({"monitor", argv_of(monitor_bin, twr::monitor::monitor_args(monitor), {}),
                  Restart::kNever, c.dashboard});
   // Children started elsewhere: the runner's command in front (docs/hosts.md).

@@ -148,6 +148,7 @@ int run(const LaunchConfig& c, const Judging& judging) {
               (dir / "logs").c_str());
   std::fflush(stdout);
   std::printf("twr-convoy: discovery by %s\n", discovery.why.c_str());
+  std::printf("twr-convoy: %s\n", discovery.state_batch_why.c_str());
   std::fflush(stdout);
   twr::launch::Supervisor sup((dir / "logs").string(), !c.dashboard);
   const auto launched = std::chrono::steady_clock::now();
@@ -266,6 +267,7 @@ int run(const LaunchConfig& c, const Judging& judging) {
         return twr::core::Spacing{c.gap_s, c.d0};
       };
       in.discovery = discovery.why;
+      in.states = discovery.state_batch_why;
       in.launch_to_first_step_s = first_step_s;
       summary = twr::launch::summarize(in);
       std::printf("\n%s", summary->table.c_str());
@@ -367,7 +369,13 @@ void add_run_options(CLI::App* cmd, RunFlags& f) {
     CLI::Option* o = nullptr;
     if (k.int_field) o = cmd->add_option(flag, k.int_field(f.flags), help);
     if (k.number_field) o = cmd->add_option(flag, k.number_field(f.flags), help);
-    if (k.text_field) o = cmd->add_option(flag, k.text_field(f.flags), help);
+    const bool tri_state = k.type == twr::launch::KeyType::kChoice && k.values.size() == 3 &&
+                           k.values[1] == "true" && k.values[2] == "false";
+    if (tri_state) {  // auto, true, false: --x is true, --no-x false, --x=auto
+      o = cmd->add_flag(flag + "{true},--no-" + flag.substr(2) + "{false}", k.text_field(f.flags), help);
+    } else if (k.text_field) {
+      o = cmd->add_option(flag, k.text_field(f.flags), help);
+    }
     if (k.bool_field) o = cmd->add_flag(flag, k.bool_field(f.flags), help);
     if (o != nullptr && !k.bool_field && !k.nonzero) o->check(schema_check(k));
   }

@@ -20,6 +20,18 @@ DiscoveryPlan plan_discovery(const LaunchConfig& c, int free_port) {
   const std::size_t n = followers_of(c).size();
   const std::string count = std::to_string(n) + " follower" + (n == 1 ? "" : "s");
   DiscoveryPlan p;
+  const std::string from = std::to_string(kStateBatchMinFollowers);
+  if (c.state_batch == "auto") {
+    p.state_batch = n >= kStateBatchMinFollowers && c.security.empty();
+    p.state_batch_why = (p.state_batch ? "batched states on twr/world/states (" + count + ", from " + from
+                                       : "per-robot state topics (" + count +
+                                             (c.security.empty() ? ", batched from " + from : ", security")) +
+                        " under auto)";
+  } else {
+    p.state_batch = c.state_batch == "true";
+    p.state_batch_why = p.state_batch ? "batched states on twr/world/states (world.state_batch true)"
+                                      : "per-robot state topics (world.state_batch false)";
+  }
   if (c.transport == "loopback" && n > kSharedMemoryMaxFollowers) {
     p.transport = "udp-loopback";
     p.transport_why = "udp-loopback instead of loopback: " + count + ", more than the " +

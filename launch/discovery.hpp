@@ -24,6 +24,12 @@ inline constexpr std::size_t kSimpleDiscoveryMaxFollowers = 40;
 /// convoy ran (docs/scale.md, `twr-bench scale --followers 250 --lockstep`).
 inline constexpr std::size_t kSharedMemoryMaxFollowers = 100;
 
+/// The smallest convoy whose states go batched under `world.state_batch: auto` (one
+/// twr/world/states sample per step): in every run of 16 followers or more measured
+/// (docs/scale.md, "Batched states") the step loop's median was 0.53-0.82x the per-robot
+/// topics', with less CPU per follower. A secured convoy keeps per-robot topics.
+inline constexpr std::size_t kStateBatchMinFollowers = 16;
+
 /// The niceness of the world and of the launcher's own Discovery Server in a convoy that
 /// needs the server: both do work in proportion to the chain, and with an equal share of
 /// a saturated host discovery did not finish (docs/scale.md). Needs CAP_SYS_NICE; without
@@ -47,6 +53,10 @@ struct DiscoveryPlan {
   /// and why.
   std::string transport, transport_why;
   int nice = 0;  ///< the world's and the launcher's server's niceness (0: as the launcher)
+  /// Whether every child runs --state-batch, and why ("batched states (20 followers, from
+  /// 16 under auto)").
+  bool state_batch = false;
+  std::string state_batch_why;
 };
 
 /// The plan for `c` (c.discovery: auto | simple | server; c.discovery_server: a user's

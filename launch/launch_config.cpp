@@ -476,7 +476,7 @@ void validate(const LaunchConfig& c) {
     fail("security: " + c.security +
          " has no bundles/ (give the directory scripts/make-pki wrote; each process gets its own bundle from it)");
   }
-  if (c.state_batch && !c.security.empty()) {
+  if (c.state_batch == "true" && !c.security.empty()) {
     fail("world.state_batch true with security " + c.security +
          ": the permissions grant states per robot topic (twr/<id>/state), not twr/world/states");
   }

@@ -65,7 +65,9 @@ struct LaunchConfig {
   double duration_s = 30.0;      ///< sim time [s]
   std::string scenario = "line"; ///< line | paper
   double line_spacing_m = 0.5;
-  bool state_batch = false;  ///< world.state_batch: twr-sim --state-batch, set on every child
+  /// world.state_batch: auto (batched from kStateBatchMinFollowers followers, without
+  /// security), true or false; when batched, twr-sim --state-batch is set on every child.
+  std::string state_batch = "auto";
   std::vector<std::string> world_args;
   Restart world_restart = Restart::kNever;
   std::optional<Runner> world_runner;    ///< default: runner

@@ -25,6 +25,7 @@ constexpr std::array<std::string_view, 5> kProfiles{"paper", "circle", "figure8"
                                                     "waypoints"};
 constexpr std::array<std::string_view, 2> kRestarts{"never", "on-failure"};
 constexpr std::array<std::string_view, 3> kDiscoveries{"auto", "simple", "server"};
+constexpr std::array<std::string_view, 3> kStateBatches{"auto", "true", "false"};
 
 bool valid_transport(std::string_view t) {
   constexpr std::string_view kUdp = "udp:", kLossy = "lossy-udp:";
@@ -153,12 +154,14 @@ const std::array kKeys{
               .help = "distance between robots at a line start",
               .number_field = [](LaunchConfig& c) -> double& { return c.line_spacing_m; }},
     SchemaKey{.path = "world.state_batch",
-              .type = KeyType::kBool,
+              .type = KeyType::kChoice,
+              .values = kStateBatches,
               .flag = "--state-batch",
-              .help = "every robot's state in one twr/world/states sample per step instead of "
-                      "twr/<id>/state per robot; the launcher sets it on every child "
-                      "(docs/scale.md \"Batched states\"; not with security)",
-              .bool_field = [](LaunchConfig& c) -> bool& { return c.state_batch; }},
+              .help = "true: every robot's state in one twr/world/states sample per step (the "
+                      "per-robot topics only for tools), set on every child; auto: true from 16 "
+                      "followers without security (docs/scale.md \"Batched states\"; "
+                      "--no-state-batch: false)",
+              .text_field = [](LaunchConfig& c) -> std::string& { return c.state_batch; }},
     SchemaKey{
         .path = "world.args",
         .type = KeyType::kList,

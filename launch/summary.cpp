@@ -155,12 +155,14 @@ Summary summarize(const SummaryInputs& in) {
   out["cut_rows"] = rec.cut_rows;
   if (!no_monitor.empty()) out["monitor_report"] = no_monitor;
   if (!in.discovery.empty()) out["discovery"] = in.discovery;
+  if (!in.states.empty()) out["states"] = in.states;
   if (in.launch_to_first_step_s >= 0.0) out["launch_to_first_step_s"] = in.launch_to_first_step_s;
   std::ostringstream table;
   if (in.launch_to_first_step_s >= 0.0) {
     table << "first step " << fmt("%.1f", in.launch_to_first_step_s) << " s after launch ("
           << (in.discovery.empty() ? std::string("discovery not said") : in.discovery) << ")\n";
   }
+  if (!in.states.empty()) table << "states: " << in.states << "\n";
   if (!no_monitor.empty()) {
     table << "no monitor report (" << no_monitor << "): no sample counts, drops or latency\n";
   }

@@ -53,8 +53,8 @@ WorldLink::WorldLink(const LiveConfig& c, bool lockstep, CommandSink sink)
     guards_.emplace_back(static_cast<std::uint32_t>(r.id), limits);
   for (std::size_t i = 0; i < c.robots.size(); ++i) {
     const auto id = static_cast<std::uint32_t>(c.robots[i].id);
-    if (!c.state_batch)
-      states_.emplace_back(participant_, comm::state_topic(id), comm::kStateProfile);
+    // With the batch, the per-robot topics stay for tools (written while read).
+    states_.emplace_back(participant_, comm::state_topic(id), comm::kStateProfile);
     commands_.emplace_back(participant_, comm::cmd_topic(id), comm::kCmdProfile,
                            comm::ReaderOptions{},
                            [this, sink, i](const twr::VelocityCommand& cmd, const comm::SampleOrigin& from) {
@@ -221,13 +221,13 @@ void WorldLink::publish_states(const World& world, std::uint64_t k) {
     msg.psi(p.psi);
     msg.u(s[i].velocity.u);
     msg.r(s[i].velocity.r);
+    last_states_[i] = msg;
     if (batch_) {
       last_batch_.states().push_back(msg);
       continue;
     }
-    msg.stamp_ns(comm::monotonic_ns());
-    states_[i].write(msg);
-    last_states_[i] = msg;
+    last_states_[i].stamp_ns(comm::monotonic_ns());
+    states_[i].write(last_states_[i]);
   }
   if (batch_) write_batch();
 }
@@ -238,6 +238,13 @@ void WorldLink::write_batch() {
   last_batch_.stamp_ns(now);
   for (twr::RobotState& e : last_batch_.states()) e.stamp_ns(now);
   batch_->write(last_batch_);
+  // The per-robot topics, for a tool or a monitor without --state-batch: only those with a
+  // matched reader, after the batch the convoy waits for (no reader: no write, no wake).
+  for (std::size_t i = 0; i < states_.size(); ++i) {
+    if (removed_[i] || states_[i].matched() == 0) continue;
+    last_states_[i].stamp_ns(comm::monotonic_ns());
+    states_[i].write(last_states_[i]);
+  }
 }
 
 void WorldLink::republish_states() {

@@ -1,7 +1,8 @@
 #pragma once
 // The live world's DDS side, shared by the lockstep and real-time loops: the roster, one
-// state writer (or, with LiveConfig::state_batch, one batch writer for all) and one
-// command reader per robot, the world status, the discovery gate and
+// state writer per robot (with LiveConfig::state_batch, one batch writer for all too; the
+// per-robot topics are then written only while a tool reads them) and one command reader
+// per robot, the world status, the discovery gate and
 // the recording.
 
 #include <cstdint>

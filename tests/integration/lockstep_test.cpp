@@ -153,7 +153,9 @@ TEST_F(Lockstep, BatchedStatesPaperRunEqualsOfflineByteForByte) {
 
 // Four followers with state noise (the same draws in the same order): the batched run's
 // recording equals the per-robot-topic run's byte for byte, and a monitor reading the
-// batch sees every robot's states, none dropped.
+// batch sees every robot's states, none dropped. The per-robot topics stay for tools: a
+// second monitor without --state-batch, which the world does not wait for, reads them in
+// the batched run too.
 TEST_F(Lockstep, BatchedStatesEqualPerRobotTopicsAndTheMonitorSeesEveryRobot) {
   const auto dir = test_dir("lockstep_batch_line");
   std::string recorded[2];
@@ -175,19 +177,30 @@ TEST_F(Lockstep, BatchedStatesEqualPerRobotTopicsAndTheMonitorSeesEveryRobot) {
     }
     ProcessGroup g(dir / name);
     g.start("monitor", with_domain(monitor));
+    const auto tool_report = dir / (name + "-tool.json");
+    if (batch) {
+      g.start("tool", with_domain({TWR_MONITOR_BIN, "--headless", "--until-finished", "--json",
+                                   tool_report.string()}));
+    }
     run_convoy(g, world, leader, follower, 4, 180s);
     ASSERT_EQ(g.exit_code("world"), 0) << g.report();
     ASSERT_EQ(g.exit_code("monitor"), 0) << g.report();
     recorded[batch] = read_file(record);
     const Record rec = parse_record(recorded[batch]);
     EXPECT_EQ(rec.rows, 2001u * 5u);
-    const nlohmann::json j = nlohmann::json::parse(read_file(report));
-    ASSERT_EQ(j["robots"].size(), 5u);
-    for (const auto& r : j["robots"]) {
-      SCOPED_TRACE("robot " + r["id"].dump());
-      EXPECT_GT(r["states"].get<double>(), 100.0);
-      EXPECT_EQ(r["bad_samples"].get<double>(), 0.0);
-      EXPECT_EQ(r["last_state"]["seq"].get<double>(), 2000.0);
+    for (const auto& file : batch ? std::vector{report, tool_report} : std::vector{report}) {
+      SCOPED_TRACE(file.filename().string());
+      if (file == tool_report) {
+        ASSERT_EQ(g.exit_code("tool"), 0) << g.report();
+      }
+      const nlohmann::json j = nlohmann::json::parse(read_file(file));
+      ASSERT_EQ(j["robots"].size(), 5u);
+      for (const auto& r : j["robots"]) {
+        SCOPED_TRACE("robot " + r["id"].dump());
+        EXPECT_GT(r["states"].get<double>(), 100.0);
+        EXPECT_EQ(r["bad_samples"].get<double>(), 0.0);
+        EXPECT_EQ(r["last_state"]["seq"].get<double>(), 2000.0);
+      }
     }
   }
   EXPECT_TRUE(recorded[0] == recorded[1]) << "the batched run differs from the per-robot-topic run";

@@ -23,6 +23,32 @@ TEST(DiscoveryPlan, AutoIsSimpleForSmallConvoysAndAServerAboveTheLimit) {
   EXPECT_THAT(p.why, HasSubstr("more than 40 under auto"));
 }
 
+TEST(DiscoveryPlan, AutoBatchesTheStatesOfALargeConvoyWithoutSecurity) {
+  LaunchConfig c;
+  c.followers = static_cast<int>(kStateBatchMinFollowers) - 1;
+  DiscoveryPlan p = plan_discovery(c, 40000);
+  EXPECT_FALSE(p.state_batch);
+  EXPECT_EQ(p.state_batch_why, "per-robot state topics (15 followers, batched from 16 under auto)");
+  c.followers += 1;
+  p = plan_discovery(c, 40000);
+  EXPECT_TRUE(p.state_batch);
+  EXPECT_EQ(p.state_batch_why, "batched states on twr/world/states (16 followers, from 16 under auto)");
+  c.security = "/pki";  // the permissions grant states per robot topic
+  p = plan_discovery(c, 40000);
+  EXPECT_FALSE(p.state_batch);
+  EXPECT_EQ(p.state_batch_why, "per-robot state topics (16 followers, security under auto)");
+  c.security.clear();
+  c.state_batch = "false";
+  EXPECT_FALSE(plan_discovery(c, 40000).state_batch);
+  c.followers = 1;
+  c.state_batch = "true";
+  p = plan_discovery(c, 40000);
+  EXPECT_TRUE(p.state_batch);
+  EXPECT_EQ(p.state_batch_why, "batched states on twr/world/states (world.state_batch true)");
+  c.discovery_server = "10.1.2.3:11811";  // with a user's server too
+  EXPECT_TRUE(plan_discovery(c, 40000).state_batch);
+}
+
 TEST(DiscoveryPlan, AnExplicitModeOrAUsersServerWins) {
   LaunchConfig c;
   c.followers = 100;

@@ -169,8 +169,20 @@ TEST(LaunchFile, StateBatchWithSecurityIsRefusedNamingBoth) {
   fs::create_directories(dir / "pki" / "bundles");
   std::ofstream(dir / "batch.yaml") << "world: {state_batch: true}\n";
   const LaunchConfig batch = read_launch_file((dir / "batch.yaml").string());
-  EXPECT_TRUE(batch.state_batch);
+  EXPECT_EQ(batch.state_batch, "true");
   EXPECT_NO_THROW(validate(batch));
+  EXPECT_EQ(read_launch_file((dir / "batch.yaml").string()).state_batch, "true");
+  std::ofstream(dir / "auto.yaml") << "security: pki\nworld: {state_batch: auto}\n";
+  EXPECT_NO_THROW(validate(read_launch_file((dir / "auto.yaml").string())));  // auto: per robot
+  std::ofstream(dir / "bad.yaml") << "world: {state_batch: yes please}\n";
+  try {
+    validate(read_launch_file((dir / "bad.yaml").string()));
+    FAIL() << "world.state_batch 'yes please' was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("world.state_batch must be one of auto, true, false (got 'yes please')"),
+              std::string::npos)
+        << e.what();
+  }
   std::ofstream(dir / "secure.yaml") << "security: pki\nworld: {state_batch: true}\n";
   try {
     validate(read_launch_file((dir / "secure.yaml").string()));
