@@ -101,7 +101,7 @@ std::vector<ChildSpec> convoy_children(const LaunchConfig& config, const fs::pat
 
   const twr::robot::WaitOptions robot_waits{waits.start_s, waits.silence_s};
   twr::robot::LeaderOptions leader{
-      c.profile,   c.speed,      c.radius, c.waypoints_file, dds_of(c, dds, "leader"),
+      c.profile,   c.speed,         c.radius, c.waypoints_file, dds_of(c, dds, "leader"),
       robot_waits, plan.state_batch};
   out.push_back({"leader", argv_of(leader_bin, twr::robot::leader_args(leader), c.leader_args),
                  c.leader_restart, false});

@@ -372,7 +372,8 @@ void add_run_options(CLI::App* cmd, RunFlags& f) {
     const bool tri_state = k.type == twr::launch::KeyType::kChoice && k.values.size() == 3 &&
                            k.values[1] == "true" && k.values[2] == "false";
     if (tri_state) {  // auto, true, false: --x is true, --no-x false, --x=auto
-      o = cmd->add_flag(flag + "{true},--no-" + flag.substr(2) + "{false}", k.text_field(f.flags), help);
+      o = cmd->add_flag(flag + "{true},--no-" + flag.substr(2) + "{false}", k.text_field(f.flags),
+                        help);
     } else if (k.text_field) {
       o = cmd->add_option(flag, k.text_field(f.flags), help);
     }

@@ -23,14 +23,16 @@ DiscoveryPlan plan_discovery(const LaunchConfig& c, int free_port) {
   const std::string from = std::to_string(kStateBatchMinFollowers);
   if (c.state_batch == "auto") {
     p.state_batch = n >= kStateBatchMinFollowers && c.security.empty();
-    p.state_batch_why = (p.state_batch ? "batched states on twr/world/states (" + count + ", from " + from
-                                       : "per-robot state topics (" + count +
-                                             (c.security.empty() ? ", batched from " + from : ", security")) +
-                        " under auto)";
+    p.state_batch_why =
+        (p.state_batch ? "batched states on twr/world/states (" + count + ", from " + from
+                       : "per-robot state topics (" + count +
+                             (c.security.empty() ? ", batched from " + from : ", security")) +
+        " under auto)";
   } else {
     p.state_batch = c.state_batch == "true";
-    p.state_batch_why = p.state_batch ? "batched states on twr/world/states (world.state_batch true)"
-                                      : "per-robot state topics (world.state_batch false)";
+    p.state_batch_why = p.state_batch
+                            ? "batched states on twr/world/states (world.state_batch true)"
+                            : "per-robot state topics (world.state_batch false)";
   }
   if (c.transport == "loopback" && n > kSharedMemoryMaxFollowers) {
     p.transport = "udp-loopback";

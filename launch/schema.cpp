@@ -95,8 +95,9 @@ const std::array kKeys{
               .type = KeyType::kList,
               .form = "a list of words, {command, programs} or local",
               .def = "local",
-              .help = "the command put before every child's program to start it elsewhere: [ssh, -tt, "
-                      "HOST], [ip, netns, exec, NS]; local: none (docs/hosts.md)",
+              .help =
+                  "the command put before every child's program to start it elsewhere: [ssh, -tt, "
+                  "HOST], [ip, netns, exec, NS]; local: none (docs/hosts.md)",
               .custom = true},
     SchemaKey{.path = "runner.command",
               .type = KeyType::kList,

@@ -22,7 +22,7 @@ struct SummaryInputs {
   /// Each follower's spacing (its gap_s and d0), for its true reference; empty: core's default.
   std::function<core::Spacing(int)> spacing_of = {};
   std::string discovery = {};            ///< how the processes discovered each other; empty: not said
-  std::string states = {};               ///< how the states travelled (batched or per robot); empty: not said
+  std::string states = {};  ///< how the states travelled (batched or per robot); empty: not said
   double launch_to_first_step_s = -1.0;  ///< wall time from launch to the world's first step; < 0: unknown
 };
 

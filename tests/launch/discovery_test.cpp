@@ -32,7 +32,8 @@ TEST(DiscoveryPlan, AutoBatchesTheStatesOfALargeConvoyWithoutSecurity) {
   c.followers += 1;
   p = plan_discovery(c, 40000);
   EXPECT_TRUE(p.state_batch);
-  EXPECT_EQ(p.state_batch_why, "batched states on twr/world/states (16 followers, from 16 under auto)");
+  EXPECT_EQ(p.state_batch_why,
+            "batched states on twr/world/states (16 followers, from 16 under auto)");
   c.security = "/pki";  // the permissions grant states per robot topic
   p = plan_discovery(c, 40000);
   EXPECT_FALSE(p.state_batch);

@@ -179,7 +179,8 @@ TEST(LaunchFile, StateBatchWithSecurityIsRefusedNamingBoth) {
     validate(read_launch_file((dir / "bad.yaml").string()));
     FAIL() << "world.state_batch 'yes please' was accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("world.state_batch must be one of auto, true, false (got 'yes please')"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "world.state_batch must be one of auto, true, false (got 'yes please')"),
               std::string::npos)
         << e.what();
   }
