@@ -25,6 +25,11 @@ void install_shutdown_handlers() {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  // A hang-up (the terminal or the ssh -tt session gone) stops as SIGTERM does, unless
+  // the program was started with SIGHUP ignored (nohup): that choice stays.
+  struct sigaction hup {};
+  if (sigaction(SIGHUP, nullptr, &hup) == 0 && hup.sa_handler != SIG_IGN)
+    sigaction(SIGHUP, &sa, nullptr);
   sa.sa_handler = on_resume;
   sigaction(SIGUSR1, &sa, nullptr);
 }

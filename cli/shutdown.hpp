@@ -1,12 +1,13 @@
 #pragma once
-// SIGINT / SIGTERM handling for the long-running programs: the handler only sets a flag;
-// loops poll it (their waits are short and bounded).
+// SIGINT / SIGTERM / SIGHUP handling for the long-running programs: the handler only sets
+// a flag; loops poll it (their waits are short and bounded).
 
 namespace twr::cli {
 
-/// Installs handlers for SIGINT and SIGTERM (idempotent).
+/// Installs handlers for SIGINT, SIGTERM and SIGHUP (idempotent). SIGHUP keeps an ignored
+/// disposition it finds (a program started by nohup runs on after a hang-up).
 void install_shutdown_handlers();
-/// True once SIGINT or SIGTERM has arrived.
+/// True once SIGINT, SIGTERM or SIGHUP has arrived.
 bool shutdown_requested() noexcept;
 /// The signal that asked for shutdown, or 0.
 int shutdown_signal() noexcept;

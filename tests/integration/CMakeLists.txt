@@ -300,12 +300,15 @@ twr_integration_test_case(hosts.launch_runner LaunchAcrossHosts.OneLaunchFileRun
 twr_integration_test_case(launch.bad_runner LaunchRunner.* 198 60)
 twr_integration_test_case(hosts.launch_runner_sigterm
   LaunchAcrossHosts.SigtermToTheLauncherStopsEveryRemoteChild 187 150 realtime)
+# The followers through ssh (an OpenSSH client on a, a Dropbear server on c): domain 185.
+twr_integration_test_case(hosts.launch_ssh
+  LaunchAcrossHosts.ThroughSshTheFollowersRunOnTheirHostAndStopWithTheLauncher 185 240 realtime)
 set(twr_hosts_tests hosts.multicast hosts.discovery_server hosts.failed_setup_leaves_nothing hosts.launch_runner
-  hosts.launch_runner_sigterm)
+  hosts.launch_runner_sigterm hosts.launch_ssh)
 set_tests_properties(${twr_hosts_tests} PROPERTIES
   SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" FIXTURES_REQUIRED twr_netns)
 add_test(NAME hosts.cleanup COMMAND sh -c
-  "for d in 154 155 156 186 187; do for h in a b c sw; do /usr/sbin/ip netns del twr$d-$h 2>/dev/null; done; done; true")
+  "for d in 154 155 156 185 186 187; do for h in a b c sw; do /usr/sbin/ip netns del twr$d-$h 2>/dev/null; done; done; true")
 set_tests_properties(hosts.cleanup PROPERTIES FIXTURES_CLEANUP twr_netns TIMEOUT 30 LABELS "integration")
 
 add_test(NAME cli.command_lines COMMAND twr_integration_test --gtest_filter=CommandLine.*)

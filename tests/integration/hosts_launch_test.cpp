@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -18,6 +19,7 @@
 
 #include "convoy_fixture.hpp"
 #include "netns_rig.hpp"
+#include "ssh_rig.hpp"
 
 namespace twr::test {
 namespace {
@@ -36,17 +38,20 @@ class LaunchAcrossHosts : public ::testing::Test {
 
   // The launch file: world and monitor on a (the default runner), leader on b, followers
   // on c; `world` is the world section's settings.
+  // `followers_runner`: the followers' runner (default: into c's namespace).
   static std::filesystem::path write_file(const std::filesystem::path& dir, const Hosts& hosts,
-                                          const std::string& world) {
+                                          const std::string& world,
+                                          std::string followers_runner = "") {
     const auto runner = [&](const char* host) {
       return "[" + std::string(kIp) + ", netns, exec, " + hosts.ns(host) + "]";
     };
+    if (followers_runner.empty()) followers_runner = runner("c");
     const auto path = dir / "hosts.yaml";
     std::ofstream(path) << "domain: " << test_domain()
                         << "\ntransport: udp:eth0\ndiscovery_server: " << Hosts::address(0)
                         << ":11811\nrunner: " << runner("a") << "\nworld: {" << world
                         << "}\nleader: {profile: circle, radius: 3, runner: " << runner("b")
-                        << "}\nfollowers: {count: 2, runner: " << runner("c") << "}\n";
+                        << "}\nfollowers: {count: 2, runner: " << followers_runner << "}\n";
     return path;
   }
 
@@ -153,6 +158,90 @@ TEST_F(LaunchAcrossHosts, SigtermToTheLauncherStopsEveryRemoteChild) {
     EXPECT_TRUE(left.empty()) << "host " << h << " still runs " << left.front();
   }
   EXPECT_TRUE(std::filesystem::exists(dir / "out" / "summary.json")) << g.report();
+}
+
+// The world and the followers through ssh: `runner: [ip, netns, exec, <a>, ssh, -tt, -F,
+// CONFIG, host-c]`, so that an OpenSSH client on host a logs in to the Dropbear server of
+// host c (ssh_rig.hpp), which starts each of them there (the monitor stays on a, the
+// leader on b). A lockstep run converges, with the world's output copied into its log as
+// plain lines; then, in real time, SIGTERM to the launcher ends its ssh clients, the
+// server hangs up their terminals, and no program is left on any host.
+TEST_F(LaunchAcrossHosts, ThroughSshTheFollowersRunOnTheirHostAndStopWithTheLauncher) {
+  Hosts hosts;
+  if (!hosts.ok()) GTEST_SKIP() << skip_note("cannot create network namespaces: " + hosts.error());
+  const auto dir = test_dir("hosts_launch_ssh");
+  ProcessGroup g(dir / "proc");
+  const SshHost ssh(g, hosts, 2, dir);
+  ASSERT_TRUE(ssh.ok()) << ssh.error();
+  // The hang-up alone ends a remote program: a follower with no world to wait for (its
+  // start timeout 120 s) is gone soon after its ssh client is.
+  const auto until = [&](const std::function<bool()>& done) {  // polled, at most 10 s
+    const auto end = std::chrono::steady_clock::now() + 10s;
+    while (!done() && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(20ms);
+    return done();
+  };
+  g.start("lone", hosts.on("a", {"/usr/bin/ssh", "-tt", "-F", ssh.config(), ssh.name(),
+                                 TWR_FOLLOWER_BIN, "--id", "9", "--domain", test_domain(),
+                                 "--transport", "udp:eth0", "--start-timeout", "120"}));
+  ASSERT_TRUE(until([&] { return programs_in(hosts, "c").size() == 1; })) << g.report();
+  g.signal("lone", SIGTERM);
+  ASSERT_TRUE(g.wait_for("lone", 10s)) << g.report();
+  EXPECT_TRUE(until([&] { return programs_in(hosts, "c").empty(); }))
+      << "the follower outlived its ssh client: "
+      << ::testing::PrintToString(programs_in(hosts, "c"));
+
+  g.start("server", hosts.on("a", {TWR_DISCOVERY_SERVER_SCRIPT, Hosts::address(0), "11811"}));
+  const std::string runner = "[" + std::string(kIp) + ", netns, exec, " + hosts.ns("a") +
+                             ", ssh, -tt, -F, " + ssh.config() + ", " + ssh.name() + "]";
+
+  const auto lockstep = dir / "lockstep";
+  std::filesystem::create_directories(lockstep);
+  const auto yaml =
+      write_file(lockstep, hosts,
+                 "mode: lockstep, duration_s: 8, line_spacing_m: 2, runner: " + runner, runner);
+  g.start("convoy",
+          {TWR_CONVOY_BIN, "run", yaml.string(), "--out-dir", (lockstep / "out").string()});
+  ASSERT_TRUE(g.wait_for("convoy", 150s)) << g.report();
+  ASSERT_EQ(g.exit_code("convoy"), 0) << g.report() << g.log("sshd");
+  for (const char* name : {"world", "follower-1", "follower-2"}) {
+    const std::string log = read_file(lockstep / "out" / "logs" / (std::string(name) + ".log"));
+    SCOPED_TRACE(log.substr(0, 600));
+    const std::string command = "twr-convoy: command: " + std::string(kIp) + " netns exec " +
+                                hosts.ns("a") + " ssh -tt -F " + ssh.config() + " " + ssh.name() +
+                                " /";
+    EXPECT_EQ(log.rfind(command, 0), 0u);
+    EXPECT_EQ(log.find('\r'), std::string::npos);  // a terminal's lines, written as plain lines
+  }
+  // The world's own lines came back through the terminal.
+  EXPECT_NE(read_file(lockstep / "out" / "logs" / "world.log").find("\ntwr-sim: 8000 steps in "),
+            std::string::npos);
+  const nlohmann::json j = nlohmann::json::parse(read_file(lockstep / "out" / "summary.json"));
+  EXPECT_EQ(j["steps"], 8001);
+  ASSERT_EQ(j["robots"].size(), 3u);
+  for (const auto& r : j["robots"]) {
+    SCOPED_TRACE(r.dump());
+    if (r["target"] != -1) {
+      EXPECT_FALSE(r["converged_at_s"].is_null());
+    }
+  }
+  EXPECT_TRUE(programs_in(hosts, "c").empty());
+
+  const auto realtime = dir / "realtime";
+  std::filesystem::create_directories(realtime);
+  const auto rt_yaml = write_file(
+      realtime, hosts, "mode: realtime, rate_hz: 100, duration_s: 600, runner: " + runner, runner);
+  g.start("convoy-rt",
+          {TWR_CONVOY_BIN, "run", rt_yaml.string(), "--out-dir", (realtime / "out").string()});
+  ASSERT_TRUE(wait_for_recorded_time(realtime / "out" / "world.csv", 1.0, 60s)) << g.report();
+  EXPECT_EQ(programs_in(hosts, "c").size(),
+            3u);  // the world and the followers, under the ssh server
+  g.signal("convoy-rt", SIGTERM);
+  ASSERT_TRUE(g.wait_for("convoy-rt", 60s)) << g.report();
+  EXPECT_EQ(g.exit_code("convoy-rt"), 128 + SIGTERM) << g.report();
+  // The hang-up reaches each remote program once its ssh client is gone: none is left.
+  EXPECT_TRUE(until([&] { return programs_in(hosts, "c").empty(); }))
+      << "host c still runs " << ::testing::PrintToString(programs_in(hosts, "c"));
+  for (const char* h : {"a", "b"}) EXPECT_TRUE(programs_in(hosts, h).empty()) << "host " << h;
 }
 
 // A bad runner is a configuration error (exit 2) naming the field and the value; nothing
