@@ -26,7 +26,7 @@ DiscoveryPlan plan_discovery(const LaunchConfig& c, int free_port) {
     p.state_batch_why =
         (p.state_batch ? "batched states on twr/world/states (" + count + ", from " + from
                        : "per-robot state topics (" + count +
-                             (c.security.empty() ? ", batched from " + from : ", security")) +
+                             (c.security.empty() ? ", batched from " + from : "; with security")) +
         " under auto)";
   } else {
     p.state_batch = c.state_batch == "true";

@@ -154,6 +154,16 @@ class Reader {
   std::string text(const Value& v, const SchemaKey& k) const {
     if (!v.node.IsScalar()) bad(v, k);
     const std::string& t = v.node.Scalar();
+    // auto | true | false: a YAML boolean in any of its spellings (yes, On, TRUE) counts.
+    const bool tri_state =
+        k.type == KeyType::kChoice && is_one_of("true", k.values) && is_one_of("false", k.values);
+    if (tri_state && !is_one_of(t, k.values)) {
+      try {
+        return v.node.as<bool>() ? "true" : "false";
+      } catch (const YAML::Exception&) {
+        bad(v, k);
+      }
+    }
     if (k.type == KeyType::kChoice ? !is_one_of(t, k.values) : (t.empty() || (k.valid && !k.valid(t)))) bad(v, k);
     return t;
   }

@@ -39,8 +39,9 @@ void add_sim_flags(CLI::App& app, SimFlags& f) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--seed", f.seed, "live: seed of the state noise")->capture_default_str();
   app.add_flag("--state-batch", f.state_batch,
-               "live: every robot's state in one twr/world/states sample per step, instead of "
-               "twr/<id>/state per robot (the robots and monitors need --state-batch too)");
+               "live: every robot's state in one twr/world/states sample per step; "
+               "twr/<id>/state then only while a reader (a tool) matches it (the robots and "
+               "monitors need --state-batch too)");
   app.add_option("--monitors", f.monitors,
                  "live: start stepping only once this many monitors read every robot's state")
       ->check(CLI::Range(0, 16))

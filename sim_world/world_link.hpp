@@ -96,7 +96,7 @@ class WorldLink {
   comm::Writer<twr::WorldStatus> status_;
   std::vector<comm::Writer<twr::RobotState>> states_;
   std::vector<twr::RobotState> last_states_;  // as published, for republish_states()
-  std::optional<comm::Writer<twr::StateBatch>> batch_;  // state_batch: instead of states_
+  std::optional<comm::Writer<twr::StateBatch>> batch_;  // state_batch: beside states_
   twr::StateBatch last_batch_;                          // as published, for republish_states()
   std::vector<char> removed_;                 // robots that left (remove_robot)
   mutable std::mutex guards_mutex_;

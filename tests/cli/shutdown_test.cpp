@@ -26,6 +26,7 @@ TEST(Shutdown, SigintSigtermAndSighupAskToStopAndNameTheSignal) {
   for (const int sig : {SIGINT, SIGTERM, SIGHUP}) {
     SCOPED_TRACE(sig);
     EXPECT_EQ(in_child([sig] {
+                std::signal(SIGHUP, SIG_DFL);  // as a terminal starts a program (not nohup)
                 install_shutdown_handlers();
                 if (shutdown_requested()) return 2;
                 raise(sig);  // handled: the child lives on to report

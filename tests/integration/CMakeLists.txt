@@ -308,7 +308,7 @@ set(twr_hosts_tests hosts.multicast hosts.discovery_server hosts.failed_setup_le
 set_tests_properties(${twr_hosts_tests} PROPERTIES
   SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" FIXTURES_REQUIRED twr_netns)
 add_test(NAME hosts.cleanup COMMAND sh -c
-  "for d in 154 155 156 185 186 187; do for h in a b c sw; do /usr/sbin/ip netns del twr$d-$h 2>/dev/null; done; done; true")
+  "for d in 154 155 156 185 186 187; do for h in a b c sw; do for p in $(/usr/sbin/ip netns pids twr$d-$h 2>/dev/null); do kill -9 $p; done; /usr/sbin/ip netns del twr$d-$h 2>/dev/null; done; done; true")
 set_tests_properties(hosts.cleanup PROPERTIES FIXTURES_CLEANUP twr_netns TIMEOUT 30 LABELS "integration")
 
 add_test(NAME cli.command_lines COMMAND twr_integration_test --gtest_filter=CommandLine.*)

@@ -146,6 +146,7 @@ TEST_F(Lockstep, BatchedStatesPaperRunEqualsOfflineByteForByte) {
         << child << ": " << log.substr(0, log.find('\n'));
   }
   const nlohmann::json summary = nlohmann::json::parse(read_file(out / "summary.json"));
+  EXPECT_EQ(summary["states"], "batched states on twr/world/states (world.state_batch true)");
   ASSERT_EQ(summary["robots"].size(), 3u) << summary.dump(2);
   for (const auto& r : summary["robots"])
     EXPECT_GT(r["states_received"].get<double>(), 0) << r.dump();
@@ -197,7 +198,8 @@ TEST_F(Lockstep, BatchedStatesEqualPerRobotTopicsAndTheMonitorSeesEveryRobot) {
       ASSERT_EQ(j["robots"].size(), 5u);
       for (const auto& r : j["robots"]) {
         SCOPED_TRACE("robot " + r["id"].dump());
-        EXPECT_GT(r["states"].get<double>(), 100.0);
+        // The tool is not waited for: it may match a few steps late.
+        EXPECT_GT(r["states"].get<double>(), file == tool_report ? 0.0 : 100.0);
         EXPECT_EQ(r["bad_samples"].get<double>(), 0.0);
         EXPECT_EQ(r["last_state"]["seq"].get<double>(), 2000.0);
       }

@@ -2,8 +2,9 @@
 // An ssh server on one host of the netns rig (netns_rig.hpp), for the launcher's ssh
 // runner: Dropbear (dropbear-bin) in the host's namespace on <its address>:2222, started in
 // a mount namespace of its own where /etc/passwd is a copy with root's home in the test's
-// directory. The one key it accepts is a fresh ed25519 pair of the test (ssh-keygen), and
-// nothing of the machine's own ssh setup is read or changed. The client side is an
+// directory and the login records are /dev/null. The one key it accepts is a fresh
+// ed25519 pair of the test (ssh-keygen); no file of the machine's ssh setup or login
+// records is changed. The client side is an
 // ssh_config that names the host "host-<name>" (OpenSSH's ssh -F). Root only, as the rig.
 
 #include <sys/stat.h>
@@ -23,6 +24,11 @@ namespace twr::test {
 class SshHost {
  public:
   static constexpr const char* kPort = "2222";
+  /// The login records the server writes (wtmp, lastlog, btmp, utmp) go to /dev/null in
+  /// its mount namespace: the machine's own records get none of the test's logins.
+  static constexpr const char* kNoLoginRecords =
+      "for f in /var/log/wtmp /var/log/lastlog /var/log/btmp /run/utmp /var/run/utmp; do "
+      "if [ -f \"$f\" ]; then mount -n --bind /dev/null \"$f\" || exit 1; fi; done; ";
 
   /// Starts the server on host `index` (0-2: a, b, c) of `hosts` as `g`'s child "sshd";
   /// its files go to `dir`. ok() is false, with error() saying why, when a program is
@@ -69,13 +75,13 @@ class SshHost {
     }
     out.close();
     const std::string address = Hosts::address(index);
-    g.start("sshd",
-            hosts.on(Hosts::kNames[index],
-                     {"/usr/bin/unshare", "--mount", "--propagation", "private", "/bin/sh", "-c",
-                      "mount --bind " + passwd.string() +
-                          " /etc/passwd && exec /usr/sbin/dropbear -F -E -s -e -m -r " +
-                          host_key.string() + " -p " + address + ":" + kPort + " -P " +
-                          (dir / "dropbear.pid").string()}));
+    g.start(
+        "sshd",
+        hosts.on(Hosts::kNames[index],
+                 {"/usr/bin/unshare", "--mount", "--propagation", "private", "/bin/sh", "-c",
+                  "mount -n --bind " + passwd.string() + " /etc/passwd && " + kNoLoginRecords +
+                      "exec /usr/sbin/dropbear -F -E -s -e -m -r " + host_key.string() + " -p " +
+                      address + ":" + kPort + " -P " + (dir / "dropbear.pid").string()}));
     std::ofstream(config_)
         << "Host " << name_ << "\n  HostName " << address << "\n  Port " << kPort
         << "\n  User root\n  IdentityFile " << key.string()

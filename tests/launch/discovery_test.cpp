@@ -37,7 +37,7 @@ TEST(DiscoveryPlan, AutoBatchesTheStatesOfALargeConvoyWithoutSecurity) {
   c.security = "/pki";  // the permissions grant states per robot topic
   p = plan_discovery(c, 40000);
   EXPECT_FALSE(p.state_batch);
-  EXPECT_EQ(p.state_batch_why, "per-robot state topics (16 followers, security under auto)");
+  EXPECT_EQ(p.state_batch_why, "per-robot state topics (16 followers; with security under auto)");
   c.security.clear();
   c.state_batch = "false";
   EXPECT_FALSE(plan_discovery(c, 40000).state_batch);

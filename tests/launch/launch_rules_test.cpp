@@ -171,9 +171,12 @@ TEST(LaunchFile, StateBatchWithSecurityIsRefusedNamingBoth) {
   const LaunchConfig batch = read_launch_file((dir / "batch.yaml").string());
   EXPECT_EQ(batch.state_batch, "true");
   EXPECT_NO_THROW(validate(batch));
-  EXPECT_EQ(read_launch_file((dir / "batch.yaml").string()).state_batch, "true");
   std::ofstream(dir / "auto.yaml") << "security: pki\nworld: {state_batch: auto}\n";
   EXPECT_NO_THROW(validate(read_launch_file((dir / "auto.yaml").string())));  // auto: per robot
+  std::ofstream(dir / "yes.yaml") << "world: {state_batch: yes}\n";           // a YAML boolean
+  EXPECT_EQ(read_launch_file((dir / "yes.yaml").string()).state_batch, "true");
+  std::ofstream(dir / "off.yaml") << "world: {state_batch: Off}\n";
+  EXPECT_EQ(read_launch_file((dir / "off.yaml").string()).state_batch, "false");
   std::ofstream(dir / "bad.yaml") << "world: {state_batch: yes please}\n";
   try {
     validate(read_launch_file((dir / "bad.yaml").string()));
