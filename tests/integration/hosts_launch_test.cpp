@@ -10,13 +10,13 @@
 
 #include <algorithm>
 #include <fstream>
-#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
 #include <string>
 
+#include "comm/profiles.hpp"
 #include "convoy_fixture.hpp"
 #include "netns_rig.hpp"
 #include "ssh_rig.hpp"
@@ -62,6 +62,13 @@ class LaunchAcrossHosts : public ::testing::Test {
     for (std::sregex_iterator it(log.begin(), log.end(), line), end; it != end; ++it) {
       out[(*it)[1].str()] = std::stoi((*it)[2].str());
     }
+    return out;
+  }
+
+  // The pids of programs_in(hosts, host).
+  static std::vector<pid_t> pids_in(const Hosts& hosts, const std::string& host) {
+    std::vector<pid_t> out;
+    for (const std::string& p : programs_in(hosts, host)) out.push_back(std::stoi(p));
     return out;
   }
 
@@ -174,21 +181,22 @@ TEST_F(LaunchAcrossHosts, ThroughSshTheFollowersRunOnTheirHostAndStopWithTheLaun
   const SshHost ssh(g, hosts, 2, dir);
   ASSERT_TRUE(ssh.ok()) << ssh.error();
   // The hang-up alone ends a remote program: a follower with no world to wait for (its
-  // start timeout 120 s) is gone soon after its ssh client is.
-  const auto until = [&](const std::function<bool()>& done) {  // polled, at most 10 s
-    const auto end = std::chrono::steady_clock::now() + 10s;
-    while (!done() && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(20ms);
-    return done();
-  };
-  g.start("lone", hosts.on("a", {"/usr/bin/ssh", "-tt", "-F", ssh.config(), ssh.name(),
-                                 TWR_FOLLOWER_BIN, "--id", "9", "--domain", test_domain(),
-                                 "--transport", "udp:eth0", "--start-timeout", "120"}));
-  ASSERT_TRUE(until([&] { return programs_in(hosts, "c").size() == 1; })) << g.report();
+  // start timeout 120 s) ends once its ssh client does. It reads a copy of the QoS
+  // profiles of its own at its start: that open says it runs.
+  const auto profiles = dir / "lone-profiles.xml";
+  std::filesystem::copy_file(comm::profiles_path(), profiles,
+                             std::filesystem::copy_options::overwrite_existing);
+  OpenWatch started(profiles);
+  g.start("lone", hosts.on("a", {"/usr/bin/ssh", "-tt", "-F", ssh.config(), ssh.name(), "env",
+                                 "TWR_QOS_PROFILES=" + profiles.string(), TWR_FOLLOWER_BIN, "--id",
+                                 "9", "--domain", test_domain(), "--transport", "udp:eth0",
+                                 "--start-timeout", "120"}));
+  ASSERT_TRUE(started.wait(30s)) << g.report();
+  const std::vector<pid_t> lone = pids_in(hosts, "c");
+  ASSERT_EQ(lone.size(), 1u) << ::testing::PrintToString(programs_in(hosts, "c"));
   g.signal("lone", SIGTERM);
   ASSERT_TRUE(g.wait_for("lone", 10s)) << g.report();
-  EXPECT_TRUE(until([&] { return programs_in(hosts, "c").empty(); }))
-      << "the follower outlived its ssh client: "
-      << ::testing::PrintToString(programs_in(hosts, "c"));
+  EXPECT_TRUE(wait_for_exit(lone.front(), 10s)) << "the follower outlived its ssh client";
 
   g.start("server", hosts.on("a", {TWR_DISCOVERY_SERVER_SCRIPT, Hosts::address(0), "11811"}));
   const std::string runner = "[" + std::string(kIp) + ", netns, exec, " + hosts.ns("a") +
@@ -233,13 +241,14 @@ TEST_F(LaunchAcrossHosts, ThroughSshTheFollowersRunOnTheirHostAndStopWithTheLaun
   g.start("convoy-rt",
           {TWR_CONVOY_BIN, "run", rt_yaml.string(), "--out-dir", (realtime / "out").string()});
   ASSERT_TRUE(wait_for_recorded_time(realtime / "out" / "world.csv", 1.0, 60s)) << g.report();
-  EXPECT_EQ(programs_in(hosts, "c").size(),
-            3u);  // the world and the followers, under the ssh server
+  const std::vector<pid_t> remote = pids_in(hosts, "c");  // the world and the followers
+  EXPECT_EQ(remote.size(), 3u) << ::testing::PrintToString(programs_in(hosts, "c"));
   g.signal("convoy-rt", SIGTERM);
   ASSERT_TRUE(g.wait_for("convoy-rt", 60s)) << g.report();
   EXPECT_EQ(g.exit_code("convoy-rt"), 128 + SIGTERM) << g.report();
   // The hang-up reaches each remote program once its ssh client is gone: none is left.
-  EXPECT_TRUE(until([&] { return programs_in(hosts, "c").empty(); }))
+  for (const pid_t pid : remote) EXPECT_TRUE(wait_for_exit(pid, 10s)) << "pid " << pid;
+  EXPECT_TRUE(programs_in(hosts, "c").empty())
       << "host c still runs " << ::testing::PrintToString(programs_in(hosts, "c"));
   for (const char* h : {"a", "b"}) EXPECT_TRUE(programs_in(hosts, h).empty()) << "host " << h;
 }

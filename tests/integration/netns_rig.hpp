@@ -4,8 +4,9 @@
 // to a bridge in a fourth "switch" namespace, so the root namespace is never touched.
 // Host i has 10.77.0.<i+1>/24 on its eth0. Root only. The namespaces are named after the
 // test's domain ("twr<domain>-a") and removed on every path: a failed setup removes what
-// it made, the destructor removes them when a test ends or fails, and the ctest fixture
-// hosts.cleanup removes them after a run that was killed (a timeout).
+// it made, the destructor removes them when a test ends or fails (killing what still
+// runs in them), and the ctest fixture hosts.cleanup does the same after a run that was
+// killed (a timeout).
 
 #include <unistd.h>
 
@@ -129,9 +130,14 @@ class Hosts {
     error_ = "'" + command + "': " + out;
     return false;
   }
+  // Whatever still runs in a namespace (the test's own programs: one that outlived a
+  // failed check) is killed first; deleting the name would leave it running unseen.
   void remove() {
     for (const char* h : {"a", "b", "c", "sw"}) {
-      std::system((std::string(kIp) + " netns del " + ns(h) + " 2>/dev/null").c_str());
+      const std::string name = ns(h);
+      std::system((std::string(kIp) + " netns pids " + name + " 2>/dev/null | xargs -r kill -9; " +
+                   kIp + " netns del " + name + " 2>/dev/null")
+                      .c_str());
     }
   }
 

@@ -1,12 +1,17 @@
 #include "process_group.hpp"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/inotify.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -150,6 +155,73 @@ std::string read_file(const std::filesystem::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+namespace {
+
+// Waits for `fd` to become readable until `deadline`; false on timeout.
+bool readable(int fd, std::chrono::steady_clock::time_point deadline) {
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return false;
+    pollfd p{fd, POLLIN, 0};
+    const int n = poll(&p, 1, static_cast<int>(left.count()));
+    if (n > 0) return true;
+    if (n < 0 && errno != EINTR) return false;
+  }
+}
+
+// Reads the inotify events readable() announced (what they name is looked up afterwards).
+void drain(int fd) {
+  alignas(inotify_event) char buffer[4096];
+  [[maybe_unused]] const ssize_t n = read(fd, buffer, sizeof buffer);
+}
+
+}  // namespace
+
+bool wait_for_file(const std::filesystem::path& path, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  const auto written = [&] {
+    std::error_code ec;
+    return std::filesystem::file_size(path, ec) > 0 && !ec;
+  };
+  const int fd = inotify_init1(IN_CLOEXEC);
+  if (fd < 0) throw std::runtime_error(std::string("inotify_init1: ") + std::strerror(errno));
+  const std::string dir = path.parent_path().string(), name = path.filename().string();
+  bool ok = inotify_add_watch(fd, dir.c_str(), IN_CLOSE_WRITE | IN_MOVED_TO) >= 0;
+  // Written before the watch began, or after: either way the file says so.
+  while (ok && !written()) {
+    if (!readable(fd, deadline)) break;
+    drain(fd);  // which file was written: the file itself says
+  }
+  ok = written();
+  close(fd);
+  return ok;
+}
+
+bool wait_for_exit(pid_t pid, std::chrono::milliseconds timeout) {
+  // The system call itself: glibc 2.36's <sys/pidfd.h> declares pidfd_open without C
+  // linkage for C++.
+  const int fd = static_cast<int>(syscall(SYS_pidfd_open, pid, 0));
+  if (fd < 0) return errno == ESRCH;  // gone already
+  const bool ended = readable(fd, std::chrono::steady_clock::now() + timeout);
+  close(fd);
+  return ended;
+}
+
+OpenWatch::OpenWatch(const std::filesystem::path& path) : fd_(inotify_init1(IN_CLOEXEC)) {
+  if (fd_ < 0 || inotify_add_watch(fd_, path.c_str(), IN_OPEN) < 0) {
+    const std::string why = std::strerror(errno);
+    if (fd_ >= 0) close(fd_);
+    throw std::runtime_error("cannot watch " + path.string() + ": " + why);
+  }
+}
+
+OpenWatch::~OpenWatch() { close(fd_); }
+
+bool OpenWatch::wait(std::chrono::milliseconds timeout) {
+  return readable(fd_, std::chrono::steady_clock::now() + timeout);
 }
 
 }  // namespace twr::test

@@ -61,4 +61,27 @@ std::string skip_note(const std::string& reason);
 /// Whole file as a string.
 std::string read_file(const std::filesystem::path& path);
 
+/// Waits until a file at `path` has been written and closed (inotify on its directory, no
+/// polling); true at once if it exists, not empty. False after `timeout`.
+bool wait_for_file(const std::filesystem::path& path, std::chrono::milliseconds timeout);
+
+/// Waits until process `pid` (any process, not only a child of this one) has ended (a
+/// pidfd, no polling); true at once if none runs. False after `timeout`.
+bool wait_for_exit(pid_t pid, std::chrono::milliseconds timeout);
+
+/// The opens of one file from the watch's construction on (inotify): a sign that a process
+/// which reads the file at its start, and can be watched no other way, has started.
+class OpenWatch {
+ public:
+  explicit OpenWatch(const std::filesystem::path& path);  // throws if it cannot watch
+  ~OpenWatch();
+  OpenWatch(const OpenWatch&) = delete;
+  OpenWatch& operator=(const OpenWatch&) = delete;
+  /// True once the file was opened since construction; false after `timeout`.
+  bool wait(std::chrono::milliseconds timeout);
+
+ private:
+  int fd_ = -1;
+};
+
 }  // namespace twr::test

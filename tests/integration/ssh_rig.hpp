@@ -14,7 +14,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <thread>
 
 #include "netns_rig.hpp"
 #include "process_group.hpp"
@@ -50,6 +49,7 @@ class SshHost {
     fs::remove(key);
     fs::remove(dir / "id.pub");
     fs::remove(host_key);
+    fs::remove(dir / "dropbear.pid");
     if (!run("/usr/bin/ssh-keygen -q -t ed25519 -N '' -f " + key.string()) ||
         !run("/usr/bin/dropbearkey -t ed25519 -f " + host_key.string())) {
       return;
@@ -87,18 +87,11 @@ class SshHost {
         << "\n  User root\n  IdentityFile " << key.string()
         << "\n  IdentitiesOnly yes\n  StrictHostKeyChecking no\n  UserKnownHostsFile /dev/null"
            "\n  LogLevel ERROR\n  BatchMode yes\n";
-    // Listening: its socket in the namespace's table (polled, at most 10 s).
-    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-    const std::string listen =
-        std::string(kIp) + " netns exec " + hosts.ns(Hosts::kNames[index]) + " ss -tlnH";
-    while (capture(listen).find(address + ":" + kPort) == std::string::npos) {
-      if (std::chrono::steady_clock::now() > end ||
-          g.wait_for("sshd", std::chrono::milliseconds(0))) {
-        error_ = "dropbear did not listen on " + address + ":" + kPort +
-                 " within 10 s: " + g.log("sshd");
-        return;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    // Listening: the server writes its pid file after its socket listens.
+    if (!wait_for_file(dir / "dropbear.pid", std::chrono::seconds(10))) {
+      error_ =
+          "dropbear did not listen on " + address + ":" + kPort + " within 10 s: " + g.log("sshd");
+      return;
     }
     ok_ = true;
   }
