@@ -91,6 +91,7 @@ class Link {
   void on_batch(const twr::StateBatch& b);  // the batch reader's listener only
   bool state_batch_;
   std::map<std::uint32_t, RunGuard<guard::StateGuard>> batch_guards_;  // on_batch only
+  std::vector<std::uint32_t> batch_roster_;  // on_batch only: the roster's ids, capacity kept
   std::unique_ptr<comm::Reader<twr::StateBatch>> batch_;
   std::vector<std::unique_ptr<comm::Reader<twr::RobotState>>> states_;
   std::vector<std::unique_ptr<comm::Reader<twr::VelocityCommand>>> commands_;

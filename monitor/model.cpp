@@ -289,8 +289,14 @@ Snapshot Model::snapshot(std::int64_t now_ns) const {
 }
 
 std::vector<std::uint32_t> Model::roster_ids() const {
+  std::vector<std::uint32_t> out;
+  roster_ids(out);
+  return out;
+}
+
+void Model::roster_ids(std::vector<std::uint32_t>& out) const {
   std::lock_guard lock(mutex_);
-  return order_;
+  out.assign(order_.begin(), order_.end());
 }
 
 std::size_t Model::ever_named() const {

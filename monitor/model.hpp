@@ -116,6 +116,8 @@ class Model {
   Snapshot snapshot(std::int64_t now_ns) const;
   /// Ids in the newest roster (to subscribe to); empty before one arrives.
   std::vector<std::uint32_t> roster_ids() const;
+  /// The same into `out`, whose capacity is kept (a per-step caller allocates nothing).
+  void roster_ids(std::vector<std::uint32_t>& out) const;
   /// Robots the monitor follows at most (readers are made for at most this many ids,
   /// over every roster it ever sees).
   static constexpr std::size_t kMaxRobots = 256;

@@ -109,7 +109,7 @@ RobotNode::RobotNode(const NodeConfig& config, ControlFn control, InputFn on_inp
     // One reader for every state: the own and the target's entries come in one sample.
     batch_reader_ = std::make_unique<comm::Reader<twr::StateBatch>>(
         participant_, comm::state_batch_topic(), comm::kStateProfile, comm::ReaderOptions{},
-        [this](const twr::StateBatch& b) { post(BatchEvent{b}, drain_on_listener()); });
+        [this](const twr::StateBatch& b) { post(BatchEvent{copy_batch(b)}, drain_on_listener()); });
   } else {
     own_reader_ = std::make_unique<comm::Reader<twr::RobotState>>(
         participant_, comm::state_topic(config.loop.id), comm::kStateProfile, comm::ReaderOptions{},
@@ -158,6 +158,19 @@ void RobotNode::post(Event e, bool here) {
   drain();
 }
 
+twr::StateBatch RobotNode::copy_batch(const twr::StateBatch& b) {
+  twr::StateBatch out;
+  {
+    std::lock_guard lock(mutex_);
+    if (!spare_batches_.empty()) {
+      out = std::move(spare_batches_.back());
+      spare_batches_.pop_back();
+    }
+  }
+  out = b;  // into the storage of a handled batch: no allocation once it is big enough
+  return out;
+}
+
 void RobotNode::drain() {
   for (;;) {
     Event e;
@@ -176,6 +189,9 @@ void RobotNode::drain() {
     {
       std::lock_guard lock(mutex_);
       next_tick_ns_ = loop_.next_tick_ns(now);
+      if (auto* b = std::get_if<BatchEvent>(&e); b != nullptr && spare_batches_.size() < 4) {
+        spare_batches_.push_back(std::move(b->batch));  // its entries' storage, for the next
+      }
     }
     perform(actions);  // outside the lock: a status written comes back to this node's claim reader
   }

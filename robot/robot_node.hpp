@@ -128,6 +128,8 @@ class RobotNode {
   using Event = std::variant<StateEvent, BatchEvent, twr::Roster, ClaimEvent, TickEvent, StopEvent,
                              ResumeEvent>;
 
+  // `b` in the storage of a batch already handled (spare_batches_), if there is one.
+  twr::StateBatch copy_batch(const twr::StateBatch& b);
   // Queues `e`; drains the queue on this thread if `here` and no thread drains it now.
   void post(Event e, bool here);
   void drain();
@@ -163,6 +165,7 @@ class RobotNode {
   std::condition_variable cv_;       // wakes run()
   std::condition_variable work_cv_;  // kThread: wakes the worker
   std::deque<Event> queue_;
+  std::vector<twr::StateBatch> spare_batches_;  // handled batches' storage (copy_batch)
   bool draining_ = false, stop_ = false;
   std::int64_t next_tick_ns_ = 0;
   std::optional<std::uint32_t> retarget_to_;
