@@ -21,6 +21,20 @@
 
 namespace twr::test {
 
+/// The transport of the tests that SIGKILL or stop one process while the others run. Over
+/// shared memory a process killed inside a shared-memory exchange can leave a mutex of
+/// its segment locked, and Fast DDS 2.9 then aborts the process on the other side once its
+/// lock times out ("Interprocess mutex timeout ... owner died"; measured with
+/// scripts/kill-survival, docs/faults.md). Over UDP nothing is shared.
+inline const std::vector<std::string> kUdp{"--transport", "udp-loopback"};
+
+/// `a` followed by `b`.
+inline std::vector<std::string> joined(std::vector<std::string> a,
+                                       const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
 /// One row of a world recording (offline columns, plus the real-time ones when present).
 struct Sample {
   double t, x, y, psi, u, r, x_e, y_e, psi_e;
@@ -132,6 +146,14 @@ class ConvoyTest : public ::testing::Test {
       f.insert(f.end(), follower_args.begin(), follower_args.end());
       g.start("follower-" + std::to_string(i), with_domain(f));
     }
+  }
+
+  /// start_convoy with every process over UDP (kUdp).
+  static void start_convoy_over_udp(ProcessGroup& g, const std::vector<std::string>& world_args,
+                                    const std::vector<std::string>& leader_args,
+                                    const std::vector<std::string>& follower_args, int followers) {
+    start_convoy(g, joined(world_args, kUdp), joined(leader_args, kUdp),
+                 joined(follower_args, kUdp), followers);
   }
 
   // The paper scenario run offline with controller 2c (the lockstep runs' reference),

@@ -80,13 +80,16 @@ TEST_F(Fault, LeaderKilledTheConvoyStopsBehindItSafely) {
   // behind their stopped targets at no less than d0 - 0.1 m, every robot at rest
   // (|u|, |r| < 0.01) within the timeout plus 1 s, plus 2 h (1 s at the default headway) per
   // place in the chain: a headway reference behind a stopped target brakes at the constant
-  // rate that stops it d0 behind, from its gap d0 + h u (docs/spacing.md).
+  // rate that stops it d0 behind, from its gap d0 + h u (docs/spacing.md). Over UDP (kUdp),
+  // as every test here that SIGKILLs one process while the others run.
   const auto dir = test_dir("fault_leader_killed");
   const auto record = dir / "live.csv";
   ProcessGroup g(dir);
-  start_convoy(g, {"--scenario", "line", "--followers", "2", "--rate", "200", "--duration", "10", "--line-spacing",
-                   "1", "--record", record.string()},
-               {"--profile", "circle", "--radius", "3"}, {"--controller", "2c", "--d0", "1"}, 2);
+  start_convoy_over_udp(g,
+                        {"--scenario", "line", "--followers", "2", "--rate", "200", "--duration",
+                         "10", "--line-spacing", "1", "--record", record.string()},
+                        {"--profile", "circle", "--radius", "3"},
+                        {"--controller", "2c", "--d0", "1"}, 2);
   ASSERT_TRUE(wait_for_recorded_time(record, 4.0, 60s)) << g.report();
   g.signal("leader", SIGKILL);
   ASSERT_TRUE(g.wait_all(60s)) << g.report();
@@ -128,17 +131,21 @@ TEST_F(Fault, LeaderKilledTheConvoyStopsBehindItSafely) {
 TEST_F(Fault, FollowerKilledIsBrakedAndARestartResumesTheConvoy) {
   // Leader + 3 followers; follower 2 is SIGKILLed at about t = 3 s and started again with
   // the same id at about t = 6 s. Robot 2 is braked on its command timeout, robot 3 stops
-  // behind it, and within 2 s of the restart's first command both move again.
+  // behind it, and within 2 s of the restart's first command both move again. Over UDP.
   const auto dir = test_dir("fault_follower_restart");
   const auto record = dir / "live.csv";
   ProcessGroup g(dir);
-  start_convoy(g, {"--scenario", "line", "--followers", "3", "--rate", "200", "--duration", "12", "--line-spacing",
-                   "1", "--record", record.string()},
-               {"--profile", "circle", "--radius", "4"}, {"--controller", "2c", "--d0", "1"}, 3);
+  start_convoy_over_udp(g,
+                        {"--scenario", "line", "--followers", "3", "--rate", "200", "--duration",
+                         "12", "--line-spacing", "1", "--record", record.string()},
+                        {"--profile", "circle", "--radius", "4"},
+                        {"--controller", "2c", "--d0", "1"}, 3);
   ASSERT_TRUE(wait_for_recorded_time(record, 3.0, 60s)) << g.report();
   g.signal("follower-2", SIGKILL);
   ASSERT_TRUE(wait_for_recorded_time(record, 6.0, 30s)) << g.report();
-  g.start("follower-2-again", with_domain({TWR_FOLLOWER_BIN, "--id", "2", "--controller", "2c", "--d0", "1"}));
+  g.start("follower-2-again",
+          with_domain(
+              joined({TWR_FOLLOWER_BIN, "--id", "2", "--controller", "2c", "--d0", "1"}, kUdp)));
   ASSERT_TRUE(g.wait_all(60s)) << g.report();
   ASSERT_EQ(g.exit_code("world"), 0) << g.report();
   EXPECT_EQ(g.exit_code("follower-2-again"), 0) << g.report();
@@ -178,10 +185,11 @@ TEST_F(Fault, AFollowerFrozenForOneSecondIsBrakedAndRecovers) {
   // UDP: a process stopped while it holds a shared-memory segment's mutex would stall the
   // world (and Fast DDS 2.9 aborts it once the mutex times out), so the world's clock, on
   // which the freeze is timed, would depend on the frozen process.
-  start_convoy(g, {"--scenario", "line", "--followers", "1", "--rate", "100", "--duration", "10", "--line-spacing",
-                   "1", "--record", record.string(), "--transport", "udp-loopback"},
-               {"--profile", "circle", "--radius", "3", "--transport", "udp-loopback"},
-               {"--controller", "2c", "--d0", "1", "--transport", "udp-loopback"}, 1);
+  start_convoy_over_udp(g,
+                        {"--scenario", "line", "--followers", "1", "--rate", "100", "--duration",
+                         "10", "--line-spacing", "1", "--record", record.string()},
+                        {"--profile", "circle", "--radius", "3"},
+                        {"--controller", "2c", "--d0", "1"}, 1);
   ASSERT_TRUE(wait_for_recorded_time(record, 3.0, 60s)) << g.report();
   g.signal("follower-1", SIGSTOP);
   // Frozen for one second of the world's (real-time) clock, as its recording shows.
@@ -214,10 +222,9 @@ TEST_F(Fault, WorldKilledRobotsHoldThenResumeOrStayAsConfigured) {
   const auto dir = test_dir("fault_world_killed");
   const auto record = dir / "second.csv";
   ProcessGroup g(dir);
-  // UDP: a world SIGKILLed in the middle of a shared-memory send can leave that segment's
-  // mutex locked, and Fast DDS 2.9 then aborts the processes that share it ("Interprocess
-  // mutex timeout ... owner died", seen once here).
-  const std::vector<std::string> udp{"--transport", "udp-loopback"};
+  // Over UDP (kUdp): a world SIGKILLed inside a shared-memory exchange could take the robots
+  // with it.
+  const std::vector<std::string>& udp = kUdp;
   const std::vector<std::string> world{TWR_SIM_BIN, "--start-timeout", "60", "--scenario", "line", "--followers",
                                        "2", "--rate", "100", "--line-spacing", "1", "--transport", "udp-loopback"};
   const auto first_record = dir / "first.csv";
@@ -287,10 +294,9 @@ void Fault::removed_robot_is_replaced(bool batch) {
   // Leader + 3 followers; the world removes a robot whose commands stopped for 1 s
   // (--remove-after 1). Follower 2 is SIGKILLed at about t = 3 s: robot 2 leaves the world
   // and the roster gives robot 3 its target, robot 1. Follower 3 (--on-target-lost
-  // retarget) tracks robot 1 from then on (the default, hold, would stop it).
+  // retarget) tracks robot 1 from then on (the default, hold, would stop it). Over UDP.
   const auto dir = test_dir(batch ? "fault_retarget_batch" : "fault_retarget");
-  const std::vector<std::string> mode =
-      batch ? std::vector<std::string>{"--state-batch"} : std::vector<std::string>{};
+  const std::vector<std::string> mode = batch ? joined({"--state-batch"}, kUdp) : kUdp;
   const auto with_mode = [&](std::vector<std::string> argv) {
     argv.insert(argv.end(), mode.begin(), mode.end());
     return with_domain(argv);
@@ -343,17 +349,21 @@ TEST_F(Fault, AHoldingRobotStaysInTheWorldAndStandsStill) {
   // Leader + 3 followers holding when their target leaves (the default); the world
   // removes a robot whose commands stopped for 1 s (--remove-after 1). Follower 1 is
   // SIGKILLed at about t = 3 s: robot 1 leaves, robot 2 holds (zero HOLD commands). The
-  // HOLD is an answer: robots 2 and 3 stay in the world to the end, and stand still.
+  // HOLD is an answer: robots 2 and 3 stay in the world to the end, and stand still. Over
+  // UDP.
   const auto dir = test_dir("fault_hold_stays");
   const auto record = dir / "live.csv";
   ProcessGroup g(dir);
-  g.start("world",
-          with_domain({TWR_SIM_BIN, "--start-timeout", "60", "--scenario", "line", "--followers",
-                       "3", "--rate", "100", "--duration", "8", "--line-spacing", "1",
-                       "--remove-after", "1", "--record", record.string()}));
-  g.start("leader", with_domain({TWR_LEADER_BIN, "--profile", "circle", "--radius", "4"}));
+  g.start("world", with_domain(joined(
+                       {TWR_SIM_BIN, "--start-timeout", "60", "--scenario", "line", "--followers",
+                        "3", "--rate", "100", "--duration", "8", "--line-spacing", "1",
+                        "--remove-after", "1", "--record", record.string()},
+                       kUdp)));
+  g.start("leader",
+          with_domain(joined({TWR_LEADER_BIN, "--profile", "circle", "--radius", "4"}, kUdp)));
   for (int i = 1; i <= 3; ++i) {
-    g.start("follower-" + std::to_string(i), with_domain({TWR_FOLLOWER_BIN, "--id", std::to_string(i), "--d0", "1"}));
+    g.start("follower-" + std::to_string(i),
+            with_domain(joined({TWR_FOLLOWER_BIN, "--id", std::to_string(i), "--d0", "1"}, kUdp)));
   }
   ASSERT_TRUE(wait_for_recorded_time(record, 3.0, 60s)) << g.report();
   g.signal("follower-1", SIGKILL);

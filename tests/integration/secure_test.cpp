@@ -406,8 +406,9 @@ class SecureRetarget : public Secure {
 
   void run(ProcessGroup& g, const std::filesystem::path& pki, const std::filesystem::path& record) {
     const auto own = [&](std::vector<std::string> argv, const std::string& name) {
+      // Over UDP (kUdp): follower 2 is SIGKILLed while the others run.
       argv.insert(argv.end(), {"--secure", (pki / "bundles" / name).string()});
-      return with_domain(argv);
+      return with_domain(joined(argv, kUdp));
     };
     g.start("world", own({TWR_SIM_BIN, "--start-timeout", "60", "--scenario", "line", "--followers",
                           "3", "--rate", "100", "--duration", "10", "--line-spacing", "1",

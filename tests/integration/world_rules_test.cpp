@@ -24,13 +24,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-const std::vector<std::string> kUdp{"--transport", "udp-loopback"};
-
-std::vector<std::string> joined(std::vector<std::string> a, const std::vector<std::string>& b) {
-  a.insert(a.end(), b.begin(), b.end());
-  return a;
-}
-
 #ifdef TWR_CYCLONE_CMD_WRITER_BIN
 // Waits until the named child's log holds `text`.
 bool wait_for_log(const ProcessGroup& g, const std::string& name, const std::string& text,
@@ -78,12 +71,11 @@ TEST_F(WorldRules, AForeignWriterOnARobotsCommandsLocksNothingOnceItStops) {
   const auto record = dir / "world.csv";
   ProcessGroup g(dir);
   WorldStatusWatch world_status(comm::Transport::udp_loopback());  // what the world counts
-  start_convoy(g,
-               joined({"--scenario", "line", "--followers", "1", "--rate", "200", "--duration", "8",
-                       "--line-spacing", "1", "--record", record.string()},
-                      kUdp),
-               joined({"--profile", "circle", "--radius", "3"}, kUdp),
-               joined({"--controller", "2c", "--d0", "1"}, kUdp), 1);
+  start_convoy_over_udp(g,
+                        {"--scenario", "line", "--followers", "1", "--rate", "200", "--duration",
+                         "8", "--line-spacing", "1", "--record", record.string()},
+                        {"--profile", "circle", "--radius", "3"},
+                        {"--controller", "2c", "--d0", "1"}, 1);
   ASSERT_TRUE(wait_for_recorded_time(record, 2.0, 60s)) << g.report();
   g.start("foreign", with_domain(joined({TWR_TEST_CMD_WRITER_BIN, "--id", "1", "--duration", "2",
                                          "--forge-from", "1000000", "--u", "0", "--r", "0"},
@@ -149,13 +141,11 @@ TEST_F(WorldRules, ACycloneDdsWriterOnARobotsCommandsLocksNothingOnceItStops) {
   {
     ProcessGroup g(dir);
     WorldStatusWatch world_status(comm::Transport::udp_loopback());  // what the world counts
-    start_convoy(
+    start_convoy_over_udp(
         g,
-        joined({"--scenario", "line", "--followers", "1", "--rate", "200", "--duration", "10",
-                "--line-spacing", "1", "--cmd-timeout", "0.5", "--record", record.string()},
-               kUdp),
-        joined({"--profile", "circle", "--radius", "3"}, kUdp),
-        joined({"--controller", "2c", "--d0", "1"}, kUdp), 1);
+        {"--scenario", "line", "--followers", "1", "--rate", "200", "--duration", "10",
+         "--line-spacing", "1", "--cmd-timeout", "0.5", "--record", record.string()},
+        {"--profile", "circle", "--radius", "3"}, {"--controller", "2c", "--d0", "1"}, 1);
     g.start(
         "monitor",
         with_domain(joined(
@@ -266,13 +256,11 @@ TEST_F(WorldRules, LockstepFollowerKilledAndRestartedFinishes) {
   const auto dir = test_dir("world_rules_lockstep_restart");
   const auto record = dir / "world.csv";
   ProcessGroup g(dir);
-  start_convoy(
+  start_convoy_over_udp(
       g,
-      joined({"--lockstep", "--scenario", "line", "--followers", "2", "--dt", "0.01", "--duration",
-              "15", "--line-spacing", "1", "--silence-timeout", "60", "--record", record.string()},
-             kUdp),
-      joined({"--profile", "circle", "--radius", "3"}, kUdp),
-      joined({"--controller", "2c", "--d0", "1"}, kUdp), 2);
+      {"--lockstep", "--scenario", "line", "--followers", "2", "--dt", "0.01", "--duration", "15",
+       "--line-spacing", "1", "--silence-timeout", "60", "--record", record.string()},
+      {"--profile", "circle", "--radius", "3"}, {"--controller", "2c", "--d0", "1"}, 2);
   ASSERT_TRUE(wait_for_recorded_time(record, 2.0, 60s)) << g.report();
   g.signal("follower-1", SIGKILL);
   ASSERT_TRUE(g.wait_for("follower-1", 10s)) << g.report();
