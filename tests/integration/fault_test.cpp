@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <utility>
@@ -31,6 +32,19 @@ std::size_t last_command_step(const std::vector<Sample>& r) {
   std::size_t k = 0;
   while (k < r.size() && r[k].answered_seq != final_seq) ++k;
   return k;
+}
+
+// The world's worst step lateness [s], from its closing line ("... overruns (worst 812 us
+// late) ..."); NaN when the log has none.
+double worst_lateness_s(const std::string& world_log) {
+  const std::string key = "(worst ";
+  const auto at = world_log.rfind(key);
+  if (at == std::string::npos) return NAN;
+  try {
+    return std::stod(world_log.substr(at + key.size())) * 1e-6;
+  } catch (const std::exception&) {
+    return NAN;
+  }
 }
 
 // The first run of braked steps of a robot: where it starts and the first step after it
@@ -106,7 +120,16 @@ TEST_F(Fault, LeaderKilledTheConvoyStopsBehindItSafely) {
   std::size_t k_brake = k_kill;
   while (k_brake < r0.size() && !r0[k_brake].braking) ++k_brake;
   ASSERT_LT(k_brake, r0.size());
-  EXPECT_NEAR(r0[k_brake].t - t_kill, kCmdTimeout, 2 * kDt);
+  // The world brakes at the first step whose start (on its clock) is more than the timeout
+  // after the last command was received, and that command was received between the start
+  // of the step before t_kill and the start of t_kill's. In sim time that is the timeout
+  // within one step, plus as much as a step started late: a late brake step makes it
+  // early, a late t_kill step late. The world prints its worst lateness at the end.
+  const double late = worst_lateness_s(g.log("world"));
+  ASSERT_TRUE(std::isfinite(late)) << g.log("world");
+  std::printf("braked %.3f s after it, the world's worst step lateness %.3f ms\n",
+              r0[k_brake].t - t_kill, late * 1e3);
+  EXPECT_NEAR(r0[k_brake].t - t_kill, kCmdTimeout, kDt + late + 1e-9) << g.log("world");
   // At rest in time, and never closer than d0 - 0.1 to the robot ahead.
   for (const auto& [id, r] : rec.robots) {
     const double t_rest = t_kill + kCmdTimeout + 1.0 + 2.0 * core::Spacing{}.gap_s * id;
@@ -209,7 +232,10 @@ TEST_F(Fault, AFollowerFrozenForOneSecondIsBrakedAndRecovers) {
   // Stale after the timeout: the last applied command before the freeze is 0.5 s older.
   std::size_t k_last = k_brake;
   while (k_last > 0 && r1[k_last - 1].answered_seq == r1[k_brake].answered_seq) --k_last;
-  EXPECT_NEAR(r1[k_brake].t - r1[k_last].t, kCmdTimeout, 0.02);
+  // Within one step (0.01 s at 100 Hz) plus the world's worst lateness, as for the leader.
+  const double late = worst_lateness_s(g.log("world"));
+  ASSERT_TRUE(std::isfinite(late)) << g.log("world");
+  EXPECT_NEAR(r1[k_brake].t - r1[k_last].t, kCmdTimeout, 0.01 + late + 1e-9) << g.log("world");
   EXPECT_GT(std::abs(r1.back().u), 0.5);  // tracking again
   EXPECT_LT(std::abs(r1.back().x_e) + std::abs(r1.back().y_e), 0.05);
 }
