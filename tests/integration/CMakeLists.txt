@@ -1,5 +1,5 @@
 # Multi-process integration tests. Each test gets its own DDS domain id (100-199 are the
-# tests'; this directory uses 116-119, 120-139 and 150-199), a TIMEOUT, and namespaces of its own or
+# tests'; this directory uses ids from 116 to 199), a TIMEOUT, and namespaces of its own or
 # the "dds" resource lock (below), so that its /dev/shm check sees only its own processes.
 # Test-only: writes crafted bad samples on one robot's topics (bad_input_test.cpp).
 add_executable(twr-injector injector_main.cpp)
@@ -20,6 +20,8 @@ target_compile_definitions(twr_integration_test PRIVATE
   TWR_LAUNCH_DIR="${PROJECT_SOURCE_DIR}/launch"
   TWR_JUNIT_XSD="${PROJECT_SOURCE_DIR}/tests/launch/junit.xsd"
   TWR_DISCOVERY_SERVER_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/discovery-server"
+  TWR_KILL_SURVIVAL_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/kill-survival"
+  TWR_BUILD_DIR="${PROJECT_BINARY_DIR}"
 )
 if(TWR_MAN_PAGES)
   target_compile_definitions(twr_integration_test PRIVATE TWR_MAN_DIR="${PROJECT_BINARY_DIR}/man")
@@ -182,6 +184,8 @@ twr_integration_test_case(fault.world_killed_hold_resume
   Fault.WorldKilledRobotsHoldThenResumeOrStayAsConfigured 139 150 realtime)
 twr_integration_test_case(fault.frozen_follower
   Fault.AFollowerFrozenForOneSecondIsBrakedAndRecovers 140 120 realtime)
+twr_integration_test_case(fault.kill_survival_script
+  Fault.KillSurvivalScriptRunsAConvoyAndRefusesBadInput 148 120 realtime)
 twr_integration_test_case(fault.retarget_removed_robot
   Fault.ARobotRemovedFromTheWorldIsReplacedByItsTargetForTheRobotBehind 141 120 realtime)
 twr_integration_test_case(fault.retarget_removed_robot_batch

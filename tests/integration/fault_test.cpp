@@ -3,6 +3,7 @@
 // is judged from that recording (sim time, answered_seq, braking), never from sleeps.
 
 #include <signal.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdint>
@@ -238,6 +239,36 @@ TEST_F(Fault, AFollowerFrozenForOneSecondIsBrakedAndRecovers) {
   EXPECT_NEAR(r1[k_brake].t - r1[k_last].t, kCmdTimeout, 0.01 + late + 1e-9) << g.log("world");
   EXPECT_GT(std::abs(r1.back().u), 0.5);  // tracking again
   EXPECT_LT(std::abs(r1.back().x_e) + std::abs(r1.back().y_e), 0.05);
+}
+
+// scripts/kill-survival, the measurement of docs/faults.md's "Killed processes and shared
+// memory": a bad value is refused, named; one run over UDP (follower 2 SIGKILLed) ends with
+// the world finished and the tally printed.
+TEST_F(Fault, KillSurvivalScriptRunsAConvoyAndRefusesBadInput) {
+  const auto dir = test_dir("fault_kill_survival");
+  ProcessGroup g(dir);
+  g.start("bad", {TWR_KILL_SURVIVAL_SCRIPT, "--runs", "0"});
+  ASSERT_TRUE(g.wait_for("bad", 30s)) << g.report();
+  EXPECT_EQ(g.exit_code("bad"), 2) << g.report();
+  EXPECT_NE(g.log("bad").find("--runs must be a whole number from 1 to 10000 (got '0')"),
+            std::string::npos)
+      << g.report();
+  if (geteuid() != 0) {
+    GTEST_SKIP() << skip_note(
+        "scripts/kill-survival runs in scripts/isolated, which needs root (euid " +
+        std::to_string(geteuid()) + ")");
+  }
+  g.start("one", {TWR_KILL_SURVIVAL_SCRIPT, "--runs", "1", "--load", "0", "--transport",
+                  "udp-loopback", "--domain", test_domain(), "--build", TWR_BUILD_DIR});
+  ASSERT_TRUE(g.wait_for("one", 90s)) << g.report();
+  EXPECT_EQ(g.exit_code("one"), 0) << g.report();
+  const std::string out = g.log("one");
+  EXPECT_NE(out.find("run 1 of 1: world finished"), std::string::npos) << out;
+  EXPECT_NE(out.find("transport udp-loopback, 0 busy loops: the world finished 1 of 1 runs, was "
+                     "ended by a signal "
+                     "in 0, exited with an error in 0"),
+            std::string::npos)
+      << out;
 }
 
 TEST_F(Fault, WorldKilledRobotsHoldThenResumeOrStayAsConfigured) {
