@@ -371,14 +371,16 @@ TEST_F(Launcher, ADuringRunGateStopsTheRunEarly) {
 // The summary's errors are to the true reference: a follower frozen for 2 s of sim time
 // (SIGSTOP, then SIGCONT) falls behind while the world brakes it, and an expectation on
 // its max error after convergence fails with the figure (the command-carried error the
-// summary used to report stayed below 5 cm). Synchronised on the world's recording.
+// summary used to report stayed below 5 cm). Synchronised on the world's recording. Over
+// UDP (kUdp): a process stopped while it holds a shared-memory mutex makes Fast DDS 2.9
+// abort the process waiting for it (the monitor did, once in CI).
 TEST_F(Launcher, AFrozenFollowerFailsItsMaxErrorExpectation) {
   const auto dir = test_dir("launch_test_frozen");
   const auto csv = dir / "out" / "world.csv";
   ProcessGroup g(dir / "proc");
   g.start("convoy", {TWR_CONVOY_BIN, "test", "--followers", "1", "--rate", "100", "--duration",
                      "10", "--profile", "circle", "--domain", test_domain(), "--out-dir",
-                     (dir / "out").string(), "--expect", "max_error_m<=0.3"});
+                     (dir / "out").string(), "--expect", "max_error_m<=0.3", kUdp[0], kUdp[1]});
   const std::string follower = "'twr-follower --id 1 .*--domain " + test_domain() + "( |$)'";
   ASSERT_TRUE(wait_for_recorded_time(csv, 6.0, 90s)) << g.report();
   ASSERT_EQ(std::system(("pkill -STOP -f -- " + follower).c_str()), 0) << g.report();
