@@ -100,8 +100,8 @@ Link::Link(int domain, const comm::Transport& transport, Model& model, SampleLog
 void Link::on_batch(const twr::StateBatch& b) {
   record(recorder_, comm::state_batch_topic(), b);
   const std::int64_t t = comm::monotonic_ns();
-  std::vector<std::uint32_t>& roster = batch_roster_;
-  model_.roster_ids(roster);
+  model_.roster_ids(batch_roster_);
+  const std::vector<std::uint32_t>& roster = batch_roster_;
   for (const twr::RobotState& s : b.states()) {
     const std::uint32_t id = s.id();
     // Before the first roster every entry is looked at; after it, only the roster's robots.

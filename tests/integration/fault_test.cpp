@@ -281,9 +281,10 @@ TEST_F(Fault, WorldKilledRobotsHoldThenResumeOrStayAsConfigured) {
   ProcessGroup g(dir);
   // Over UDP (kUdp): a world SIGKILLed inside a shared-memory exchange could take the robots
   // with it.
-  const std::vector<std::string>& udp = kUdp;
-  const std::vector<std::string> world{TWR_SIM_BIN, "--start-timeout", "60", "--scenario", "line", "--followers",
-                                       "2", "--rate", "100", "--line-spacing", "1", "--transport", "udp-loopback"};
+  const std::vector<std::string> world =
+      joined({TWR_SIM_BIN, "--start-timeout", "60", "--scenario", "line", "--followers", "2",
+              "--rate", "100", "--line-spacing", "1"},
+             kUdp);
   const auto first_record = dir / "first.csv";
   std::vector<std::unique_ptr<RobotStatusWatch>> status;  // robots 0, 1, 2
   for (std::uint32_t id = 0; id < 3; ++id) {
@@ -292,10 +293,12 @@ TEST_F(Fault, WorldKilledRobotsHoldThenResumeOrStayAsConfigured) {
   std::vector<std::string> first = world;
   first.insert(first.end(), {"--duration", "60", "--record", first_record.string()});
   g.start("world", with_domain(first));
-  g.start("leader", with_domain({TWR_LEADER_BIN, "--profile", "circle", "--radius", "3", udp[0], udp[1]}));
-  g.start("follower-1", with_domain({TWR_FOLLOWER_BIN, "--id", "1", "--d0", "1", udp[0], udp[1]}));
+  g.start("leader",
+          with_domain(joined({TWR_LEADER_BIN, "--profile", "circle", "--radius", "3"}, kUdp)));
+  g.start("follower-1", with_domain(joined({TWR_FOLLOWER_BIN, "--id", "1", "--d0", "1"}, kUdp)));
   g.start("follower-2",
-          with_domain({TWR_FOLLOWER_BIN, "--id", "2", "--d0", "1", "--on-world-restart", "stay", udp[0], udp[1]}));
+          with_domain(joined(
+              {TWR_FOLLOWER_BIN, "--id", "2", "--d0", "1", "--on-world-restart", "stay"}, kUdp)));
   ASSERT_TRUE(wait_for_recorded_time(first_record, 3.0, 60s)) << g.report();
   g.signal("world", SIGKILL);
   // Each robot's status says it holds (stale input: no state from the world).
