@@ -81,17 +81,22 @@ TEST_F(Monitor, HeadlessJsonMatchesTheWorldsRecording) {
 TEST_F(Monitor, StoppingWhileSamplesArriveNeverCrashes) {
   // --duration ends the monitor while every reader still delivers: the readers must stop
   // before the CSV closes. Eight monitors in turn against one real-time convoy; each exits
-  // 0 with its CSV and JSON complete.
+  // 0 with its CSV and JSON complete. Over UDP (kUdp): a data-sharing reader that joins a
+  // live writer can trip an assertion inside Fast DDS 2.9 (ReaderPool::init_shared_segment,
+  // "next_payload_ == end()"; the seventh monitor aborted so once in CI), and this test
+  // starts eight in turn.
   const auto dir = test_dir("monitor_stop");
   ProcessGroup g(dir);
-  start_convoy(g, {"--scenario", "line", "--followers", "2", "--rate", "200", "--duration", "120"},
-               {"--profile", "circle", "--radius", "3"}, {}, 2);
+  start_convoy_over_udp(
+      g, {"--scenario", "line", "--followers", "2", "--rate", "200", "--duration", "120"},
+      {"--profile", "circle", "--radius", "3"}, {}, 2);
   for (int i = 0; i < 8; ++i) {
     SCOPED_TRACE("monitor run " + std::to_string(i));
     const std::string name = "monitor-" + std::to_string(i);
     const auto csv = dir / (name + ".csv"), json = dir / (name + ".json");
-    g.start(name, with_domain({TWR_MONITOR_BIN, "--headless", "--duration", "1.5", "--csv", csv.string(),
-                               "--json", json.string()}));
+    g.start(name, with_domain(joined({TWR_MONITOR_BIN, "--headless", "--duration", "1.5", "--csv",
+                                      csv.string(), "--json", json.string()},
+                                     kUdp)));
     ASSERT_TRUE(g.wait_for(name, 60s)) << g.report();
     EXPECT_EQ(g.exit_code(name), 0) << g.report();
     EXPECT_NO_THROW(nlohmann::json::parse(read_file(json))) << read_file(json);
