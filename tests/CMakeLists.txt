@@ -6,6 +6,28 @@ file(WRITE ${CMAKE_BINARY_DIR}/CTestCustom.cmake
   "set(CTEST_CUSTOM_PRE_TEST \"\\\"${CMAKE_COMMAND}\\\" -E rm -rf \\\"${TWR_SKIP_NOTES}\\\"\")\n"
   "set(CTEST_CUSTOM_POST_TEST \"\\\"${CMAKE_COMMAND}\\\" -DNOTES=${TWR_SKIP_NOTES} -P \\\"${CMAKE_CURRENT_SOURCE_DIR}/print_skip_notes.cmake\\\"\")\n")
 
+# Namespaces, probed once: install.lockstep_convoy makes a mount namespace of its own and
+# fault.kill_survival_script runs scripts/isolated (a network and a mount namespace). Both
+# need root and a root filesystem whose propagation can be changed, which a chroot whose
+# root is no mount point or a container without CAP_SYS_ADMIN does not give. Where a probe
+# fails, TWR_NO_MOUNT_NS / TWR_NO_ISOLATION hold the reason and those tests skip with it.
+function(twr_probe_namespaces var)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+  set(reason "")
+  if(NOT rc EQUAL 0)
+    string(STRIP "${err} ${rc}" err)
+    string(REGEX REPLACE "[;\n\r\"]+" " " err "${err}")
+    list(JOIN ARGN " " command)
+    set(reason "`${command}` fails: ${err}")
+  endif()
+  set(${var} "${reason}" PARENT_SCOPE)
+endfunction()
+twr_probe_namespaces(TWR_NO_MOUNT_NS unshare --mount --propagation private true)
+twr_probe_namespaces(TWR_NO_ISOLATION ${PROJECT_SOURCE_DIR}/scripts/isolated true)
+if(TWR_NO_MOUNT_NS)
+  message(STATUS "No private mount namespace: install.lockstep_convoy will skip (${TWR_NO_MOUNT_NS})")
+endif()
+
 add_subdirectory(core)
 add_subdirectory(protocol)
 if(NOT TWR_BUILD_DDS)
@@ -34,7 +56,7 @@ add_test(NAME install.lockstep_convoy COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/instal
   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} 157)
 set_tests_properties(install.lockstep_convoy PROPERTIES TIMEOUT 180 LABELS "integration"
   RESOURCE_LOCK dds SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
-  ENVIRONMENT "TWR_SKIP_NOTE=${TWR_SKIP_NOTES}/install.lockstep_convoy.txt")
+  ENVIRONMENT "TWR_SKIP_NOTE=${TWR_SKIP_NOTES}/install.lockstep_convoy.txt;TWR_NO_MOUNT_NS=${TWR_NO_MOUNT_NS}")
 
 # The .deb (cpack -G DEB) and what dpkg-deb -I / -c show of it. Label "package".
 add_test(NAME package.deb COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/deb_test.sh ${PROJECT_BINARY_DIR})

@@ -14,6 +14,8 @@ skip() {
 }
 fail() { echo "FAIL: $*"; exit 1; }
 [ "$(id -u)" -eq 0 ] || skip "hiding the source and build trees needs a mount namespace: root only (uid $(id -u))"
+# Configure's probe (tests/CMakeLists.txt) says where no private mount namespace can be made.
+[ -z "${TWR_NO_MOUNT_NS:-}" ] || skip "hiding the source and build trees needs a mount namespace: $TWR_NO_MOUNT_NS"
 
 work=$(mktemp -d /tmp/twr-install-test.XXXXXX)
 trap 'rm -rf "$work"' EXIT

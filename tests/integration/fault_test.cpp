@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -257,6 +258,10 @@ TEST_F(Fault, KillSurvivalScriptRunsAConvoyAndRefusesBadInput) {
     GTEST_SKIP() << skip_note(
         "scripts/kill-survival runs in scripts/isolated, which needs root (euid " +
         std::to_string(geteuid()) + ")");
+  }
+  // Configure's probe of scripts/isolated (tests/CMakeLists.txt): no namespaces can be made.
+  if (const char* why = std::getenv("TWR_NO_ISOLATION"); why != nullptr && *why != '\0') {
+    GTEST_SKIP() << skip_note(std::string("scripts/kill-survival runs in scripts/isolated: ") + why);
   }
   g.start("one", {TWR_KILL_SURVIVAL_SCRIPT, "--runs", "1", "--load", "0", "--transport",
                   "udp-loopback", "--domain", test_domain(), "--build", TWR_BUILD_DIR});

@@ -88,7 +88,8 @@ TEST(LaunchExamples, EachShowsWhatItsHeaderSays) {
 // --- Reading -------------------------------------------------------------------------
 
 TEST(LaunchFile, FullFileFillsEveryField) {
-  write_temp("points.yaml", "points: [[1, 0], [1, 2]]\n");
+  // The points file the launch file names, by its name alone (relative to the launch file).
+  const fs::path points = write_temp("points.yaml", "points: [[1, 0], [1, 2]]\n");
   const std::string path = write_temp("full.yaml", R"(
 domain: 42
 transport: udp:eth0
@@ -105,7 +106,7 @@ leader:
   profile: waypoints
   speed: 0.8
   radius: -2.5
-  waypoints: launch_points.yaml
+  waypoints: )" + points.filename().string() + R"(
   args: [--start-accel, "0.2"]
   restart: on-failure
 followers:
@@ -139,8 +140,8 @@ force: true
   EXPECT_EQ(c.profile, "waypoints");
   EXPECT_NEAR(c.speed, 0.8, 0.0);
   EXPECT_NEAR(c.radius, -2.5, 0.0);
-  // Relative to the launch file's directory: TempDir()/points.yaml.
-  EXPECT_EQ(fs::path(c.waypoints_file), (fs::path(::testing::TempDir()) / "launch_points.yaml").lexically_normal());
+  // Relative to the launch file's directory, which is the points file's too.
+  EXPECT_EQ(fs::path(c.waypoints_file), points.lexically_normal());
   EXPECT_EQ(c.leader_args, (std::vector<std::string>{"--start-accel", "0.2"}));
   EXPECT_EQ(c.leader_restart, Restart::kOnFailure);
   EXPECT_EQ(c.followers, 2);
