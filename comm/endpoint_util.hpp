@@ -85,6 +85,14 @@ inline std::uint64_t guid_key(const eprosima::fastrtps::rtps::GUID_t& g) {
   return h;
 }
 
+// A participant's GUID prefix hashed to 64 bits (FNV-1a over its 12 bytes): the same for
+// every endpoint of one participant.
+inline std::uint64_t prefix_key(const eprosima::fastrtps::rtps::GuidPrefix_t& p) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (auto b : p.value) h = (h ^ b) * 1099511628211ull;
+  return h;
+}
+
 // Polls `done` every 5 ms until it returns true or `timeout` passes.
 template <class Predicate>
 bool poll_until(Predicate done, std::chrono::milliseconds timeout) {

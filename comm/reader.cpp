@@ -29,7 +29,10 @@ struct ReaderBase::Impl : public fdds::DataReaderListener {
   void on_data_available(fdds::DataReader* r) override {
     fdds::SampleInfo info;
     while (r->take_next_sample(scratch, &info) == ReturnCode::RETCODE_OK) {
-      if (info.valid_data) on_data(scratch, SampleOrigin{guid_key(info.sample_identity.writer_guid())});
+      if (info.valid_data) {
+        const auto& guid = info.sample_identity.writer_guid();
+        on_data(scratch, SampleOrigin{guid_key(guid), prefix_key(guid.guidPrefix)});
+      }
     }
   }
 

@@ -36,6 +36,9 @@ struct ReaderOptions {
 /// sample of one DataWriter and another for a new one (a restarted process).
 struct SampleOrigin {
   std::uint64_t writer = 0;
+  /// The writer's participant: its GUID prefix hashed to 64 bits (FNV-1a), the same for
+  /// every writer of one participant (a robot believes the states of the world's).
+  std::uint64_t participant = 0;
 };
 
 namespace detail {

@@ -44,4 +44,34 @@ std::string status_fault(const twr::TrackerStatus& s, std::uint32_t topic_id) {
   return "";
 }
 
+std::string printable(std::string_view text) {
+  std::string out(text);
+  for (char& c : out) {
+    const auto b = static_cast<unsigned char>(c);
+    if (b < 0x20 || b > 0x7e) c = '?';
+  }
+  return out;
+}
+
+namespace {
+
+template <class BoundedString>
+void clean(BoundedString& s) {
+  const std::string text = s.to_string();
+  const std::string clean_text = printable(text);
+  if (clean_text != text) s = clean_text;
+}
+
+}  // namespace
+
+void make_printable(twr::Roster& r) { clean(r.detail()); }
+
+void make_printable(twr::TrackerStatus& s) {
+  clean(s.controller());
+  clean(s.detail());
+  clean(s.state_drops().last_detail());
+}
+
+void make_printable(twr::WorldStatus& w) { clean(w.cmd_drops().last_detail()); }
+
 }  // namespace twr::guard

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 namespace twr::guard {
 
@@ -19,5 +20,15 @@ std::string roster_fault(const twr::Roster& roster);
 /// "" for a usable status of the robot `topic_id`; else what is wrong: another id, a
 /// target below -1, a non-finite figure (loop, hop, jitter, spacing).
 std::string status_fault(const twr::TrackerStatus& status, std::uint32_t topic_id);
+
+/// `text` with every byte outside printable ASCII (0x20-0x7e) replaced by '?': a received
+/// string printed to a terminal can carry no escape sequence (ESC, CSI, BEL, CR, ...).
+std::string printable(std::string_view text);
+
+/// The sample with each of its strings made printable(), for whatever prints them (the
+/// robots' logs, the monitor's dashboard, alerts and report).
+void make_printable(twr::Roster& roster);
+void make_printable(twr::TrackerStatus& status);
+void make_printable(twr::WorldStatus& status);
 
 }  // namespace twr::guard

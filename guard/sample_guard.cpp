@@ -47,6 +47,8 @@ const char* reason_name(twr::DropReason reason) noexcept {
       return "seq backwards";
     case twr::DROP_FUTURE_STAMP:
       return "future stamp";
+    case twr::DROP_FOREIGN_WRITER:
+      return "foreign writer";
   }
   return "?";
 }
@@ -90,7 +92,7 @@ std::optional<twr::DropReason> fault(const twr::RobotState& s, std::uint32_t id,
   if (s.id() != id) return twr::DROP_WRONG_ID;
   const double wheel = std::abs(s.u()) + std::abs(s.r()) * l.track_width / 2.0;
   const bool known = std::isfinite(l.max_wheel_speed);
-  if (s.sim_time() < 0.0 || std::abs(s.x()) > kMaxPosition || std::abs(s.y()) > kMaxPosition ||
+  if (s.sim_time() < 0.0 || s.sim_time() > kMaxSimTime || std::abs(s.x()) > kMaxPosition || std::abs(s.y()) > kMaxPosition ||
       std::abs(s.u()) > kMaxPlausibleSpeed || std::abs(s.r()) > kMaxPlausibleYawRate ||
       (known && wheel > l.max_wheel_speed * (1.0 + l.margin) + 1e-9)) {
     return twr::DROP_OUT_OF_LIMITS;

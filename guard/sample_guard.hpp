@@ -5,13 +5,16 @@
 //
 // A sample is dropped, and counted per reason (twr::DropReason), when
 //   - a field is NaN or Inf;
-//   - a value is beyond the limits: a state's wheel speeds |u| + |r| b / 2 above the
+//   - a value is beyond the limits: a state's sim_time below 0 or above kMaxSimTime, its
+//     |x| or |y| above kMaxPosition, its wheel speeds |u| + |r| b / 2 above the
 //     world's wheel limit by more than the margin (or, with no limit known, |u| or |r|
 //     beyond what no two-wheeled robot does: kMaxPlausibleSpeed, kMaxPlausibleYawRate);
 //     a command's |u| or |r| beyond those plausibility bounds (the world saturates
 //     commands to its wheel limits itself), or a mode outside the enum;
 //   - its id is not the id of the robot the topic belongs to;
 //   - its seq equals the last accepted one with other content, or is lower;
+//   - (decided by the caller, protocol::WorldSource; counted through count_drop) its writer
+//     is not the world's participant: DROP_FOREIGN_WRITER;
 //   - a stamp is later than now + the tolerance (one host shares CLOCK_MONOTONIC), or
 //     negative (before CLOCK_MONOTONIC's zero: forged; counted as out of limits).
 // A sample equal to the last accepted one is a repeat, not an error: the lockstep world
@@ -32,8 +35,8 @@
 
 namespace twr::guard {
 
-inline constexpr std::size_t kReasons = 6;             ///< values of twr::DropReason
-static_assert(kReasons == static_cast<std::size_t>(twr::DROP_FUTURE_STAMP) + 1,
+inline constexpr std::size_t kReasons = 7;             ///< values of twr::DropReason
+static_assert(kReasons == static_cast<std::size_t>(twr::DROP_FOREIGN_WRITER) + 1,
               "kReasons counts the IDL's DropReason values");
 static_assert(std::tuple_size_v<
                   std::remove_cvref_t<decltype(std::declval<twr::SampleDrops&>().by_reason())>> ==
@@ -42,9 +45,12 @@ static_assert(std::tuple_size_v<
 inline constexpr double kMaxPlausibleSpeed = 100.0;    ///< [m/s]
 inline constexpr double kMaxPlausibleYawRate = 1.0e4;  ///< [rad/s]
 inline constexpr double kMaxPosition = 1.0e6;          ///< |x|, |y| [m]
+/// A state's sim_time above this is out of limits: no run lasts 31 years, and the robot's
+/// rules turn sim_time into an integer count of status ticks [s].
+inline constexpr double kMaxSimTime = 1.0e9;
 
 /// "non-finite", "out of limits", "wrong id", "seq repeated", "seq backwards",
-/// "future stamp"; "?" for a value outside the enum.
+/// "future stamp", "foreign writer"; "?" for a value outside the enum.
 const char* reason_name(twr::DropReason reason) noexcept;
 
 /// What to do with a sample.
@@ -108,6 +114,8 @@ class SampleGuard {
     drops_.add(reason, seq, good_seq);
   }
   const DropCounts& drops() const noexcept { return drops_; }
+  /// The seq of the last accepted sample (0 before any).
+  std::uint64_t last_seq() const noexcept { return last_ ? last_->seq() : 0; }
 
  private:
   std::uint32_t id_;

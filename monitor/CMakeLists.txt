@@ -5,7 +5,7 @@ find_package(Curses REQUIRED)
 
 add_library(twr_monitor dashboard.cpp link.cpp model.cpp report.cpp)
 target_include_directories(twr_monitor PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CURSES_INCLUDE_DIRS})
-target_link_libraries(twr_monitor PUBLIC twr_comm twr_core twr_guard twr_recording PRIVATE ${CURSES_LIBRARIES}
+target_link_libraries(twr_monitor PUBLIC twr_comm twr_core twr_guard twr_protocol twr_recording PRIVATE ${CURSES_LIBRARIES}
                       nlohmann_json::nlohmann_json)
 twr_warnings(twr_monitor)
 

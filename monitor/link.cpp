@@ -79,29 +79,84 @@ Link::Link(int domain, const comm::Transport& transport, Model& model, SampleLog
       state_batch_(state_batch) {
   roster_ = std::make_unique<comm::Reader<twr::Roster>>(participant_, comm::roster_topic(),
                                                         comm::kRosterProfile, comm::ReaderOptions{},
-                                                        [this](const twr::Roster& r) {
+                                                        [this](const twr::Roster& r,
+                                                               const comm::SampleOrigin& from) {
                                                           record(recorder_, comm::roster_topic(), r);
-                                                          epoch_.store(r.epoch());
-                                                          model_.on_roster(r);
+                                                          on_roster(r, from.participant);
                                                         });
   world_ = std::make_unique<comm::Reader<twr::WorldStatus>>(
       participant_, comm::world_status_topic(), comm::kStatusProfile, comm::ReaderOptions{},
-      [this](const twr::WorldStatus& w) {
+      [this](const twr::WorldStatus& w, const comm::SampleOrigin& from) {
         record(recorder_, comm::world_status_topic(), w);
-        model_.on_world(w);
+        {
+          std::lock_guard lock(source_mutex_);
+          if (source_.world() != from.participant) return;  // not the world's
+        }
+        twr::WorldStatus shown = w;  // its text is printed
+        guard::make_printable(shown);
+        model_.on_world(shown);
       });
   if (state_batch_) {
     batch_ = std::make_unique<comm::Reader<twr::StateBatch>>(
         participant_, comm::state_batch_topic(), comm::kStateProfile, comm::ReaderOptions{},
-        [this](const twr::StateBatch& b) { on_batch(b); });
+        [this](const twr::StateBatch& b, const comm::SampleOrigin& from) { on_batch(b, from); });
   }
 }
 
-void Link::on_batch(const twr::StateBatch& b) {
+void Link::apply_roster(const twr::Roster& r) {
+  epoch_.store(r.epoch());
+  twr::Roster shown = r;  // its text is printed
+  guard::make_printable(shown);
+  model_.on_roster(shown);
+}
+
+void Link::on_roster(const twr::Roster& r, std::uint64_t participant) {
+  {
+    std::lock_guard lock(source_mutex_);
+    if (source_.on_roster(participant, comm::monotonic_ns()) ==
+        protocol::WorldSource::Verdict::kForeign) {
+      kept_roster_ = r;  // a restarted world's, or a forger's: believed only once the world is silent
+      return;
+    }
+    kept_roster_.reset();
+  }
+  apply_roster(r);
+}
+
+bool Link::believed(std::uint64_t participant, std::uint32_t id, std::int64_t now_ns) {
+  protocol::WorldSource::Verdict v;
+  {
+    std::lock_guard lock(source_mutex_);
+    v = source_.on_state(participant, now_ns);
+  }
+  if (v == protocol::WorldSource::Verdict::kForeign) {
+    model_.on_dropped(id, "state", twr::DROP_FOREIGN_WRITER, now_ns);
+  }
+  return v == protocol::WorldSource::Verdict::kWorld;
+}
+
+void Link::on_batch(const twr::StateBatch& b, const comm::SampleOrigin& from) {
   record(recorder_, comm::state_batch_topic(), b);
   const std::int64_t t = comm::monotonic_ns();
   model_.roster_ids(batch_roster_);
   const std::vector<std::uint32_t>& roster = batch_roster_;
+  {
+    protocol::WorldSource::Verdict v;
+    {
+      std::lock_guard lock(source_mutex_);
+      v = source_.on_state(from.participant, t);
+    }
+    if (v == protocol::WorldSource::Verdict::kUnknown) return;
+    if (v == protocol::WorldSource::Verdict::kForeign) {
+      // Dropped whole: counted on each robot of the roster that it carries an entry for.
+      for (const twr::RobotState& s : b.states()) {
+        if (std::find(roster.begin(), roster.end(), s.id()) != roster.end()) {
+          model_.on_dropped(s.id(), "state", twr::DROP_FOREIGN_WRITER, t);
+        }
+      }
+      return;
+    }
+  }
   for (const twr::RobotState& s : b.states()) {
     const std::uint32_t id = s.id();
     // Before the first roster every entry is looked at; after it, only the roster's robots.
@@ -143,6 +198,12 @@ void Link::stop() {
 }
 
 void Link::sync() {
+  std::optional<twr::Roster> takeover;  // the world went silent: a restarted world's roster
+  {
+    std::lock_guard lock(source_mutex_);
+    if (source_.tick(comm::monotonic_ns()) && kept_roster_) std::swap(takeover, kept_roster_);
+  }
+  if (takeover) apply_roster(*takeover);
   for (std::uint32_t id : model_.roster_ids()) {
     if (!subscribed_.insert(id).second) continue;
     // Each guard is used by its reader's listener only; created before the reader.
@@ -158,9 +219,10 @@ void Link::sync() {
       states_.push_back(std::make_unique<comm::Reader<twr::RobotState>>(
           participant_, comm::state_topic(id), comm::kStateProfile, comm::ReaderOptions{},
           [this, id, g = state_guards_.back().get(),
-           topic = comm::state_topic(id)](const twr::RobotState& s) {
+           topic = comm::state_topic(id)](const twr::RobotState& s, const comm::SampleOrigin& from) {
             record(recorder_, topic, s);
             const std::int64_t t = comm::monotonic_ns();
+            if (!believed(from.participant, id, t)) return;
             const guard::Verdict v = g->check(s, epoch_.load(), t);
             if (v.kind == guard::Verdict::kDrop) return model_.on_dropped(id, "state", v.reason, t);
             model_.on_state(s, t);
@@ -184,7 +246,9 @@ void Link::sync() {
             return model_.on_dropped(id, "status", s.id() != id ? twr::DROP_WRONG_ID : twr::DROP_OUT_OF_LIMITS,
                                      comm::monotonic_ns());
           }
-          model_.on_status(id, s);
+          twr::TrackerStatus shown = s;  // its text is printed
+          guard::make_printable(shown);
+          model_.on_status(id, shown);
         }));
   }
 }

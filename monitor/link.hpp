@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "comm/participant.hpp"
+#include "protocol/world_source.hpp"
 #include "comm/reader.hpp"
 #include "guard/sample_guard.hpp"
 #include "monitor/model.hpp"
@@ -84,11 +85,23 @@ class Link {
     }
   };
   std::atomic<std::uint64_t> epoch_{0};  // the newest roster's
+  // Whose states, rosters and world status are believed (protocol::WorldSource: the
+  // world's participant), used from every listener thread and sync(), under its mutex;
+  // the newest roster of another participant is kept for a takeover by a restarted world.
+  std::mutex source_mutex_;
+  protocol::WorldSource source_{kTakeoverNs};
+  std::optional<twr::Roster> kept_roster_;
+  static constexpr std::int64_t kTakeoverNs = 500'000'000;  // as a robot's stale_after_s
+  // The verdict on a state or batch of `participant`, counted as a foreign writer's drop
+  // on robot `id` when it is not the world's; false: not to be used.
+  bool believed(std::uint64_t participant, std::uint32_t id, std::int64_t now_ns);
+  void on_roster(const twr::Roster& r, std::uint64_t participant);
+  void apply_roster(const twr::Roster& r);
   std::vector<std::unique_ptr<RunGuard<guard::StateGuard>>> state_guards_;
   std::vector<std::unique_ptr<RunGuard<guard::CommandGuard>>> command_guards_;
   std::unique_ptr<comm::Reader<twr::Roster>> roster_;
   std::unique_ptr<comm::Reader<twr::WorldStatus>> world_;
-  void on_batch(const twr::StateBatch& b);  // the batch reader's listener only
+  void on_batch(const twr::StateBatch& b, const comm::SampleOrigin& from);  // its listener only
   bool state_batch_;
   std::map<std::uint32_t, RunGuard<guard::StateGuard>> batch_guards_;  // on_batch only
   std::vector<std::uint32_t> batch_roster_;  // on_batch only: the roster's ids, capacity kept

@@ -53,7 +53,8 @@ const char* health_name(Health h) {
 // Unsized here, so that a list of another length than the header's (one per reason) fails to
 // compile.
 const char* const kDropKeys[] = {"non_finite",   "out_of_limits", "wrong_id",
-                                 "seq_repeated", "seq_backwards", "future_stamp"};
+                                 "seq_repeated", "seq_backwards", "future_stamp",
+                                 "foreign_writer"};
 static_assert(std::size(kDropKeys) == guard::kReasons);
 
 Model::Model(Thresholds thresholds) : th_(thresholds) {}

@@ -25,7 +25,8 @@ enum class Health { kOk, kStale, kLost, kStopped, kWaiting };
 const char* health_name(Health h);
 
 /// Drops of one reader as JSON-friendly names: "non_finite", "out_of_limits", "wrong_id",
-/// "seq_repeated", "seq_backwards", "future_stamp" (indexed by twr::DropReason).
+/// "seq_repeated", "seq_backwards", "future_stamp", "foreign_writer" (indexed by
+/// twr::DropReason).
 extern const char* const kDropKeys[guard::kReasons];
 
 struct Thresholds {

@@ -111,10 +111,16 @@ Verdict WorldLoop::accept_seq(const Command& c) {
   auto it =
       std::find_if(ws.begin(), ws.end(), [&](const WriterEntry& w) { return w.key == c.writer; });
   if (it == ws.end()) {
-    if (ws.size() == kMaxWriters) {  // bounded: the least recently heard writer goes
-      ws.erase(std::min_element(
-          ws.begin(), ws.end(),
-          [](const WriterEntry& a, const WriterEntry& b) { return a.heard_ns < b.heard_ns; }));
+    if (ws.size() == kMaxWriters) {
+      // Bounded: the least recently heard writer goes, never the robot's own (the one last
+      // used), so that newcomers cannot push it out and take over while it lives.
+      const std::optional<std::uint64_t>& primary = primary_[c.robot];
+      auto victim = ws.end();
+      for (auto w = ws.begin(); w != ws.end(); ++w) {
+        if (primary && w->key == *primary) continue;
+        if (victim == ws.end() || w->heard_ns < victim->heard_ns) victim = w;
+      }
+      ws.erase(victim);
     }
     ws.push_back({c.writer, c.seq, c.received_ns});
     return Verdict::kAnswer;

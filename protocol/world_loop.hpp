@@ -174,7 +174,7 @@ class WorldLoop {
   std::uint64_t late_steps() const noexcept;
   std::uint64_t drops() const noexcept;
 
-  static constexpr std::size_t kMaxWriters = 8;  ///< per robot; the least recently heard goes
+  static constexpr std::size_t kMaxWriters = 8;  ///< per robot; the least recently heard goes, never the robot's own
 
  private:
   struct WriterEntry {

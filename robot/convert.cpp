@@ -1,5 +1,7 @@
 #include "robot/convert.hpp"
 
+#include "guard/message_check.hpp"
+
 #include <type_traits>
 
 namespace twr::robot {
@@ -108,7 +110,7 @@ protocol::RosterIn from_idl(const twr::Roster& r) {
   o.lockstep = r.lockstep();
   o.epoch = r.epoch();
   o.state = static_cast<protocol::RunState>(r.state());
-  o.detail = r.detail();
+  o.detail = guard::printable(r.detail().to_string());  // printed in the robot's log
   return o;
 }
 

@@ -21,9 +21,14 @@ void append(protocol::Actions& a, protocol::Actions b) {
 
 }  // namespace
 
-protocol::Actions RobotNode::handle_batch(const twr::StateBatch& batch, std::int64_t now) {
+protocol::Actions RobotNode::handle_batch(const BatchEvent& e, std::int64_t now) {
   // Not even checked until the world's mode is known (as handle() does for a state).
   if (!loop_.accepts_states()) return {};
+  const twr::StateBatch& batch = e.batch;
+  // A batch of another participant than the world's: dropped whole, counted once.
+  if (world_source_.on_state(e.participant, now) == protocol::WorldSource::Verdict::kUnknown)
+    return {};
+  if (!from_world(e.participant, batch.seq(), own_guard_)) return loop_.on_dropped(now);
   const std::optional<std::uint32_t> target = loop_.target();
   const guard::BatchPick pick = guard::pick_entries(batch, config_.loop.id, target);
   // Each entry as a sample of its own topic: a bad target entry does not stop the own.

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -41,6 +42,12 @@ std::uint64_t draw_claim_key() {
   std::uint64_t key = 0;
   while (key == 0) key = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
   return key;
+}
+
+// How long the world must be silent before another participant's roster is believed: as
+// long as states may stop before the robot holds for want of a world [ns].
+std::int64_t takeover_ns(const protocol::LoopConfig& c) {
+  return std::max<std::int64_t>(1'000'000, static_cast<std::int64_t>(c.stale_after_s * 1e9));
 }
 
 protocol::LoopConfig loop_config(const NodeConfig& c, std::uint64_t key) {
@@ -91,7 +98,8 @@ RobotNode::RobotNode(const NodeConfig& config, ControlFn control, InputFn on_inp
       own_guard_(config.loop.id,
                  state_limits(config.transport, INFINITY, core::kDefaultTrackWidth)),
       target_guard_(config.loop.target.value_or(0),
-                    state_limits(config.transport, INFINITY, core::kDefaultTrackWidth)) {
+                    state_limits(config.transport, INFINITY, core::kDefaultTrackWidth)),
+      world_source_(takeover_ns(config.loop)) {
   next_tick_ns_ = loop_.next_tick_ns(claim_ns_);
   claim_reader_ = std::make_unique<comm::Reader<twr::TrackerStatus>>(
       participant_, comm::status_topic(config.loop.id), comm::kStatusProfile, comm::ReaderOptions{},
@@ -104,24 +112,28 @@ RobotNode::RobotNode(const NodeConfig& config, ControlFn control, InputFn on_inp
   drain();
   roster_reader_ = std::make_unique<comm::Reader<twr::Roster>>(
       participant_, comm::roster_topic(), comm::kRosterProfile, comm::ReaderOptions{},
-      [this](const twr::Roster& r) { post(r, drain_on_listener()); });
+      [this](const twr::Roster& r, const comm::SampleOrigin& from) {
+        post(RosterEvent{r, from.participant}, drain_on_listener());
+      });
   if (config.state_batch) {
     // One reader for every state: the own and the target's entries come in one sample.
     batch_reader_ = std::make_unique<comm::Reader<twr::StateBatch>>(
         participant_, comm::state_batch_topic(), comm::kStateProfile, comm::ReaderOptions{},
-        [this](const twr::StateBatch& b) { post(BatchEvent{copy_batch(b)}, drain_on_listener()); });
+        [this](const twr::StateBatch& b, const comm::SampleOrigin& from) {
+          post(BatchEvent{copy_batch(b), from.participant}, drain_on_listener());
+        });
   } else {
     own_reader_ = std::make_unique<comm::Reader<twr::RobotState>>(
         participant_, comm::state_topic(config.loop.id), comm::kStateProfile, comm::ReaderOptions{},
-        [this](const twr::RobotState& s) {
-          post(StateEvent{true, s}, drain_on_listener());
+        [this](const twr::RobotState& s, const comm::SampleOrigin& from) {
+          post(StateEvent{true, s, from.participant}, drain_on_listener());
         });
   }
   if (config.loop.target && !config.state_batch) {
     target_reader_ = std::make_unique<comm::Reader<twr::RobotState>>(
         participant_, comm::state_topic(*config.loop.target), comm::kStateProfile,
-        comm::ReaderOptions{}, [this](const twr::RobotState& s) {
-          post(StateEvent{false, s}, drain_on_listener());
+        comm::ReaderOptions{}, [this](const twr::RobotState& s, const comm::SampleOrigin& from) {
+          post(StateEvent{false, s, from.participant}, drain_on_listener());
         });
   }
   // The node's own thread last: if creating a reader threw, no joinable thread is left
@@ -215,30 +227,34 @@ protocol::Actions RobotNode::handle(Event& e, std::int64_t now) {
     // state the guard had remembered would come back as a repeat and never be acted on).
     if (!loop_.accepts_states()) return {};
     guard::StateGuard& guard = s->own ? own_guard_ : target_guard_;
+    if (world_source_.on_state(s->participant, now) == protocol::WorldSource::Verdict::kUnknown)
+      return {};  // no roster yet: no world to believe
+    if (!from_world(s->participant, s->state.seq(), guard)) return loop_.on_dropped(now);
     if (guard.check(s->state, now).kind == guard::Verdict::kDrop) return loop_.on_dropped(now);
     return loop_.on_state(s->own, from_idl(s->state), now);
   }
-  if (auto* b = std::get_if<BatchEvent>(&e)) return handle_batch(b->batch, now);
-  if (auto* r = std::get_if<twr::Roster>(&e)) return handle_roster(*r, now);
+  if (auto* b = std::get_if<BatchEvent>(&e)) return handle_batch(*b, now);
+  if (auto* r = std::get_if<RosterEvent>(&e)) return handle_roster(*r, now);
   if (auto* c = std::get_if<ClaimEvent>(&e)) {
     const twr::TrackerStatus& st = c->status;
     if (st.claim_key() == claim_key_) return {};  // this node's own status
     return loop_.on_claim(
         protocol::ClaimIn{st.claim_key(), st.claim_settled(), process_text(st.pid())}, now);
   }
-  if (std::holds_alternative<TickEvent>(e)) return loop_.tick(now);
+  if (std::holds_alternative<TickEvent>(e)) {
+    // The world went silent and another participant's roster was kept: a restarted world.
+    if (world_source_.tick(now) && kept_roster_) {
+      const twr::Roster r = std::move(*kept_roster_);
+      kept_roster_.reset();
+      return apply_roster(r, now);
+    }
+    return loop_.tick(now);
+  }
   if (auto* stop = std::get_if<StopEvent>(&e)) return loop_.on_stop(stop->signal, now);
   return loop_.on_resume(now);
 }
 
-protocol::Actions RobotNode::handle_roster(const twr::Roster& roster, std::int64_t now) {
-  if (const std::string fault = guard::roster_fault(roster); !fault.empty()) {  // dropped, counted
-    if (rosters_dropped_++ == 0) {
-      std::fprintf(stderr, "%s: roster dropped: %s\n", config_.loop.process_name.c_str(),
-                   fault.c_str());
-    }
-    return {};
-  }
+protocol::Actions RobotNode::apply_roster(const twr::Roster& roster, std::int64_t now) {
   // The world's wheel limits bound the states it sends; a new run starts at seq 0.
   const guard::StateLimits limits =
       state_limits(config_.transport, roster.max_wheel_speed(), roster.track_width());
@@ -282,8 +298,8 @@ void RobotNode::retarget(std::uint32_t target) {
   if (config_.state_batch) return;  // the new target's entry is in the same batch
   auto reader = std::make_unique<comm::Reader<twr::RobotState>>(
       participant_, comm::state_topic(target), comm::kStateProfile, comm::ReaderOptions{},
-      [this](const twr::RobotState& s) {
-        post(StateEvent{false, s}, drain_on_listener());
+      [this](const twr::RobotState& s, const comm::SampleOrigin& from) {
+        post(StateEvent{false, s, from.participant}, drain_on_listener());
       });
   {
     std::lock_guard lock(mutex_);

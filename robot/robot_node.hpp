@@ -32,6 +32,7 @@
 #include "core/latency.hpp"
 #include "guard/sample_guard.hpp"
 #include "protocol/robot_loop.hpp"
+#include "protocol/world_source.hpp"
 
 namespace twr::robot {
 
@@ -113,9 +114,15 @@ class RobotNode {
   struct StateEvent {
     bool own;
     twr::RobotState state;
+    std::uint64_t participant;  // the writer's (comm::SampleOrigin)
   };
   struct BatchEvent {  // NodeConfig::state_batch
     twr::StateBatch batch;
+    std::uint64_t participant;
+  };
+  struct RosterEvent {
+    twr::Roster roster;
+    std::uint64_t participant;
   };
   struct ClaimEvent {
     twr::TrackerStatus status;
@@ -125,7 +132,7 @@ class RobotNode {
     int signal;
   };
   struct ResumeEvent {};
-  using Event = std::variant<StateEvent, BatchEvent, twr::Roster, ClaimEvent, TickEvent, StopEvent,
+  using Event = std::variant<StateEvent, BatchEvent, RosterEvent, ClaimEvent, TickEvent, StopEvent,
                              ResumeEvent>;
 
   // `b` in the storage of a batch already handled (spare_batches_), if there is one.
@@ -134,8 +141,12 @@ class RobotNode {
   void post(Event e, bool here);
   void drain();
   protocol::Actions handle(Event& e, std::int64_t now);
-  protocol::Actions handle_roster(const twr::Roster& roster, std::int64_t now);
-  protocol::Actions handle_batch(const twr::StateBatch& batch, std::int64_t now);  // node_batch.cpp
+  protocol::Actions handle_roster(const RosterEvent& r, std::int64_t now);
+  protocol::Actions apply_roster(const twr::Roster& roster, std::int64_t now);
+  protocol::Actions handle_batch(const BatchEvent& b, std::int64_t now);  // node_batch.cpp
+  // A state or batch of `participant`: false when it is not the world's (counted in `guard`
+  // as DROP_FOREIGN_WRITER with its seq, reported once per foreign participant).
+  bool from_world(std::uint64_t participant, std::uint64_t seq, guard::StateGuard& guard);
   void perform(const protocol::Actions& a);
   void write_status(const protocol::Status& s);  // node_status.cpp
   void worker_loop();
@@ -157,6 +168,11 @@ class RobotNode {
   // Touched only by the thread that drains the queue.
   protocol::RobotLoop loop_;
   guard::StateGuard own_guard_, target_guard_;  // sample checks of the own and the target's topic
+  // Whose states and rosters are believed (the world's participant), and the newest roster
+  // of another participant, kept for a takeover by a restarted world.
+  protocol::WorldSource world_source_;
+  std::optional<twr::Roster> kept_roster_;
+  std::uint64_t foreign_reported_ = 0;  // the last foreign participant named in the log
   std::uint64_t roster_epoch_ = 0;
   std::uint64_t rosters_dropped_ = 0;                                 // by guard::roster_fault
   std::optional<std::pair<std::uint64_t, std::int64_t>> last_stamp_;  // command seq, its stamp

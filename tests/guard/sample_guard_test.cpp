@@ -90,6 +90,35 @@ TEST(StateGuard, DropsEachBadKindAndCountsItsReason) {
   EXPECT_EQ(g.check(state(3, 11), kNow).kind, Verdict::kNew);
 }
 
+TEST(StateGuard, ASimTimeBeyondAnyRunIsOutOfLimits) {
+  // A huge sim_time would reach a double -> int64 conversion in the robot's status rule
+  // (undefined behaviour beyond 2^63 / 10 Hz): the guard drops it. 10^9 s (31 years) is
+  // accepted, just above is not.
+  StateGuard g(3);
+  twr::RobotState s = state(3, 1);
+  s.sim_time(kMaxSimTime);
+  EXPECT_EQ(g.check(s, kNow).kind, Verdict::kNew);
+  for (const double t : {std::nextafter(kMaxSimTime, INFINITY), 1.0e19, 1.0e300,
+                         std::numeric_limits<double>::max()}) {
+    s.seq(s.seq() + 1);
+    s.sim_time(t);
+    const Verdict v = g.check(s, kNow);
+    EXPECT_EQ(v.kind, Verdict::kDrop) << t;
+    EXPECT_EQ(v.reason, twr::DROP_OUT_OF_LIMITS) << t;
+  }
+}
+
+TEST(StateGuard, AForeignWriterDropIsCountedAndNamed) {
+  StateGuard g(1);
+  ASSERT_EQ(g.check(state(1, 7), kNow).kind, Verdict::kNew);
+  g.count_drop(twr::DROP_FOREIGN_WRITER, 1ull << 62, g.last_seq());
+  EXPECT_EQ(g.drops().by_reason[twr::DROP_FOREIGN_WRITER], 1u);
+  twr::SampleDrops out;
+  to_idl(g.drops(), "twr/1/state", out);
+  EXPECT_EQ(out.last_detail(), "twr/1/state: foreign writer, seq 4611686018427387904 (last good 7)");
+  EXPECT_EQ(g.check(state(1, 8), kNow).kind, Verdict::kNew);  // the counter did not move
+}
+
 TEST(StateGuard, WithinTheMarginAndWithoutALimitIsAccepted) {
   StateGuard limited(1, {1.5, 0.3, 0.05, true, 50'000'000});
   twr::RobotState s = state(1, 0);
@@ -242,6 +271,35 @@ TEST(StatusCheck, AcceptsAStatusAndNamesWhatIsWrong) {
   twr::TrackerStatus target = s;
   target.target(-9);
   EXPECT_NE(status_fault(target, 2).find("target"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace twr::guard
+
+namespace twr::guard {
+namespace {
+
+TEST(Printable, ReceivedTextCarriesNoTerminalControl) {
+  // ESC [ 2 J clears a terminal, BEL rings, CR rewrites the line, 0x9b is an 8-bit CSI,
+  // 0xc3 0xa9 a UTF-8 letter: each byte outside 0x20-0x7e becomes '?'.
+  EXPECT_EQ(printable("run \x1b[2J\x07" "done\r\n\x9b" "31m\xc3\xa9"), "run ?[2J?done???31m??");
+  EXPECT_EQ(printable("world stopped by SIGINT"), "world stopped by SIGINT");
+  twr::Roster r;
+  r.detail("\x1b]0;owned\x07");  // an OSC that would set the terminal's title
+  make_printable(r);
+  EXPECT_EQ(r.detail().to_string(), "?]0;owned?");
+  twr::TrackerStatus s;
+  s.controller("2c\x1b[1m");
+  s.detail("waiting\x1b[A");
+  s.state_drops().last_detail("twr/1/state\x1b[K");
+  make_printable(s);
+  EXPECT_EQ(s.controller().to_string(), "2c?[1m");
+  EXPECT_EQ(s.detail().to_string(), "waiting?[A");
+  EXPECT_EQ(s.state_drops().last_detail().to_string(), "twr/1/state?[K");
+  twr::WorldStatus w;
+  w.cmd_drops().last_detail("\x1b" "c");
+  make_printable(w);
+  EXPECT_EQ(w.cmd_drops().last_detail().to_string(), "?c");
 }
 
 }  // namespace

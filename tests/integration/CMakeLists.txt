@@ -224,6 +224,11 @@ twr_integration_test_case(fault.cyclone_cmd_writer_locks_nothing
   WorldRules.ACycloneDdsWriterOnARobotsCommandsLocksNothingOnceItStops 184 120 realtime)
 set_tests_properties(fault.cyclone_cmd_writer_locks_nothing PROPERTIES
   SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+# Forged states of robot 0 by the same foreign peer, seq 2^62 + k: domain 188.
+twr_integration_test_case(fault.cyclone_state_forger_locks_nothing
+  WorldRules.ACycloneDdsForgerOfTheLeadersStatesLocksNoRobotOut 188 120 realtime)
+set_tests_properties(fault.cyclone_state_forger_locks_nothing PROPERTIES
+  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 # Bad input: domains 170-173.
 twr_integration_test_case(bad_input.samples
   BadInput.CraftedSamplesAreDroppedCountedAndMoveNoRobot 170 120)
@@ -245,6 +250,10 @@ set_tests_properties(secure.pki PROPERTIES FIXTURES_SETUP twr_pki TIMEOUT 60 LAB
 add_test(NAME secure.bundles COMMAND twr_integration_test
   --gtest_filter=SecureBundles.EachBundleHoldsExactlyItsOwnCredentialsWithPrivateKeys)
 set_tests_properties(secure.bundles PROPERTIES FIXTURES_REQUIRED twr_pki TIMEOUT 30 LABELS "integration")
+add_test(NAME secure.governance_origin_auth COMMAND twr_integration_test
+  --gtest_filter=SecureBundles.TheRosterAndTheStatusesAreOriginAuthenticated)
+set_tests_properties(secure.governance_origin_auth PROPERTIES FIXTURES_REQUIRED twr_pki TIMEOUT 30
+  LABELS "integration")
 twr_integration_test_case(secure.launched_convoy_converges
   Secure.LaunchedConvoyRunsAndConverges 150 120)
 twr_integration_test_case(secure.no_credentials

@@ -80,7 +80,9 @@ TEST_F(BadInput, CraftedSamplesAreDroppedCountedAndMoveNoRobot) {
   // nothing disturbs it, and an injector writing bad states and commands on robot 1's
   // topics at every 150th step from 500 to 5000;
   // then the recording still equals the offline run (no robot moved on a bad sample),
-  // and the follower's status and the world's status count each one by reason.
+  // the world's status counts each bad command by reason, and the follower's status each
+  // bad state as a foreign writer's (the injector's participant is not the world's: its
+  // states are dropped before the content checks; guard tests judge those per reason).
   const auto dir = test_dir("bad_samples");
   ASSERT_NO_FATAL_FAILURE(write_offline_paper(dir));
   ProcessGroup g(dir);
@@ -112,7 +114,10 @@ TEST_F(BadInput, CraftedSamplesAreDroppedCountedAndMoveNoRobot) {
     if (r["id"] != 1) continue;
     SCOPED_TRACE("states at follower 1");
     ASSERT_TRUE(r.contains("state_drops")) << r.dump(2);
-    expect_counted(r["state_drops"], sent.states);
+    int states_sent = 0;
+    for (int n : sent.states) states_sent += n;
+    EXPECT_EQ(r["state_drops"]["total"], states_sent) << r["state_drops"].dump();
+    EXPECT_EQ(r["state_drops"]["foreign_writer"], states_sent) << r["state_drops"].dump();
     EXPECT_EQ(r["cmd_drops"], j["world"]["cmd_drops"]["total"]);
   }
   EXPECT_NE(g.log("world").find("commands dropped by the sample checks"), std::string::npos)
@@ -124,8 +129,8 @@ TEST_F(BadInput, ForgedBatchEntriesAreDroppedCountedAndMoveNoRobot) {
   // batches on twr/world/states at every 150th step from 500 to 5000 (robot 1's entry
   // with a NaN, under another id, beside an entry of a robot not in the roster, with a
   // seq other than its batch's); then the recording still equals the offline run, the
-  // follower counts each forged entry it would have used by reason, and the monitor shows
-  // only the roster's robots.
+  // follower drops each forged batch whole as a foreign writer's, the monitor drops the
+  // bad entries by reason and shows only the roster's robots.
   const auto dir = test_dir("bad_batches");
   ASSERT_NO_FATAL_FAILURE(write_offline_paper(dir));
   ProcessGroup g(dir);
@@ -160,13 +165,13 @@ TEST_F(BadInput, ForgedBatchEntriesAreDroppedCountedAndMoveNoRobot) {
     if (r["id"] != 1) continue;
     ASSERT_TRUE(r.contains("state_drops")) << r.dump(2);
     const nlohmann::json& d = r["state_drops"];
-    // Exact per reason; a forged copy of step k that meets a robot already at k + 1 is
-    // also a seq going back (its own or its target's entry), so those are not judged.
-    EXPECT_EQ(d["non_finite"], sent.states[twr::DROP_NON_FINITE]) << d.dump();
-    EXPECT_EQ(d["out_of_limits"], sent.states[twr::DROP_OUT_OF_LIMITS]) << d.dump();
-    EXPECT_EQ(d["wrong_id"], sent.states[twr::DROP_WRONG_ID]) << d.dump();
-    EXPECT_EQ(d["future_stamp"], 0) << d.dump();
-    EXPECT_EQ(d["last"].get<std::string>().rfind("twr/world/states: ", 0), 0u) << d.dump();
+    // Every forged batch, whatever it holds, once.
+    const int batches = sent.states[twr::DROP_NON_FINITE] + sent.states[twr::DROP_OUT_OF_LIMITS] +
+                        sent.states[twr::DROP_WRONG_ID] + std::stoi(log.substr(extra_at + 8));
+    EXPECT_EQ(d["foreign_writer"], batches) << d.dump();
+    EXPECT_EQ(d["total"], batches) << d.dump();
+    EXPECT_EQ(d["last"].get<std::string>().rfind("twr/world/states: foreign writer", 0), 0u)
+        << d.dump();
     // The monitor drops robot 1's NaN and disagreeing entries too.
     EXPECT_GE(r["bad_samples"].get<int>(),
               sent.states[twr::DROP_NON_FINITE] + sent.states[twr::DROP_OUT_OF_LIMITS]);

@@ -12,7 +12,9 @@
 // the next step (state_seq k + 1) so that the world would apply it if it took it. It
 // also reads every state topic of the roster, so a world started with --monitors waits
 // for it. Exits when the roster says the run ended; prints "state|command <reason> <n>" per
-// twr::DropReason value.
+// twr::DropReason value of a sample's content. Its participant is not the world's, so a
+// robot drops every state it writes as a foreign writer's, whatever the content; the world
+// judges its commands per writer, by content and seq.
 //
 // With --batch (twr-sim --state-batch) it reads twr/world/states instead and writes
 // forged batches there, copied from the newest genuine batch k once the robot has
@@ -48,6 +50,9 @@ namespace {
 
 constexpr std::int64_t kAhead = 10'000'000'000;  // future stamps [ns]
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// The faults of a sample's content, cycled through (DROP_FOREIGN_WRITER is not one: a robot
+// drops every state of the injector's participant as foreign, whatever its content).
+constexpr std::size_t kKinds = static_cast<std::size_t>(twr::DROP_FUTURE_STAMP) + 1;
 
 twr::RobotState bad_state(twr::RobotState s, twr::DropReason kind, std::uint32_t other_id) {
   switch (kind) {
@@ -71,6 +76,8 @@ twr::RobotState bad_state(twr::RobotState s, twr::DropReason kind, std::uint32_t
     case twr::DROP_FUTURE_STAMP:
       s.seq(s.seq() + 1);
       s.stamp_ns(twr::comm::monotonic_ns() + kAhead);
+      break;
+    case twr::DROP_FOREIGN_WRITER:  // not a content fault: every sample of the injector is one
       break;
   }
   return s;
@@ -101,6 +108,8 @@ twr::VelocityCommand bad_command(twr::VelocityCommand c, twr::DropReason kind,
       break;
     case twr::DROP_FUTURE_STAMP:
       c.stamp_ns(twr::comm::monotonic_ns() + kAhead);
+      break;
+    case twr::DROP_FOREIGN_WRITER:
       break;
   }
   return c;
@@ -225,7 +234,7 @@ int main(int argc, char** argv) {
   twr::guard::CommandGuard cmd_filter(robot);
   std::optional<twr::RobotState> state;
   std::optional<twr::VelocityCommand> cmd;
-  std::array<int, twr::guard::kReasons> states_sent{}, cmds_sent{};
+  std::array<int, kKinds> states_sent{}, cmds_sent{};
   std::uint64_t next = from;
   std::size_t kind = 0;
   const std::int64_t end = twr::comm::monotonic_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
@@ -257,7 +266,7 @@ int main(int argc, char** argv) {
       state_out.write(bad_state(*state, static_cast<twr::DropReason>(kind), robot + 7));
       ++states_sent[kind];
       pending = {*cmd, kind};
-      kind = (kind + 1) % twr::guard::kReasons;
+      kind = (kind + 1) % kKinds;
       next = state->seq() + every;
     }
     // The bad command only once the world has stepped past the genuine one it copies:
@@ -270,7 +279,7 @@ int main(int argc, char** argv) {
     }
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
-  for (std::size_t i = 0; i < twr::guard::kReasons; ++i) {
+  for (std::size_t i = 0; i < kKinds; ++i) {
     std::printf("state %zu %d\ncommand %zu %d\n", i, states_sent[i], i, cmds_sent[i]);
   }
   return finished ? 0 : 1;

@@ -305,6 +305,33 @@ TEST_F(Secure, AFollowersIdentityCannotReadAnotherRobotsCommands) {
       << g.log("world-reads");
 }
 
+// The governance: besides states and commands, the roster (RUN_ABORTED in one sample stops
+// every robot) and the statuses (a robot's, the world's) carry a MAC per receiver, so a
+// reader holding a topic's key (the monitor reads them all) cannot forge them; every other
+// topic is encrypted and authenticated with the common key.
+TEST(SecureBundles, TheRosterAndTheStatusesAreOriginAuthenticated) {
+  const std::string g =
+      read_file(std::filesystem::path(TWR_TEST_PKI) / "bundles" / "world" / "governance.p7s");
+  const auto rule_of = [&](const std::string& expression) {
+    const auto at = g.find("<topic_expression>" + expression + "</topic_expression>");
+    if (at == std::string::npos) return std::string();
+    const auto end = g.find("</topic_rule>", at);
+    return g.substr(at, end - at);
+  };
+  for (const char* expression : {"twr/*/cmd", "twr/*/state", "twr/roster", "twr/*/status"}) {
+    SCOPED_TRACE(expression);
+    const std::string rule = rule_of(expression);
+    ASSERT_FALSE(rule.empty()) << "no rule for " << expression << " in\n" << g;
+    EXPECT_NE(rule.find("<metadata_protection_kind>ENCRYPT_WITH_ORIGIN_AUTHENTICATION<"),
+              std::string::npos)
+        << rule;
+    EXPECT_NE(rule.find("<data_protection_kind>ENCRYPT<"), std::string::npos) << rule;
+    // Before the catch-all: the first rule that matches a topic applies.
+    EXPECT_LT(g.find("<topic_expression>" + std::string(expression) + "<"),
+              g.find("<topic_expression>*</topic_expression>"));
+  }
+}
+
 // Write access control: the monitor's identity may write no topic at all (commands,
 // states, statuses, the roster, the world's status), while the identities that own them
 // may.
@@ -320,6 +347,19 @@ TEST_F(Secure, TheMonitorsIdentityCannotWriteAnything) {
     SCOPED_TRACE(kind);
     const std::string name = "monitor-writes-" + kind;
     g.start(name, intruder(1, 0.3, secure({"--kind", kind, "--identity", "monitor"})));
+    ASSERT_TRUE(g.wait_all(30s)) << g.report();
+    EXPECT_EQ(g.exit_code(name), 1) << g.report();
+    EXPECT_NE(g.log(name).find("create_datawriter failed for topic '" + topic + "'"),
+              std::string::npos)
+        << g.log(name);
+  }
+  // Nor may a follower's identity write the roster (a one-sample stop for every robot) or
+  // the world's status.
+  for (const auto& [kind, topic] : std::vector<std::pair<std::string, std::string>>{
+           {"roster", "twr/roster"}, {"world", "twr/world/status"}}) {
+    SCOPED_TRACE(kind);
+    const std::string name = "follower-2-writes-" + kind;
+    g.start(name, intruder(1, 0.3, secure({"--kind", kind, "--identity", "follower-2"})));
     ASSERT_TRUE(g.wait_all(30s)) << g.report();
     EXPECT_EQ(g.exit_code(name), 1) << g.report();
     EXPECT_NE(g.log(name).find("create_datawriter failed for topic '" + topic + "'"),

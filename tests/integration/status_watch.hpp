@@ -89,10 +89,11 @@ class WorldStatusWatch : public TopicWatch<twr::WorldStatus> {
   }
   /// "total 12 (non-finite 0, out of limits 12, ...), last: <detail>", for messages.
   static std::string drops_text(const twr::SampleDrops& d) {
-    static const char* const kNames[6] = {"non-finite",   "out of limits", "wrong id",
-                                          "seq repeated", "seq backwards", "future stamp"};
+    static const char* const kNames[7] = {"non-finite",   "out of limits", "wrong id",
+                                          "seq repeated", "seq backwards", "future stamp",
+                                          "foreign writer"};
     std::string out = "total " + std::to_string(d.total()) + " (";
-    for (std::size_t i = 0; i < 6; ++i) {
+    for (std::size_t i = 0; i < 7; ++i) {
       out += (i ? ", " : "") + std::string(kNames[i]) + " " + std::to_string(d.by_reason()[i]);
     }
     return out + ")" + (d.total() ? ", last: " + std::string(d.last_detail()) : std::string());

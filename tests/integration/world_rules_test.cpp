@@ -249,6 +249,90 @@ TEST_F(WorldRules, ACycloneDdsWriterOnARobotsCommandsLocksNothingOnceItStops) {
 #endif
 }
 
+TEST_F(WorldRules, ACycloneDdsForgerOfTheLeadersStatesLocksNoRobotOut) {
+#ifndef TWR_CYCLONE_CMD_WRITER_BIN
+  GTEST_SKIP() << skip_note(
+      "Cyclone DDS (cyclonedds-dev, cyclonedds-tools: its library and idlc) was not found when "
+      "this build was configured: no twr_cyclone_cmd_writer; scripts/install-deps installs it");
+#else
+  // A real-time circle run at 100 Hz over UDP on 127.0.0.1, leader and 2 followers. From
+  // sim t = 4 s a Cyclone DDS participant writes well-formed states of robot 0 on
+  // twr/0/state for 1 s, the k-th with seq 2^62 + k, once the leader's and follower 1's
+  // readers have matched it. Both robots must drop every one as a foreign writer's
+  // (counted in their status), never brake after it has gone (a robot that had taken seq
+  // 2^62 as its last would drop every genuine state after it and brake for good), and
+  // follower 1 must converge again.
+  const auto dir = test_dir("world_rules_cyclone_states");
+  const auto record = dir / "world.csv";
+  ProcessGroup g(dir);
+  RobotStatusWatch leader_status(0, comm::Transport::udp_loopback());
+  RobotStatusWatch follower_status(1, comm::Transport::udp_loopback());
+  start_convoy_over_udp(g,
+                        {"--scenario", "line", "--followers", "2", "--rate", "100", "--duration",
+                         "12", "--line-spacing", "1", "--record", record.string()},
+                        {"--profile", "circle", "--radius", "3"}, {"--controller", "2c", "--d0", "1"},
+                        2);
+  ASSERT_TRUE(wait_for_recorded_time(record, 4.0, 60s)) << g.report();
+  g.start("cyclone", with_domain({TWR_CYCLONE_CMD_WRITER_BIN, "--topic", "state", "--id", "0",
+                                  "--duration", "1", "--readers", "2", "--forge-from",
+                                  "4611686018427387904"}));
+  ASSERT_TRUE(wait_for_log(g, "cyclone", "matched 2 readers on twr/0/state", 40s)) << g.report();
+  const double t_start = recorded_sim_time(record);
+  ASSERT_TRUE(g.wait_for("cyclone", 30s)) << g.report();
+  const double t_end = recorded_sim_time(record);
+  ASSERT_TRUE(g.wait_all(60s)) << g.report();
+  for (const char* name : {"world", "leader", "follower-1", "follower-2", "cyclone"}) {
+    EXPECT_EQ(g.exit_code(name), 0) << name << "\n" << g.report();
+  }
+  const std::string written_line = line_with(g.log("cyclone"), "states written");
+  ASSERT_FALSE(written_line.empty()) << g.report();
+  const long long written =
+      std::atoll(written_line.c_str() + written_line.find("done, ") + std::strlen("done, "));
+
+  // Judged on the world's sim-time recording: from the forger's end plus the robots'
+  // timeouts (0.5 s stale states, 0.5 s stale commands at the world) no robot brakes.
+  const Record rec = parse_record(read_file(record));
+  for (int id : {0, 1, 2}) {
+    const auto& r = rec.robots.at(id);
+    ASSERT_LT(t_end + 2.0, r.back().t) << "the forger stopped too late to judge";
+    std::size_t braked_after = 0;
+    double first = -1.0;
+    for (const Sample& s : r) {
+      if (s.t > t_end + 1.0 && s.braking && braked_after++ == 0) first = s.t;
+    }
+    EXPECT_EQ(braked_after, 0u) << "robot " << id << " braked from sim t = " << first
+                                << " (the forger gone at " << t_end << ")";
+    EXPECT_GT(std::abs(r.back().u), 0.5) << "robot " << id << " stands at the end";
+  }
+  const auto& r1 = rec.robots.at(1);
+  EXPECT_LT(std::hypot(r1.back().x_e, r1.back().y_e), 0.01) << "follower 1 did not converge";
+
+  // Each robot counted the forged states it received as a foreign writer's, nothing else.
+  const auto has_foreign = [](const twr::TrackerStatus& st) {
+    return st.state_drops().by_reason()[twr::DROP_FOREIGN_WRITER] > 0;
+  };
+  for (RobotStatusWatch* w : {&leader_status, &follower_status}) {
+    const auto st = w->wait_for(has_foreign, 10s);
+    ASSERT_TRUE(st) << "no status counts a foreign writer's state";
+    const auto& d = st->state_drops();
+    const auto foreign = static_cast<long long>(d.by_reason()[twr::DROP_FOREIGN_WRITER]);
+    EXPECT_LE(foreign, written);
+    EXPECT_EQ(static_cast<long long>(d.total()), foreign) << WorldStatusWatch::drops_text(d);
+    const std::string detail(d.last_detail());
+    const auto seq_at = detail.find("twr/0/state: foreign writer, seq ");
+    ASSERT_NE(seq_at, std::string::npos) << detail;
+    EXPECT_GE(std::stoull(detail.substr(seq_at + std::strlen("twr/0/state: foreign writer, seq "))),
+              1ull << 62)
+        << detail;
+    std::printf("robot %u: %lld of %lld forged states dropped as a foreign writer's (%s)\n",
+                st->id(), foreign, written, std::string(d.last_detail()).c_str());
+  }
+  EXPECT_NE(g.log("leader").find("not the world's"), std::string::npos) << g.log("leader");
+  std::printf("forger matched at sim t = %.2f s, gone at %.2f s, %lld states written\n", t_start,
+              t_end, written);
+#endif
+}
+
 TEST_F(WorldRules, LockstepFollowerKilledAndRestartedFinishes) {
   // Lockstep, leader + 2 followers over UDP. Follower 1 is SIGKILLed once the recording
   // passes sim t = 2 s and started again: the world, stalled at its step, hears the new

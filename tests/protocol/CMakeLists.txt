@@ -3,6 +3,7 @@
 set(TWR_PROTOCOL_TESTS
   robot_loop_test.cpp
   world_loop_test.cpp
+  world_source_test.cpp
 )
 add_executable(twr_protocol_test ${TWR_PROTOCOL_TESTS})
 target_link_libraries(twr_protocol_test PRIVATE twr_protocol GTest::gtest_main)

@@ -184,6 +184,27 @@ TEST(WorldLoop, AnotherWritersCommandsAreNotUsedWhileTheRobotsOwnLives) {
   EXPECT_EQ(loop.robot(0).drops_seq, 2u);
 }
 
+TEST(WorldLoop, NewWritersNeverEvictTheRobotsOwn) {
+  // The table holds kMaxWriters (8) writers per robot. A forger sends one command from
+  // each of 8 new writers between two of the robot's own: none of them evicts the robot's
+  // writer, so none is used while it lives, and the robot's next command moves it.
+  WorldLoop loop(realtime_config(1));
+  loop.start(0);
+  loop.on_command(cmd(0, 1, 10, 0, kMs, Mode::kTrack, 1.0, 0.0));
+  ASSERT_EQ(loop.verdict(), Verdict::kAnswer);
+  for (std::uint64_t w = 0; w < 8; ++w) {
+    loop.on_command(cmd(0, 200 + w, 11 + w, 0, (2 + w) * kMs, Mode::kTrack, 3.0, 0.0));
+    EXPECT_TRUE(loop.verdict() == Verdict::kIgnored || loop.verdict() == Verdict::kDropped)
+        << "forged writer " << 200 + w << " was used";
+  }
+  loop.tick(10 * kMs);
+  EXPECT_EQ(loop.plan()[0].velocity.u, 1.0);
+  loop.on_command(cmd(0, 1, 11, 0, 11 * kMs, Mode::kTrack, 1.5, 0.0));
+  EXPECT_TRUE(loop.verdict() == Verdict::kAnswer || loop.verdict() == Verdict::kKept);
+  loop.tick(20 * kMs);
+  EXPECT_EQ(loop.plan()[0].velocity.u, 1.5);
+}
+
 TEST(WorldLoop, ForgedFutureStateSeqIsDroppedAndLocksNothing) {
   // A foreign writer on robot 0's topic sends seq and state_seq 1,000,000 + k: no answer
   // (the world has not published those states), counted. After it stops, the genuine

@@ -8,6 +8,9 @@
 // command for robot --id at --rate for --duration seconds, as twr_test_cmd_writer does:
 // --forge-from N makes the k-th command carry seq and state_seq N + k, else seq is k and
 // state_seq is --state-seq. Stamps are CLOCK_MONOTONIC, mode TRACK.
+// With --topic state it writes robot --id's states on twr/<id>/state instead, as a forger
+// beside the world: well-formed (standing at the origin, sim_time --sim-time), the k-th
+// with seq N + k (--forge-from, else k).
 // Exit codes: 0 wrote for the whole duration; 1 a DDS call failed or no reader matched
 // within --match-timeout; 2 a bad flag.
 #include <time.h>
@@ -71,7 +74,8 @@ int main(int argc, char** argv) {
   double duration = 5.0, rate = 100.0, match_timeout = 30.0;
   std::uint64_t state_seq = 0;
   std::optional<std::uint64_t> forge_from;
-  double u = 1.0, r = 2.0;
+  double u = 1.0, r = 2.0, sim_time = 5.0;
+  std::string kind = "cmd";
   app.add_option("--domain", domain, "DDS domain id")->required()->check(CLI::Range(0, 232));
   app.add_option("--id", id, "robot whose commands to write")->required();
   app.add_option("--duration", duration, "write for this long once matched [s]")
@@ -80,7 +84,7 @@ int main(int argc, char** argv) {
   app.add_option("--rate", rate, "commands per second [Hz]")
       ->check(CLI::Range(0.1, 1000.0))
       ->capture_default_str();
-  app.add_option("--readers", readers, "readers of twr/<id>/cmd to wait for before writing")
+  app.add_option("--readers", readers, "readers of the topic to wait for before writing")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   app.add_option("--match-timeout", match_timeout, "give up (exit 1) when not matched by then [s]")
@@ -90,6 +94,12 @@ int main(int argc, char** argv) {
   app.add_option("--forge-from", forge_from,
                  "the k-th command carries seq and state_seq N + k (a writer far ahead of the "
                  "robot's)");
+  app.add_option("--topic", kind, "what to write: cmd (twr/<id>/cmd) or state (twr/<id>/state)")
+      ->check(CLI::IsMember({"cmd", "state"}))
+      ->capture_default_str();
+  app.add_option("--sim-time", sim_time, "--topic state: the states' sim_time [s]")
+      ->check(CLI::Range(0.0, 1.0e6))
+      ->capture_default_str();
   app.add_option("--u", u, "forward speed [m/s]")->capture_default_str();
   app.add_option("--r", r, "yaw rate [rad/s]")->capture_default_str();
   try {
@@ -101,17 +111,19 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "twr_cyclone_cmd_writer: error: --u %g --r %g: must be finite\n", u, r);
     return twr::cli::kExitConfig;
   }
-  const std::string topic_name = "twr/" + std::to_string(id) + "/cmd";
+  const bool states = kind == "state";
+  const std::string topic_name = "twr/" + std::to_string(id) + "/" + kind;
   try {
     const Domain dom{check(dds_create_domain(domain, kConfig), "dds_create_domain")};
     const dds_entity_t participant =
         check(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant");
-    // Topic name and type name ("twr::VelocityCommand") as the convoy's Fast DDS
-    // participants use them.
-    const dds_entity_t topic = check(dds_create_topic(participant, &twr_VelocityCommand_desc,
-                                                      topic_name.c_str(), nullptr, nullptr),
-                                     "dds_create_topic");
-    // The convoy's "cmd" profile: best-effort, volatile, keep-last 1; the wire form is
+    // Topic name and type name ("twr::VelocityCommand", "twr::RobotState") as the convoy's
+    // Fast DDS participants use them.
+    const dds_entity_t topic = check(
+        dds_create_topic(participant, states ? &twr_RobotState_desc : &twr_VelocityCommand_desc,
+                         topic_name.c_str(), nullptr, nullptr),
+        "dds_create_topic");
+    // The convoy's "cmd" and "state" profiles: best-effort, volatile, keep-last 1; the wire form is
     // XCDR1 (plain CDR), what Fast DDS 2.9 and its fastddsgen types read and write.
     dds_qos_t* qos = dds_create_qos();
     dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
@@ -160,7 +172,16 @@ int main(int argc, char** argv) {
     const auto end = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                  std::chrono::duration<double>(duration));
     std::uint64_t written = 0;
-    for (auto next = start; next < end; next += period, ++written) {
+    twr_RobotState st{};
+    st.id = id;
+    st.sim_time = sim_time;
+    for (auto next = start; next < end && states; next += period, ++written) {
+      st.seq = forge_from ? *forge_from + written : written;
+      st.stamp_ns = monotonic_ns();
+      check(dds_write(writer, &st), "dds_write");
+      std::this_thread::sleep_until(next + period);
+    }
+    for (auto next = start; next < end && !states; next += period, ++written) {
       c.seq = forge_from ? *forge_from + written : written;
       if (forge_from) c.state_seq = *forge_from + written;
       c.stamp_ns = monotonic_ns();
@@ -170,8 +191,9 @@ int main(int argc, char** argv) {
     }
     check(dds_get_publication_matched_status(writer, &matched),
           "dds_get_publication_matched_status");
-    std::printf("twr_cyclone_cmd_writer: done, %llu commands written, %u readers matched\n",
-                static_cast<unsigned long long>(written), matched.current_count);
+    std::printf("twr_cyclone_cmd_writer: done, %llu %s written, %u readers matched\n",
+                static_cast<unsigned long long>(written), states ? "states" : "commands",
+                matched.current_count);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "twr_cyclone_cmd_writer: error: %s\n", e.what());
