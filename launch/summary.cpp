@@ -153,6 +153,7 @@ Summary summarize(const SummaryInputs& in) {
   out["error_reference"] = "true: rebuilt from the target's recorded states";
   if (monitor.contains("world")) out["world"] = monitor["world"];
   out["cut_rows"] = rec.cut_rows;
+  if (!rec.skipped.empty()) out["skipped_chunks"] = rec.skipped;
   if (!no_monitor.empty()) out["monitor_report"] = no_monitor;
   if (!in.discovery.empty()) out["discovery"] = in.discovery;
   if (!in.states.empty()) out["states"] = in.states;
@@ -169,6 +170,9 @@ Summary summarize(const SummaryInputs& in) {
   if (rec.cut_rows > 0) {
     table << "the recording ended in a cut row: " << rec.cut_rows
           << " row cut at the end, left out\n";
+  }
+  for (const std::string& chunk : rec.skipped) {
+    table << "the recording's chunk could not be read, skipped: " << chunk << "\n";
   }
   table << "robot target  converged_at   max|e|    rms|e|   nearest  states(rx) cmds(tx/rx)  late  "
            "hop p50/p99 us  loop p50/p99 us\n";

@@ -51,8 +51,15 @@ std::string_view compression_field(Compression c);
 // CRC-32 (IEEE 802.3, reflected, polynomial 0xEDB88320) continued from `crc` (0 to start).
 std::uint32_t crc32(std::span<const std::uint8_t> data, std::uint32_t crc = 0);
 
-// Compresses / decompresses a chunk's records. decompress throws std::runtime_error if the
-// data is not valid or does not give `size` bytes.
+// The largest uncompressed size a Chunk may claim: far above a Writer's chunks
+// (chunk_bytes plus one message; 1 MiB by default, 4 MiB in a Recorder).
+inline constexpr std::uint64_t kMaxChunkBytes = std::uint64_t{256} << 20;
+
+// Compresses / decompresses a chunk's records. decompress throws std::runtime_error naming
+// the field and its value if `size` (the Chunk's uncompressed_size) is over kMaxChunkBytes
+// or more than `data` can give (32768 bytes per byte with zstd, 256 with lz4, the same
+// size uncompressed), before allocating it; and if the data is not valid or does not give
+// `size` bytes.
 Bytes compress(Compression c, std::span<const std::uint8_t> data);
 Bytes decompress(std::string_view compression_field, std::span<const std::uint8_t> data,
                  std::uint64_t size);
@@ -216,15 +223,24 @@ struct File {
   // Chunk record (starts at byte 65536, 40000 bytes long): read 3 whole chunks, 1203
   // messages".
   std::string cut;
+  // Chunks that could not be read, each skipped whole with its messages (the others are
+  // read): e.g. "Chunk at byte 4096 (2100 bytes, log times 1000..2000): chunk CRC does not
+  // match". The file is then not complete.
+  std::vector<std::string> skipped;
   std::optional<Statistics> statistics;   // from the summary
   std::vector<ChunkIndex> chunk_indexes;  // from the summary
 };
 
 // Reads every record from the start: a file cut short (a writer killed) is read up to its
-// last whole record and `cut` says where it ends. Throws std::runtime_error naming the file
-// and the byte offset for a file that is not MCAP, a chunk whose CRC does not match, or a
-// record that is malformed.
+// last whole record and `cut` says where it ends; a chunk that does not read is skipped and
+// named in `skipped`. Throws std::runtime_error naming the file, the byte offset and the
+// field with its value for a file that is not MCAP, a file none of whose chunks reads, a
+// record outside the chunks that is malformed, a data section CRC that does not match
+// (checked when no chunk was skipped), or a Footer whose offsets lie outside the file's
+// summary or whose summary does not parse or match its CRC.
 File read_file(const std::string& path);
+// read_file() of a file's bytes already in memory; `name` stands for the file in errors.
+File read_bytes(std::span<const std::uint8_t> bytes, const std::string& name);
 
 // The summary of a whole file, found from its Footer (seeks; reads no chunk). Throws
 // std::runtime_error if the file has no Footer or its summary CRC does not match.
@@ -235,5 +251,7 @@ struct Summary {
   std::optional<Statistics> statistics;
 };
 Summary read_summary(const std::string& path);
+// read_summary() of a file's bytes already in memory; `name` stands for the file in errors.
+Summary read_summary_bytes(std::span<const std::uint8_t> bytes, const std::string& name);
 
 }  // namespace twr::mcap

@@ -71,11 +71,43 @@ Bytes compress(Compression c, std::span<const std::uint8_t> data) {
   return {};
 }
 
-Bytes decompress(std::string_view field, std::span<const std::uint8_t> data, std::uint64_t size) {
+namespace {
+// The most bytes one byte of compressed data can give: a zstd RLE block of 128 KiB takes 4
+// bytes (the block header and the byte); an lz4 sequence's match grows by 255 bytes per
+// byte.
+constexpr std::uint64_t kZstdMaxRatio = 32768;
+constexpr std::uint64_t kLz4MaxRatio = 256;
+
+// Throws unless `size` is a size that `compressed` bytes of `field` can give, before
+// anything is allocated for it.
+void check_size(std::string_view field, std::uint64_t compressed, std::uint64_t size) {
+  const std::string claim = "Chunk uncompressed_size " + std::to_string(size);
   if (field.empty()) {
-    if (data.size() != size) throw std::runtime_error("uncompressed chunk size differs");
-    return Bytes(data.begin(), data.end());
+    if (size != compressed) {
+      throw std::runtime_error(claim + " differs from its compressed_size " +
+                               std::to_string(compressed) + " (no compression)");
+    }
+    return;
   }
+  if (field != "zstd" && field != "lz4") {
+    throw std::runtime_error("unknown chunk compression '" + std::string(field) + "'");
+  }
+  if (size > kMaxChunkBytes) {
+    throw std::runtime_error(claim + " is over the limit of " + std::to_string(kMaxChunkBytes) +
+                             " bytes");
+  }
+  const std::uint64_t ratio = field == "zstd" ? kZstdMaxRatio : kLz4MaxRatio;
+  if (size / ratio > compressed) {
+    throw std::runtime_error(claim + " is more than " + std::string(field) + " gives from " +
+                             "compressed_size " + std::to_string(compressed) + " (" +
+                             std::to_string(ratio) + " bytes per byte at most)");
+  }
+}
+}  // namespace
+
+Bytes decompress(std::string_view field, std::span<const std::uint8_t> data, std::uint64_t size) {
+  check_size(field, data.size(), size);
+  if (field.empty()) return Bytes(data.begin(), data.end());
   Bytes out(size);
   if (field == "zstd") {
     const std::size_t n = ZSTD_decompress(out.data(), out.size(), data.data(), data.size());
@@ -104,7 +136,7 @@ Bytes decompress(std::string_view field, std::span<const std::uint8_t> data, std
     if (out_pos != size) throw std::runtime_error("lz4 chunk gives fewer bytes than its size");
     return out;
   }
-  throw std::runtime_error("unknown chunk compression '" + std::string(field) + "'");
+  return out;  // not reached: check_size() knows every compression
 }
 
 namespace record {

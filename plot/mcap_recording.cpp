@@ -26,6 +26,7 @@ Recording read_mcap_recording(const std::string& path) {
   Recording rec;
   rec.path = path;
   rec.cut = f.cut;
+  rec.skipped = f.skipped;
   enum Kind { kState, kCmd, kRoster, kOther };
   std::map<std::uint16_t, Kind> kinds;
   for (const auto& [id, ch] : f.channels) {

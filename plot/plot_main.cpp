@@ -110,6 +110,9 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "twr-plot: %s: cut short: %s\n", recording_path.c_str(),
                      recording->cut.c_str());
       }
+      for (const std::string& s : recording->skipped) {
+        std::fprintf(stderr, "twr-plot: %s: skipped %s\n", recording_path.c_str(), s.c_str());
+      }
     }
     if (!latency_path.empty()) latency = twr::plot::read_latency(latency_path);
     if (out_dir.empty()) out_dir = default_out_dir(recording ? recording_path : latency_path);

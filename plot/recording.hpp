@@ -37,6 +37,7 @@ struct Recording {
   std::vector<RobotTrack> robots;          ///< in order of first appearance
   std::size_t cut_rows = 0;  ///< rows left out at the end: the last line had no end of line
   std::string cut;  ///< an MCAP recording cut short (a recorder killed): what was left out
+  std::vector<std::string> skipped;  ///< an MCAP recording's chunks that could not be read
 };
 
 /// Reads a recording. The header must begin with the columns of twr::sim::kCsvHeader; any

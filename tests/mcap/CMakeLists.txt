@@ -1,4 +1,4 @@
-add_executable(twr_mcap_test mcap_test.cpp)
+add_executable(twr_mcap_test mcap_test.cpp hostile_test.cpp)
 target_link_libraries(twr_mcap_test PRIVATE twr_mcap GTest::gtest_main)
 twr_warnings(twr_mcap_test)
 twr_discover_tests(twr_mcap_test LABELS "unit;mcap" PROPERTIES TIMEOUT 60)
