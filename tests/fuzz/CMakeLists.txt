@@ -1,5 +1,5 @@
-# Fuzz targets: the YAML loaders and the sample handlers (one LLVMFuzzerTestOneInput
-# each, in fuzz_<name>.cpp; seed corpus in corpus/<name>/).
+# Fuzz targets: the YAML loaders, the sample handlers, the MCAP reader and the CDR view
+# (one LLVMFuzzerTestOneInput each, in fuzz_<name>.cpp; seed corpus in corpus/<name>/).
 #
 # - Corpus replay (default tests, labels unit and fuzz-replay): each target built with
 #   the project's compiler and replay_main.cpp, fed every seed once.
@@ -9,11 +9,18 @@
 #   part of the default build; the fuzz.build test builds it) and each runs for
 #   TWR_FUZZ_SECONDS on a copy of its seeds.
 
-set(fuzz_targets launch_config world_file waypoints samples)
+set(fuzz_targets launch_config world_file waypoints samples mcap)
 set(replay_libs_launch_config twr_launch)
 set(replay_libs_world_file twr_live_world)
 set(replay_libs_waypoints twr_cli)
 set(replay_libs_samples twr_guard twr_world twr_core)
+set(replay_libs_mcap twr_recording)
+
+# The MCAP seed corpus is the output of twr_mcap_corpus (mcap_corpus_main.cpp says what
+# each file is): `build/tests/fuzz/twr_mcap_corpus tests/fuzz/corpus/mcap`.
+add_executable(twr_mcap_corpus mcap_corpus_main.cpp)
+target_link_libraries(twr_mcap_corpus PRIVATE twr_mcap)
+twr_warnings(twr_mcap_corpus)
 
 foreach(t ${fuzz_targets})
   add_executable(twr_fuzz_replay_${t} fuzz_${t}.cpp replay_main.cpp)
@@ -43,10 +50,12 @@ set(fuzz_sources_launch_config ${S}/launch/launch_config.cpp ${S}/launch/expect.
 set(fuzz_sources_world_file ${S}/sim_world/world_file.cpp)
 set(fuzz_sources_waypoints ${S}/cli/convoy_flags.cpp)
 set(fuzz_sources_samples ${S}/guard/sample_guard.cpp ${PROJECT_BINARY_DIR}/idl/gen/twr.cxx)
+set(fuzz_sources_mcap ${S}/mcap/records.cpp ${S}/mcap/reader.cpp ${S}/recording/cdr_view.cpp)
 set(fuzz_libs_launch_config -lyaml-cpp)
 set(fuzz_libs_world_file $<TARGET_FILE:twr_world> $<TARGET_FILE:twr_protocol> $<TARGET_FILE:twr_core> -lyaml-cpp)
 set(fuzz_libs_waypoints $<TARGET_FILE:twr_core> -lyaml-cpp)
 set(fuzz_libs_samples $<TARGET_FILE:twr_world> $<TARGET_FILE:twr_protocol> $<TARGET_FILE:twr_core> -lfastcdr)
+set(fuzz_libs_mcap -lzstd -llz4)
 
 set(fuzzers)
 foreach(t ${fuzz_targets})

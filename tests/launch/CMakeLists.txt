@@ -20,6 +20,8 @@ twr_discover_tests(twr_supervisor_test LABELS "unit;launch" PROPERTIES TIMEOUT 6
 # The run summary's errors to the true reference (synthetic recordings; no DDS).
 add_executable(twr_summary_test summary_test.cpp)
 target_link_libraries(twr_summary_test PRIVATE twr_launch nlohmann_json::nlohmann_json GTest::gmock_main)
+target_compile_definitions(twr_summary_test PRIVATE
+  TWR_MCAP_CORPUS="${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/mcap")
 twr_warnings(twr_summary_test)
 twr_discover_tests(twr_summary_test LABELS "unit;launch" PROPERTIES TIMEOUT 60)
 # Expectations, their JUnit XML (xmllint against junit.xsd) and the during-run gate.

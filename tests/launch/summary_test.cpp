@@ -162,5 +162,23 @@ TEST(Summary, ConvergedAtNeedsTheBandHeldForTheHoldTime) {
   EXPECT_TRUE(std::isnan(converged_at(t, {NAN, NAN, NAN, NAN, NAN, NAN, NAN}, 0.05, 2.0)));
 }
 
+// The summary of a convoy whose recording.mcap is hostile (the refused-* seeds of the MCAP
+// fuzz corpus): an error naming the file, which the launcher prints as "no summary".
+TEST(Summary, AHostileMcapRecordingIsAnErrorNamingTheFile) {
+  std::size_t n = 0;
+  for (const auto& e : fs::directory_iterator(TWR_MCAP_CORPUS)) {
+    const std::string path = e.path().string();
+    if (!e.path().filename().string().starts_with("refused-")) continue;
+    ++n;
+    try {
+      summarize({path, ""});
+      ADD_FAILURE() << path << ": summarized";
+    } catch (const std::runtime_error& err) {
+      EXPECT_THAT(err.what(), HasSubstr(path)) << path;
+    }
+  }
+  EXPECT_GT(n, 0U);
+}
+
 }  // namespace
 }  // namespace twr::launch

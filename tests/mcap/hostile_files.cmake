@@ -1,0 +1,26 @@
+# Runs PROGRAM on every refused-* file of the MCAP seed corpus (CORPUS) with the extra
+# arguments ARGS (a ;-list): each run must exit with code 1 (not a signal, not a hang)
+# and name the file in its message.
+#   cmake -DPROGRAM=<path> -DCORPUS=<dir> [-DARGS=<a;b>] -P hostile_files.cmake
+file(GLOB files "${CORPUS}/refused-*")
+if(NOT files)
+  message(FATAL_ERROR "no refused-* file in ${CORPUS}")
+endif()
+set(failures "")
+list(LENGTH files n)
+foreach(f ${files})
+  execute_process(COMMAND ${PROGRAM} ${f} ${ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out
+                  ERROR_VARIABLE err TIMEOUT 20)
+  string(FIND "${err}" "${f}" named)
+  if(NOT rc STREQUAL "1" OR named EQUAL -1)
+    string(STRIP "${err}" err)
+    string(APPEND failures "  ${f}: exit '${rc}' (expected 1), stderr: ${err}\n")
+  else()
+    string(REGEX REPLACE "\n.*" "" first "${err}")
+    message(STATUS "exit 1: ${first}")
+  endif()
+endforeach()
+if(failures)
+  message(FATAL_ERROR "${PROGRAM} on hostile files:\n${failures}")
+endif()
+message(STATUS "${PROGRAM}: exit 1 naming the file on all ${n} refused-* files")
