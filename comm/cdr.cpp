@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstring>
+#include <limits>
 
 #include "comm/participant_core.hpp"
 
@@ -45,6 +46,8 @@ std::vector<std::uint8_t> serialize_erased(TypeId type, const void* sample) {
 
 bool deserialize_erased(TypeId type, std::span<const std::uint8_t> bytes, void* sample) {
   fdds::TypeSupport& ts = support(type);
+  // A payload's sizes are 32-bit: more bytes are no sample (and would not fit).
+  if (bytes.size() > std::numeric_limits<std::uint32_t>::max()) return false;
   thread_local SerializedPayload_t payload;
   if (payload.max_size < bytes.size()) payload.reserve(static_cast<std::uint32_t>(bytes.size()));
   if (!bytes.empty()) std::memcpy(payload.data, bytes.data(), bytes.size());

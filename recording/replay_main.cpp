@@ -129,8 +129,10 @@ int main(int argc, char** argv) {
   try {
     twr::cli::install_shutdown_handlers();
     const twr::mcap::File file = twr::mcap::read_file(path);
-    if (!file.complete)
+    if (!file.cut.empty())
       std::fprintf(stderr, "twr-replay: %s: cut short: %s\n", path.c_str(), file.cut.c_str());
+    for (const std::string& s : file.skipped)
+      std::fprintf(stderr, "twr-replay: %s: skipped %s\n", path.c_str(), s.c_str());
     const std::set<std::uint16_t> selected = twr::recording::select_channels(file.channels, topics);
     twr::comm::Participant participant(dds.domain, "twr-replay",
                                        twr::cli::transport(dds, "monitor"));
@@ -179,25 +181,29 @@ int main(int argc, char** argv) {
                 outputs.size(),
                 static_cast<double>(plan.back()->log_time - plan.front()->log_time) * 1e-9, rate);
     std::fflush(stdout);
-    const std::int64_t t0 = static_cast<std::int64_t>(plan.front()->log_time);
+    const std::uint64_t t0 = plan.front()->log_time;
     const std::int64_t start = twr::comm::monotonic_ns();
     // A stamp goes through the replay's clock as the log times do (a pure function of the
     // stamp: a sample sent twice stays the same sample); it stays before its publish time.
     Restamp restamp;
     if (!keep_stamps) {
       restamp = [&](std::int64_t stamp) {
-        return start + static_cast<std::int64_t>(static_cast<double>(stamp - t0) / rate);
+        return twr::recording::restamp_ns(start, t0, stamp, rate);
       };
     }
     std::size_t sent = 0, failed = 0;
     for (std::size_t i = 0; i < plan.size() && !twr::cli::shutdown_requested(); ++i) {
       if (i == primed) continue;
       const twr::mcap::Message& m = *plan[i];
-      const std::int64_t due =
-          start + static_cast<std::int64_t>(
-                      static_cast<double>(static_cast<std::int64_t>(m.log_time) - t0) / rate);
-      const std::int64_t now = twr::comm::monotonic_ns();
-      if (due > now) std::this_thread::sleep_for(std::chrono::nanoseconds(due - now));
+      const std::int64_t due = twr::recording::due_ns(start, t0, m.log_time, rate);
+      // In slices of 50 ms at most: sleep_for resumes after the signal handler's EINTR, and
+      // a message logged years after the first would hold a Ctrl-C off for years.
+      for (std::int64_t now = twr::comm::monotonic_ns();
+           due > now && !twr::cli::shutdown_requested(); now = twr::comm::monotonic_ns()) {
+        std::this_thread::sleep_for(
+            std::chrono::nanoseconds(std::min<std::int64_t>(due - now, 50'000'000)));
+      }
+      if (twr::cli::shutdown_requested()) break;
       if (outputs.at(m.channel_id).publish(m.data, restamp)) {
         ++sent;
       } else {

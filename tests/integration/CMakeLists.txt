@@ -336,3 +336,4 @@ twr_integration_test_case(recording.killed_and_stopped_monitor
 twr_integration_test_case(recording.replay_into_monitor
   Recording.ReplayOfALockstepRunIntoTheMonitorReproducesItsFigures 192 300)
 twr_integration_test_case(recording.bad_flags Recording.BadFlagsOfReplayAndMonitorAreNamed 194 60)
+twr_integration_test_case(recording.replay_sigint Recording.ReplayStopsOnSigintDuringALongSleep 193 60)

@@ -17,6 +17,7 @@
 #include <string>
 #include <thread>
 
+#include "comm/cdr.hpp"
 #include "convoy_fixture.hpp"
 #include "launch/summary.hpp"
 #include "mcap/mcap.hpp"
@@ -290,6 +291,41 @@ TEST_F(Recording, BadFlagsOfReplayAndMonitorAreNamed) {
   for (const char* flag : {"--rate", "--topics", "--domain", "--wait-readers", "--keep-stamps"}) {
     EXPECT_NE(help.find(flag), std::string::npos) << flag;
   }
+}
+
+// A recording whose second message is logged 11.6 days after its first: twr-replay sleeps
+// until it is due, and SIGINT ends that sleep within a second.
+TEST_F(Recording, ReplayStopsOnSigintDuringALongSleep) {
+  const auto dir = test_dir("recording_sigint");
+  const fs::path file = dir / "late.mcap";
+  {
+    mcap::Writer w(file.string());
+    const auto c =
+        w.add_channel(w.add_schema("twr::RobotState", "omgidl", {}), "twr/0/state", "cdr");
+    const mcap::Bytes state = comm::serialize(twr::RobotState{});
+    w.write(c, 0, 0, 0, state);
+    w.write(c, 1, 1'000'000'000'000'000, 0, state);
+    w.close();
+  }
+  ProcessGroup g(dir / "proc");
+  g.start("replay", {TWR_REPLAY_BIN, file.string(), "--wait-readers", "0", "--domain",
+                     test_domain()});
+  const auto until = std::chrono::steady_clock::now() + 30s;
+  while (g.log("replay").find("2 messages on 1 topics") == std::string::npos &&
+         std::chrono::steady_clock::now() < until && g.exit_code("replay") == -1) {
+    std::this_thread::sleep_for(50ms);
+  }
+  ASSERT_NE(g.log("replay").find("2 messages on 1 topics"), std::string::npos) << g.report();
+  std::this_thread::sleep_for(500ms);  // into the sleep before the second message
+  const auto signalled = std::chrono::steady_clock::now();
+  g.signal("replay", SIGINT);
+  ASSERT_TRUE(g.wait_for("replay", 3s)) << "still running 3 s after SIGINT\n" << g.report();
+  std::printf("twr-replay exited %lld ms after SIGINT\n",
+              static_cast<long long>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                         std::chrono::steady_clock::now() - signalled)
+                                         .count()));
+  EXPECT_EQ(g.exit_code("replay"), 0) << g.report();
+  EXPECT_NE(g.log("replay").find("published 1 messages"), std::string::npos) << g.report();
 }
 
 }  // namespace
