@@ -1,6 +1,7 @@
 #include "monitor/link.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <stdexcept>
 
 #include "comm/cdr.hpp"
@@ -190,9 +191,7 @@ Link::~Link() { stop(); }
 void Link::stop() {
   // Callbacks stop before the model and log they use can go away.
   batch_.reset();
-  statuses_.clear();
-  commands_.clear();
-  states_.clear();
+  robots_.clear();
   world_.reset();
   roster_.reset();
 }
@@ -204,21 +203,28 @@ void Link::sync() {
     if (source_.tick(comm::monotonic_ns()) && kept_roster_) std::swap(takeover, kept_roster_);
   }
   if (takeover) apply_roster(*takeover);
-  for (std::uint32_t id : model_.roster_ids()) {
-    if (!subscribed_.insert(id).second) continue;
+  const std::vector<std::uint32_t> ids = model_.roster_ids();
+  // Reclaimed: the readers of ids the newest roster no longer names (a robot the world
+  // removed, an old world's), so no roster leaves readers behind for good.
+  for (auto it = robots_.begin(); it != robots_.end();) {
+    it = std::find(ids.begin(), ids.end(), it->first) == ids.end() ? robots_.erase(it) : std::next(it);
+  }
+  for (std::uint32_t id : ids) {
+    if (robots_.count(id) != 0) continue;
+    RobotEndpoints& r = robots_[id];
     // Each guard is used by its reader's listener only; created before the reader.
     guard::StateLimits state_limits;
     guard::CommandLimits command_limits;
     state_limits.check_stamps = command_limits.check_stamps =
         participant_.transport().kind != comm::TransportKind::kUdpInterface;
-    state_guards_.push_back(std::make_unique<RunGuard<guard::StateGuard>>(
-        RunGuard<guard::StateGuard>{guard::StateGuard(id, state_limits)}));
-    command_guards_.push_back(std::make_unique<RunGuard<guard::CommandGuard>>(
-        RunGuard<guard::CommandGuard>{guard::CommandGuard(id, command_limits)}));
+    r.state_guard = std::make_unique<RunGuard<guard::StateGuard>>(
+        RunGuard<guard::StateGuard>{guard::StateGuard(id, state_limits)});
+    r.command_guard = std::make_unique<RunGuard<guard::CommandGuard>>(
+        RunGuard<guard::CommandGuard>{guard::CommandGuard(id, command_limits)});
     if (!state_batch_)
-      states_.push_back(std::make_unique<comm::Reader<twr::RobotState>>(
+      r.state = std::make_unique<comm::Reader<twr::RobotState>>(
           participant_, comm::state_topic(id), comm::kStateProfile, comm::ReaderOptions{},
-          [this, id, g = state_guards_.back().get(),
+          [this, id, g = r.state_guard.get(),
            topic = comm::state_topic(id)](const twr::RobotState& s, const comm::SampleOrigin& from) {
             record(recorder_, topic, s);
             const std::int64_t t = comm::monotonic_ns();
@@ -227,18 +233,18 @@ void Link::sync() {
             if (v.kind == guard::Verdict::kDrop) return model_.on_dropped(id, "state", v.reason, t);
             model_.on_state(s, t);
             if (log_) log_->state(s, t);
-          }));
-    commands_.push_back(std::make_unique<comm::Reader<twr::VelocityCommand>>(
+          });
+    r.command = std::make_unique<comm::Reader<twr::VelocityCommand>>(
         participant_, comm::cmd_topic(id), comm::kCmdProfile, comm::ReaderOptions{},
-        [this, id, g = command_guards_.back().get(), topic = comm::cmd_topic(id)](const twr::VelocityCommand& c) {
+        [this, id, g = r.command_guard.get(), topic = comm::cmd_topic(id)](const twr::VelocityCommand& c) {
           record(recorder_, topic, c);
           const std::int64_t t = comm::monotonic_ns();
           const guard::Verdict v = g->check(c, epoch_.load(), t);
           if (v.kind == guard::Verdict::kDrop) return model_.on_dropped(id, "command", v.reason, t);
           model_.on_command(c, t);
           if (log_) log_->command(c, t);
-        }));
-    statuses_.push_back(std::make_unique<comm::Reader<twr::TrackerStatus>>(
+        });
+    r.status = std::make_unique<comm::Reader<twr::TrackerStatus>>(
         participant_, comm::status_topic(id), comm::kStatusProfile, comm::ReaderOptions{},
         [this, id, topic = comm::status_topic(id)](const twr::TrackerStatus& s) {
           record(recorder_, topic, s);
@@ -249,7 +255,7 @@ void Link::sync() {
           twr::TrackerStatus shown = s;  // its text is printed
           guard::make_printable(shown);
           model_.on_status(id, shown);
-        }));
+        });
   }
 }
 

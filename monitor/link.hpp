@@ -59,7 +59,9 @@ class Link {
   Link(int domain, const comm::Transport& transport, Model& model, SampleLog* log,
        recording::Recorder* recorder = nullptr, bool state_batch = false);
   ~Link();
-  /// Creates the readers of robots that joined the roster. Call from the main thread.
+  /// Creates the readers of robots that joined the roster and removes those of ids it no
+  /// longer names; believes a restarted world once the world has been silent. Call from
+  /// the main thread.
   void sync();
   /// Stops every reader: no callback runs once it returns (call before the model or the
   /// log is closed). Idempotent.
@@ -70,7 +72,6 @@ class Link {
   SampleLog* log_;
   recording::Recorder* recorder_;
   comm::Participant participant_;
-  std::set<std::uint32_t> subscribed_;
   // A reader's checks, started over when a new world run (roster epoch) begins.
   template <class Guard>
   struct RunGuard {
@@ -97,8 +98,15 @@ class Link {
   bool believed(std::uint64_t participant, std::uint32_t id, std::int64_t now_ns);
   void on_roster(const twr::Roster& r, std::uint64_t participant);
   void apply_roster(const twr::Roster& r);
-  std::vector<std::unique_ptr<RunGuard<guard::StateGuard>>> state_guards_;
-  std::vector<std::unique_ptr<RunGuard<guard::CommandGuard>>> command_guards_;
+  // One robot's checks and readers (the readers last: destroyed first, so no callback
+  // outlives the guard it uses).
+  struct RobotEndpoints {
+    std::unique_ptr<RunGuard<guard::StateGuard>> state_guard;
+    std::unique_ptr<RunGuard<guard::CommandGuard>> command_guard;
+    std::unique_ptr<comm::Reader<twr::RobotState>> state;  // none with batched states
+    std::unique_ptr<comm::Reader<twr::VelocityCommand>> command;
+    std::unique_ptr<comm::Reader<twr::TrackerStatus>> status;
+  };
   std::unique_ptr<comm::Reader<twr::Roster>> roster_;
   std::unique_ptr<comm::Reader<twr::WorldStatus>> world_;
   void on_batch(const twr::StateBatch& b, const comm::SampleOrigin& from);  // its listener only
@@ -106,9 +114,7 @@ class Link {
   std::map<std::uint32_t, RunGuard<guard::StateGuard>> batch_guards_;  // on_batch only
   std::vector<std::uint32_t> batch_roster_;  // on_batch only: the roster's ids, capacity kept
   std::unique_ptr<comm::Reader<twr::StateBatch>> batch_;
-  std::vector<std::unique_ptr<comm::Reader<twr::RobotState>>> states_;
-  std::vector<std::unique_ptr<comm::Reader<twr::VelocityCommand>>> commands_;
-  std::vector<std::unique_ptr<comm::Reader<twr::TrackerStatus>>> statuses_;
+  std::map<std::uint32_t, RobotEndpoints> robots_;  // the newest roster's ids (sync())
 };
 
 }  // namespace twr::monitor

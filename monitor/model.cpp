@@ -88,8 +88,10 @@ void Model::on_roster(const twr::Roster& roster) {
   }
   roster_ = roster;
   order_.clear();
+  // Followed (a view, readers): this roster's ids, up to kMaxRobots; Link::sync reclaims
+  // the readers of ids no roster names any more.
+  named_.clear();
   for (const twr::RosterEntry& e : roster.robots()) {
-    // Followed (a view, readers) up to kMaxRobots ids over every roster.
     if (named_.size() >= kMaxRobots && !named_.count(e.id())) continue;
     RobotView& v = robots_[e.id()];
     v.id = e.id();
@@ -300,7 +302,7 @@ void Model::roster_ids(std::vector<std::uint32_t>& out) const {
   out.assign(order_.begin(), order_.end());
 }
 
-std::size_t Model::ever_named() const {
+std::size_t Model::followed() const {
   std::lock_guard lock(mutex_);
   return named_.size();
 }

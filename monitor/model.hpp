@@ -119,11 +119,11 @@ class Model {
   std::vector<std::uint32_t> roster_ids() const;
   /// The same into `out`, whose capacity is kept (a per-step caller allocates nothing).
   void roster_ids(std::vector<std::uint32_t>& out) const;
-  /// Robots the monitor follows at most (readers are made for at most this many ids,
-  /// over every roster it ever sees).
+  /// Robots the monitor follows at most (readers are made for at most this many ids: the
+  /// newest roster's; those of ids it no longer names are reclaimed).
   static constexpr std::size_t kMaxRobots = 256;
-  /// Distinct ids the rosters have named so far.
-  std::size_t ever_named() const;
+  /// Ids followed now: the newest roster's, at most kMaxRobots.
+  std::size_t followed() const;
   /// The roster's epoch and run state (-1 before one arrives).
   int run_state() const;
 
@@ -141,7 +141,7 @@ class Model {
   };
   std::map<std::uint32_t, Histograms> hist_;
   std::vector<std::uint32_t> order_;
-  std::set<std::uint32_t> named_;  // every id a roster named
+  std::set<std::uint32_t> named_;  // the ids followed: the newest roster's
   std::uint64_t bad_rosters_ = 0;
   std::deque<Alert> alerts_;
   std::map<std::pair<std::uint32_t, std::uint32_t>, bool> close_pairs_;

@@ -314,7 +314,21 @@ TEST(MonitorModel, ReadersAreBoundedWhateverTheRostersName) {
     }
     m.on_roster(r);
   }
-  EXPECT_LE(m.ever_named(), Model::kMaxRobots);
+  EXPECT_LE(m.followed(), Model::kMaxRobots);
+  // A world after all those rosters is followed whole: the ids of the newest roster, not
+  // the ghosts of every roster before it (which filled the cap and left it unfollowed).
+  twr::Roster world = roster(false);
+  world.epoch(99999);
+  world.robots().clear();
+  for (std::uint32_t id : {7000u, 7001u, 7002u}) {  // ids no roster before named
+    twr::RosterEntry e;
+    e.id(id);
+    e.target(id == 7000u ? -1 : static_cast<std::int32_t>(id) - 1);
+    world.robots().push_back(e);
+  }
+  m.on_roster(world);
+  EXPECT_EQ(m.roster_ids(), (std::vector<std::uint32_t>{7000, 7001, 7002}));
+  EXPECT_EQ(m.followed(), 3u);
 }
 
 }  // namespace
