@@ -28,6 +28,12 @@ add_test(NAME deps.install_deps COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deps/install
   ${PROJECT_SOURCE_DIR})
 set_tests_properties(deps.install_deps PROPERTIES TIMEOUT 240 LABELS "unit")
 
+# scripts/make-pki refuses a directory it did not make and keeps an existing CA unless
+# --force (bash + openssl, no DDS).
+add_test(NAME scripts.make_pki_refuses COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/make_pki_test.sh
+  ${PROJECT_SOURCE_DIR})
+set_tests_properties(scripts.make_pki_refuses PROPERTIES TIMEOUT 120 LABELS "unit")
+
 # An installed prefix runs a lockstep convoy with the source and build trees hidden (a
 # mount namespace; root only, else skipped with the reason). Domain 157.
 add_test(NAME install.lockstep_convoy COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh

@@ -27,7 +27,7 @@ std::string make_pki(const Context& ctx, bool origin_auth) {
   // Installed as twr-make-pki beside twr-bench; the source tree's script from the build tree.
   const std::string script = launch::find_program("twr-make-pki", TWR_MAKE_PKI);
   const std::string command = std::string("'") + script + "' --origin-auth " + (origin_auth ? "on" : "off") +
-                              " '" + dir + "' 1 'twr-bench CA' >/dev/null";
+                              " --force '" + dir + "' 1 'twr-bench CA' >/dev/null";
   if (std::system(command.c_str()) != 0)
     throw std::runtime_error("scripts/make-pki failed: " + command);
   return dir;
