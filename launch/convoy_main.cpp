@@ -128,8 +128,7 @@ int run(const LaunchConfig& c, const Judging& judging) {
   }
   const fs::path dir = c.out_dir;
   fs::create_directories(dir);
-  for (const char* stale :
-       {"world.csv", "monitor.json", "summary.json", "samples.csv", "recording.mcap"}) {
+  for (const char* stale : twr::launch::kRunFiles) {
     fs::remove(dir / stale);  // an earlier run's, with --force
   }
   twr::cli::install_shutdown_handlers();

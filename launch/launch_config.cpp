@@ -559,11 +559,13 @@ std::string domain_warning(int domain) {
 std::string earlier_run_in(const std::string& dir) {
   std::string found;
   std::error_code ec;
-  for (const char* name : {"world.csv", "monitor.json", "summary.json", "logs"}) {
+  const auto seen = [&](const char* name) {
     if (std::filesystem::exists(std::filesystem::path(dir) / name, ec)) {
       found += (found.empty() ? "" : ", ") + std::string(name);
     }
-  }
+  };
+  for (const char* name : kRunFiles) seen(name);
+  seen("logs");
   return found;
 }
 

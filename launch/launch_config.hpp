@@ -122,8 +122,13 @@ inline constexpr int kHighestQuietDomain = 101;
 /// starting); empty for the others.
 std::string domain_warning(int domain);
 
-/// The files in `dir` that show an earlier run (world.csv, monitor.json, summary.json,
-/// logs/), joined with ", "; empty when there are none (or `dir` does not exist).
+/// The files a run writes in its output directory (besides logs/); a forced run removes
+/// an earlier run's.
+inline constexpr const char* kRunFiles[] = {"world.csv", "monitor.json", "summary.json",
+                                            "samples.csv", "recording.mcap"};
+
+/// The files in `dir` that show an earlier run (any of kRunFiles, logs/), joined with
+/// ", "; empty when there are none (or `dir` does not exist).
 std::string earlier_run_in(const std::string& dir);
 
 }  // namespace twr::launch

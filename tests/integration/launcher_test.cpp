@@ -271,18 +271,23 @@ TEST_F(Launcher, AnEarlierRunIsNotOverwrittenUnlessForced) {
   ASSERT_EQ(g.exit_code("first"), 0) << g.report();
   const std::string summary = read_file(dir / "out" / "summary.json");
   const std::string world = read_file(dir / "out" / "world.csv");
+  const std::string mcap = read_file(dir / "out" / "recording.mcap");
   ASSERT_FALSE(summary.empty());
+  ASSERT_FALSE(mcap.empty());
 
   g.start("again", argv);
   ASSERT_TRUE(g.wait_for("again", 30s)) << g.report();
   EXPECT_EQ(g.exit_code("again"), 2) << g.report();
   EXPECT_NE(g.log("again").find("output directory '" + out_dir +
-                                "' holds an earlier run (world.csv, monitor.json, summary.json, "
-                                "logs)"),
+                                "' holds an earlier run (world.csv, monitor.json, summary.json, "),
             std::string::npos)
+      << g.log("again");
+  // The monitor's recording is a file of the run too: not deleted without --force.
+  EXPECT_NE(g.log("again").find("recording.mcap, logs); choose another --out-dir"), std::string::npos)
       << g.log("again");
   EXPECT_EQ(read_file(dir / "out" / "summary.json"), summary);
   EXPECT_EQ(read_file(dir / "out" / "world.csv"), world);
+  EXPECT_EQ(read_file(dir / "out" / "recording.mcap"), mcap);
 
   std::vector<std::string> forced = argv;
   forced.push_back("--force");

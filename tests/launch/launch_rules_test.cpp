@@ -267,5 +267,20 @@ TEST(LaunchOutput, AnEarlierRunIsFoundByItsFiles) {
   fs::remove_all(dir);
 }
 
+// Every file a run writes (and a forced run removes) shows an earlier run on its own: an
+// earlier recording.mcap is not deleted without --force.
+TEST(LaunchOutput, EachFileARunWritesIsAnEarlierRunOnItsOwn) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("twr_earlier_file_" + std::to_string(::getpid()));
+  for (const char* name :
+       {"world.csv", "monitor.json", "summary.json", "samples.csv", "recording.mcap"}) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    std::ofstream(dir / name) << "x\n";
+    EXPECT_EQ(earlier_run_in(dir.string()), name) << name << " alone";
+  }
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace twr::launch
