@@ -1,9 +1,15 @@
 #include "launch/shm_cleanup.hpp"
 
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <system_error>
+#include <tuple>
 
 namespace twr::launch {
 namespace fs = std::filesystem;
@@ -13,6 +19,46 @@ namespace {
 bool is_fastdds(const std::string& n) {
   return n.rfind("fastrtps_", 0) == 0 || n.rfind("fast_datasharing_", 0) == 0 ||
          n.rfind("sem.fastrtps_", 0) == 0;
+}
+
+// The name of the segment a file belongs to: Fast DDS keeps a segment's lock files beside
+// it (<segment>_el, <segment>_sl) and its named mutex as sem.<segment>_mutex.
+std::string segment_of(std::string n) {
+  if (n.rfind("sem.", 0) == 0) n.erase(0, 4);
+  for (const char* suffix : {"_el", "_sl", "_mutex"}) {
+    const std::string s = suffix;
+    if (n.size() > s.size() && n.compare(n.size() - s.size(), s.size(), s) == 0) {
+      n.resize(n.size() - s.size());
+      break;
+    }
+  }
+  return n;
+}
+
+using Inode = std::tuple<unsigned, unsigned, unsigned long long>;  // major, minor, inode
+
+// Every file some process holds a lock on. /proc/locks lists every lock of the host,
+// whatever PID namespace its holder is in (which /proc/<pid> shows none of); a field
+// reads MAJOR:MINOR:INODE (device numbers in hex).
+std::set<Inode> locked_inodes() {
+  std::set<Inode> out;
+  std::ifstream locks("/proc/locks");
+  for (std::string line; std::getline(locks, line);) {
+    std::istringstream words(line);
+    for (std::string w; words >> w;) {
+      unsigned major = 0, minor = 0;
+      unsigned long long ino = 0;
+      char c1 = 0, c2 = 0;
+      std::istringstream f(w);
+      if (std::count(w.begin(), w.end(), ':') == 2 && f >> std::hex >> major >> c1 >> minor >> c2 >>
+                                                          std::dec >> ino &&
+          c1 == ':' && c2 == ':') {
+        out.emplace(major, minor, ino);
+        break;
+      }
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -43,23 +89,34 @@ std::set<std::string> shm_in_use() {
   return used;
 }
 
-std::set<std::string> fastdds_shm_entries() {
+std::set<std::string> fastdds_shm_entries(const fs::path& dir) {
   std::set<std::string> out;
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator("/dev/shm", ec)) {
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string n = e.path().filename().string();
     if (is_fastdds(n)) out.insert(n);
   }
   return out;
 }
 
-int remove_orphaned_segments(const std::set<std::string>& before) {
-  const std::set<std::string> used = shm_in_use();
+int remove_orphaned_segments(const std::set<std::string>& before, const ShmScan& scan) {
+  // Listed before the scan: a file made while the scan runs (another convoy's) is never a
+  // candidate, so no file is removed that the scan could not have seen in use.
+  const std::set<std::string> listed = fastdds_shm_entries(scan.dir);
+  const std::set<std::string> used = scan.in_use();
+  const std::set<Inode> locked = locked_inodes();
+  std::set<std::string> held;  // segments one of whose files someone holds locked
+  for (const std::string& n : listed) {
+    struct stat st {};
+    if (::stat((scan.dir / n).c_str(), &st) == 0 &&
+        locked.count({major(st.st_dev), minor(st.st_dev), static_cast<unsigned long long>(st.st_ino)}))
+      held.insert(segment_of(n));
+  }
   int removed = 0;
-  for (const std::string& n : fastdds_shm_entries()) {
-    if (before.count(n) || used.count(n)) continue;
+  for (const std::string& n : listed) {
+    if (before.count(n) || used.count(n) || held.count(segment_of(n))) continue;
     std::error_code ec;
-    if (fs::remove(fs::path("/dev/shm") / n, ec)) ++removed;
+    if (fs::remove(scan.dir / n, ec)) ++removed;
   }
   return removed;
 }

@@ -1,5 +1,6 @@
 # The launch file reader and its rules (twr_launch's launch_config.cpp).
-add_executable(twr_launch_config_test launch_config_test.cpp launch_rules_test.cpp)
+add_executable(twr_launch_config_test launch_config_test.cpp launch_rules_test.cpp
+  shm_cleanup_test.cpp)
 target_link_libraries(twr_launch_config_test PRIVATE twr_launch GTest::gmock_main)
 target_compile_definitions(twr_launch_config_test PRIVATE TWR_LAUNCH_DIR="${PROJECT_SOURCE_DIR}/launch")
 twr_warnings(twr_launch_config_test)
