@@ -1,11 +1,26 @@
 #include "recording/recorder.hpp"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
+#include <system_error>
 #include <twr_idl_text.hpp>
 
 namespace twr::recording {
+
+namespace {
+
+// What a failed write of the file threw, with the errno it left.
+std::string with_errno(const std::exception& e, int err) {
+  std::string what = e.what();
+  if (err != 0) what += ": " + std::string(std::strerror(err)) + " (errno " + std::to_string(err) + ")";
+  return what;
+}
+
+}  // namespace
 
 Recorder::Recorder(const std::string& path, RecorderOptions options, Clock clock)
     : options_(options), clock_(std::move(clock)), path_(path) {
@@ -19,6 +34,31 @@ Recorder::Recorder(const std::string& path, RecorderOptions options, Clock clock
   } catch (const std::exception& e) {
     throw std::runtime_error("--mcap: cannot open '" + path + "' for writing (" + e.what() + ")");
   }
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (!ec) good_bytes_ = size;
+}
+
+Recorder::~Recorder() {
+  try {
+    close();
+  } catch (const std::exception&) {  // said on stderr when it failed (fail_locked)
+  }
+}
+
+void Recorder::fail_locked(std::string what) {
+  error_ = std::move(what);
+  std::fprintf(stderr,
+               "recording: error: writing '%s' failed: %s; recording stopped after %llu messages, "
+               "the file ends at its last complete chunk (%llu bytes)\n",
+               path_.c_str(), error_.c_str(), static_cast<unsigned long long>(messages_),
+               static_cast<unsigned long long>(good_bytes_));
+  std::fflush(stderr);
+  // Nothing more is written: the writer's own close (in its destructor) may still append,
+  // and the cut takes the file back to its last complete chunk.
+  writer_.reset();
+  std::error_code ec;
+  std::filesystem::resize_file(path_, good_bytes_, ec);
 }
 
 void Recorder::record(const std::string& topic, const std::string& type_name,
@@ -59,24 +99,32 @@ void Recorder::tick() {
     chunk = writer_->take_chunk();
     chunk_opened_ns_.reset();
   }
+  errno = 0;
   try {
     writer_->write_chunk(std::move(chunk));
   } catch (const std::exception& e) {
+    const int err = errno;
     std::lock_guard lock(mutex_);
-    error_ = e.what();
+    fail_locked(with_errno(e, err));
+    return;
   }
+  std::error_code ec;  // written and flushed: the file's size is its whole chunks
+  const std::uintmax_t size = std::filesystem::file_size(path_, ec);
+  if (!ec) good_bytes_ = size;
 }
 
 void Recorder::close() {
   std::lock_guard io(io_mutex_);
   std::lock_guard lock(mutex_);
-  if (!writer_) return;
-  try {
-    if (error_.empty()) writer_->close();
-  } catch (const std::exception& e) {
-    error_ = e.what();
+  if (writer_) {
+    errno = 0;
+    try {
+      writer_->close();
+      writer_.reset();
+    } catch (const std::exception& e) {
+      fail_locked(with_errno(e, errno));
+    }
   }
-  writer_.reset();
   if (!error_.empty())
     throw std::runtime_error("--mcap: writing '" + path_ + "' failed: " + error_);
 }

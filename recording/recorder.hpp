@@ -8,7 +8,9 @@
 // the program's main loop, closes the chunk once it is chunk_ns old or holds
 // chunk_messages messages, and compresses and writes it without holding up record(). A
 // recorder killed with SIGKILL loses at most the open chunk; close() (on SIGINT, SIGTERM or
-// the end of the run) writes it, the summary and the Footer.
+// the end of the run) writes it, the summary and the Footer. The first failed write (a full
+// disk) is reported on stderr at once, with its errno; nothing is written after it, and the
+// file is cut back to its last complete chunk, as a SIGKILL would have left it.
 #pragma once
 
 #include <cstdint>
@@ -34,18 +36,26 @@ class Recorder {
   using Clock = std::function<std::int64_t()>;
   // Creates `path`; throws std::runtime_error naming it.
   Recorder(const std::string& path, RecorderOptions options, Clock clock);
+  // close(), if not called yet; a failed write is then only said on stderr.
+  ~Recorder();
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
   // Records one sample of `topic` (type `type_name`, e.g. "twr::RobotState"). Never
-  // throws: a failed write is remembered and reported by close().
+  // throws (a failed write of a chunk, in tick(), is said at once and again by close()).
   void record(const std::string& topic, const std::string& type_name,
               std::span<const std::uint8_t> cdr, std::optional<std::int64_t> publish_ns);
   // Closes, compresses and writes the open chunk if it is due (call every ~50 ms).
   void tick();
   // Writes the summary and the Footer; records offered later are dropped. Throws
-  // std::runtime_error if any write failed. Idempotent.
+  // std::runtime_error naming the file and the errno if any write failed (on every call).
   void close();
   std::uint64_t messages() const;
 
  private:
+  // Remembers and reports a failed write, stops writing and cuts the file back to
+  // good_bytes_ (mutex_ held).
+  void fail_locked(std::string what);
+
   mutable std::mutex mutex_;  // the open chunk (record(), the take in tick())
   std::mutex io_mutex_;       // the file (the write in tick(), close())
   RecorderOptions options_;
@@ -57,6 +67,7 @@ class Recorder {
   std::optional<std::int64_t> chunk_opened_ns_;
   std::int64_t last_log_ns_ = 0;
   std::uint64_t messages_ = 0;
+  std::uintmax_t good_bytes_ = 0;  // the file's size after its last complete chunk
 };
 
 }  // namespace twr::recording
