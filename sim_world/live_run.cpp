@@ -300,7 +300,7 @@ LiveSummary LiveRun::finish() {
   s.collision = s.proximity.min_distance < 2.0 * c_.robot_radius;
   link_->publish_roster(aborted ? twr::RUN_ABORTED : twr::RUN_FINISHED,
                         aborted ? end_why_ : (s.interrupted ? "stopped by a signal" : "finished"));
-  link_->finish();
+  s.record_error = link_->finish();
   if (aborted) throw std::runtime_error(end_why_);
   return s;
 }

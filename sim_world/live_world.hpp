@@ -87,6 +87,7 @@ struct LiveSummary {
   Proximity proximity;
   bool collision = false;
   bool interrupted = false;         ///< stopped (LiveConfig::stop_requested)
+  std::string record_error;         ///< what the --record file lost; empty: nothing
 };
 
 /// Percentiles of a histogram, for a summary.

@@ -190,6 +190,10 @@ int run_live_command(const Flags& f, const twr::sim::Scenario& scenario) {
                  static_cast<unsigned long long>(s.cmd_drops));
   }
   const int prox = report_proximity(s.proximity, c.robot_radius);
+  if (!s.record_error.empty()) {  // the run went on; its recording did not
+    std::fprintf(stderr, "twr-sim: error: %s\n", s.record_error.c_str());
+    return 1;
+  }
   if (s.interrupted) return 128 + twr::cli::shutdown_signal();
   return prox;
 }

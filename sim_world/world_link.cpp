@@ -1,7 +1,10 @@
 #include "sim_world/world_link.hpp"
 
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -40,6 +43,7 @@ WorldLink::WorldLink(const LiveConfig& c, bool lockstep, CommandSink sink)
     record_.reset(std::fopen(c.record_path.c_str(), "w"));
     if (!record_) throw std::runtime_error("--record: cannot open '" + c.record_path + "'");
     std::fprintf(record_.get(), "%s\n", lockstep ? kCsvHeader : kRealtimeCsvHeader);
+    flush_record(-1.0);
   }
   if (c.state_batch) batch_.emplace(participant_, comm::state_batch_topic(), comm::kStateProfile);
   states_.reserve(c.robots.size());
@@ -299,13 +303,44 @@ void WorldLink::record(const World& world,
                   errors[i]};
     write_csv_row(record_.get(), row, extra ? extra(i) : std::string());
   }
+  record_last_t_ = world.time();
+  if (std::ferror(record_.get()) != 0) {  // a write stdio made for these rows failed
+    fail_record(world.time(), errno);
+    return;
+  }
   // At least every kRecordFlushNs of wall time the rows reach the file: a world killed
   // loses no more than that (and a reader sees its rows while it runs).
   const std::int64_t now = comm::monotonic_ns();
   if (now - record_flushed_ns_ >= kRecordFlushNs) {
-    std::fflush(record_.get());
+    flush_record(world.time());
     record_flushed_ns_ = now;
   }
+}
+
+void WorldLink::flush_record(double t) {
+  errno = 0;
+  if (std::fflush(record_.get()) != 0 || std::ferror(record_.get()) != 0) {
+    fail_record(t, errno);
+    return;
+  }
+  const off_t at = ftello(record_.get());  // flushed: the file holds every row up to t
+  if (at >= 0) record_good_bytes_ = static_cast<std::uintmax_t>(at);
+  record_good_t_ = t;
+}
+
+void WorldLink::fail_record(double t, int error) {
+  char what[160];
+  std::snprintf(what, sizeof what, " at t = %.3f s", t);
+  char held[96] = "no row";
+  if (record_good_t_ >= 0.0) std::snprintf(held, sizeof held, "the rows up to t = %.3f s", record_good_t_);
+  record_error_ = "--record: writing '" + config_.record_path + "' failed" + (t >= 0.0 ? what : "") +
+                  ": " + (error != 0 ? std::strerror(error) : "write error") + " (errno " +
+                  std::to_string(error) + "); it holds " + held + ", nothing after";
+  std::fprintf(stderr, "twr-sim: error: %s; the run goes on unrecorded\n", record_error_.c_str());
+  std::fflush(stderr);
+  record_.reset();  // what its close still writes is cut off with the rest
+  std::error_code ec;
+  std::filesystem::resize_file(config_.record_path, record_good_bytes_, ec);
 }
 
 void WorldLink::remove_robot(std::size_t i, twr::RunState state) {
@@ -318,12 +353,18 @@ void WorldLink::remove_robot(std::size_t i, twr::RunState state) {
   publish_roster(state, "robot " + std::to_string(id) + " left the world");
 }
 
-void WorldLink::finish() {
+std::string WorldLink::finish() {
   roster_.wait_for_acknowledgments(std::chrono::seconds(2));
   status_.wait_for_acknowledgments(std::chrono::milliseconds(500));
-  if (record_ && std::fflush(record_.get()) != 0) {
-    throw std::runtime_error("--record: writing '" + config_.record_path + "' failed");
+  if (record_) flush_record(record_last_t_);
+  if (record_) {
+    errno = 0;
+    if (std::fclose(record_.release()) != 0) {
+      record_error_ = "--record: closing '" + config_.record_path + "' failed: " +
+                      std::strerror(errno) + " (errno " + std::to_string(errno) + ")";
+    }
   }
+  return record_error_;
 }
 
 }  // namespace twr::sim

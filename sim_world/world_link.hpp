@@ -62,11 +62,16 @@ class WorldLink {
   /// Commands dropped so far, over every robot.
   std::uint64_t command_drops() const;
   /// Appends the rows of step k; `extra(i)` gives robot i's extra columns (real-time).
-  /// The rows reach the file at least every kRecordFlushNs of wall time.
+  /// The rows reach the file at least every kRecordFlushNs of wall time. Every write is
+  /// checked (ferror after each step's rows, each fflush): the first that fails is said on
+  /// stderr at once with its errno, the file is cut back to its last complete flush (whole
+  /// rows only) and the run goes on unrecorded.
   void record(const World& world, const std::vector<std::optional<core::PostureError>>& errors,
               const std::function<std::string(std::size_t)>& extra = {});
-  /// Waits (bounded) until the final roster has reached every robot; flushes the record.
-  void finish();
+  /// Waits (bounded) until the final roster has reached every robot; flushes and closes
+  /// the record. Returns what the record lost ("--record: writing 'F' failed at t = ...");
+  /// empty when every row was written.
+  std::string finish();
 
   /// Robot index i leaves the world (real time, its commands stopped for
   /// LiveConfig::remove_after_s): its state is no longer published or recorded, and the
@@ -82,6 +87,8 @@ class WorldLink {
 
  private:
   void write_batch();  // last_batch_, stamped now
+  void flush_record(double t);           // fflush and ferror, checked; t: the last row's time
+  void fail_record(double t, int error);  // reports, stops the record, cuts it to whole rows
 
   LiveConfig config_;
   bool lockstep_;
@@ -89,6 +96,10 @@ class WorldLink {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> record_{nullptr, &std::fclose};
   static constexpr std::int64_t kRecordFlushNs = 100'000'000;
   std::int64_t record_flushed_ns_ = 0;  // CLOCK_MONOTONIC of the last flush
+  std::uintmax_t record_good_bytes_ = 0;  // the file's size at its last complete flush
+  double record_good_t_ = -1.0;           // the time of its last row then; < 0: no row
+  double record_last_t_ = -1.0;           // the time of the last row written
+  std::string record_error_;              // the first failed write; empty: none
   core::NormalDeviates noise_;  // the published states' noise (SplitMix64, Marsaglia polar)
   std::uint64_t epoch_;         // this world's run, in the roster
   comm::Participant participant_;
