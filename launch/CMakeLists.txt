@@ -1,7 +1,7 @@
 # twr_launch: the launch file, the child-process supervisor and the run summary;
 # twr-convoy: the launcher.
 add_library(twr_launch discovery.cpp expect.cpp gate.cpp grants.cpp launch_config.cpp port_room.cpp programs.cpp
-  runner.cpp schema.cpp shm_cleanup.cpp summary.cpp supervisor.cpp)
+  runner.cpp schema.cpp shm_cleanup.cpp summary.cpp supervisor.cpp files.cpp)
 target_include_directories(twr_launch PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(twr_launch PUBLIC twr_core twr_plot yaml-cpp nlohmann_json::nlohmann_json
   PRIVATE twr_comm twr_cli)

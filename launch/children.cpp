@@ -37,6 +37,7 @@ std::string write_world_file(const LaunchConfig& c, const fs::path& dir) {
     out << "  - {id: " << f.id << ", target: " << f.target.value_or(f.id - 1) << ", pose: ["
         << num(-c.line_spacing_m * i) << ", 0, 0]}\n";
   }
+  out.close();  // the check sees the flush too
   if (!out) throw std::runtime_error("cannot write " + path.string());
   return path.string();
 }

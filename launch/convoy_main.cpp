@@ -26,6 +26,7 @@
 #include "launch/port_room.hpp"
 #include "launch/programs.hpp"
 #include "launch/runner.hpp"
+#include "launch/files.hpp"
 #include "launch/shm_cleanup.hpp"
 #include "launch/summary.hpp"
 #include "launch/schema.hpp"
@@ -182,6 +183,12 @@ int run(const LaunchConfig& c, const Judging& judging) {
   const fs::path recording = dir / "world.csv";
   bool world_done = false;
   auto world_end = std::chrono::steady_clock::now();
+  // How a child ended, with its last line (a failed child's error) and its log.
+  const auto ended_how = [&](const std::string& name) {
+    const std::string& said = sup.last_line_of(name);
+    return name + " " + sup.exit_of(name).describe() + (said.empty() ? "" : " (last said: " + said + ")") +
+           " (see " + (dir / "logs" / (name + ".log")).string() + ")";
+  };
   for (;;) {
     if (first_step_s < 0.0) {
       std::error_code ec;
@@ -195,19 +202,17 @@ int run(const LaunchConfig& c, const Judging& judging) {
         world_done = true;
         world_end = std::chrono::steady_clock::now();
         if (e.failed()) {
-          failure = "world " + e.describe() + " (see " + (dir / "logs/world.log").string() + ")";
+          failure = ended_how(name);
           world_failed = true;
         }
       } else if (name == "monitor" && c.dashboard) {
         if (e.failed() && e.status != 128 + SIGINT && !twr::cli::shutdown_requested()) {
-          failure =
-              "monitor " + e.describe() + " (see " + (dir / "logs/monitor.log").string() + ")";
+          failure = ended_how(name);
         } else if (!world_done && !twr::cli::shutdown_requested()) {
           break;  // the user quit the dashboard
         }
       } else if (e.failed() && !twr::cli::shutdown_requested()) {
-        failure =
-            name + " " + e.describe() + " (see " + (dir / "logs" / (name + ".log")).string() + ")";
+        failure = ended_how(name);
         failed_children.push_back(failure);
       }
     }
@@ -251,6 +256,23 @@ int run(const LaunchConfig& c, const Judging& judging) {
       std::printf("twr-convoy: removed %d shared-memory files left by killed children\n", removed);
   }
   std::fflush(stdout);
+  // Logs the launcher could not write: the run lost their lines (each said at once).
+  for (const std::string& f : sup.log_failures()) failure += (failure.empty() ? "" : "; ") + f;
+  std::vector<std::string> lost = sup.log_failures();
+  if (world_failed) lost.push_back(ended_how("world"));
+  for (const std::string& f : failed_children) lost.push_back(f);
+  // A child that failed as it stopped (a monitor that could not write its files exits 1
+  // when told to stop): the run lost what it was to write.
+  for (const std::string& name : sup.names()) {
+    const auto& e = sup.exit_of(name);
+    if (name == "world" || e.running || e.signal != 0 || e.status == 0 ||
+        e.status == 128 + SIGTERM || e.status == 128 + SIGINT)
+      continue;
+    const std::string what = ended_how(name);
+    if (failure.find(what) != std::string::npos) continue;  // named already
+    lost.push_back(what);
+    failure += (failure.empty() ? "" : "; ") + what;
+  }
   std::optional<twr::launch::Summary> summary;
   // The world's CSV, else the monitor's recording.mcap (plot::read_recording reads both).
   fs::path summary_from = dir / "world.csv";
@@ -268,15 +290,25 @@ int run(const LaunchConfig& c, const Judging& judging) {
       in.discovery = discovery.why;
       in.states = discovery.state_batch_why;
       in.launch_to_first_step_s = first_step_s;
+      in.lost = lost;
       summary = twr::launch::summarize(in);
       std::printf("\n%s", summary->table.c_str());
       const std::string path =
           c.summary_path.empty() ? (dir / "summary.json").string() : c.summary_path;
-      std::ofstream(path) << summary->json << "\n";
-      std::printf("twr-convoy: summary in %s\n", path.c_str());
+      if (const std::string error = twr::launch::write_whole_file(path, summary->json + "\n");
+          error.empty()) {
+        std::printf("twr-convoy: summary in %s\n", path.c_str());
+      } else {
+        std::fflush(stdout);
+        std::fprintf(stderr, "twr-convoy: error: summary not written: %s\n", error.c_str());
+        failure += (failure.empty() ? "summary not written: " : "; summary not written: ") + error;
+      }
     } catch (const std::exception& e) {
       std::fprintf(stderr, "twr-convoy: no summary: %s\n", e.what());
     }
+  } else {
+    std::fprintf(stderr, "twr-convoy: no summary: neither %s nor %s holds a row\n",
+                 (dir / "world.csv").c_str(), (dir / "recording.mcap").c_str());
   }
   if (!judging.check) {
     if (!c.expectations.empty()) {
@@ -306,9 +338,9 @@ int run(const LaunchConfig& c, const Judging& judging) {
   if (!judging.junit.empty()) {
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    std::ofstream out(judging.junit);
-    out << twr::launch::junit_xml(results, fs::path(c.source).filename().string(), wall);
-    if (!out) throw std::runtime_error("cannot write " + judging.junit);
+    const std::string error = twr::launch::write_whole_file(
+        judging.junit, twr::launch::junit_xml(results, fs::path(c.source).filename().string(), wall));
+    if (!error.empty()) throw std::runtime_error("JUnit XML not written: " + error);
     std::printf("twr-convoy: JUnit XML in %s\n", judging.junit.c_str());
   }
   bool any_failed = false, child_covered = false;

@@ -157,7 +157,9 @@ Summary summarize(const SummaryInputs& in) {
   if (!in.discovery.empty()) out["discovery"] = in.discovery;
   if (!in.states.empty()) out["states"] = in.states;
   if (in.launch_to_first_step_s >= 0.0) out["launch_to_first_step_s"] = in.launch_to_first_step_s;
+  if (!in.lost.empty()) out["lost"] = in.lost;
   std::ostringstream table;
+  for (const std::string& l : in.lost) table << "lost: " << l << "\n";
   if (in.launch_to_first_step_s >= 0.0) {
     table << "first step " << fmt("%.1f", in.launch_to_first_step_s) << " s after launch ("
           << (in.discovery.empty() ? std::string("discovery not said") : in.discovery) << ")\n";

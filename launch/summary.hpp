@@ -24,6 +24,10 @@ struct SummaryInputs {
   std::string discovery = {};            ///< how the processes discovered each other; empty: not said
   std::string states = {};  ///< how the states travelled (batched or per robot); empty: not said
   double launch_to_first_step_s = -1.0;  ///< wall time from launch to the world's first step; < 0: unknown
+  /// What the run lost: each file or log that could not be written whole, each child that
+  /// failed with its last line (a world that could not write its recording names the
+  /// file, the errno and the rows it holds). In the JSON ("lost") and the table.
+  std::vector<std::string> lost = {};
 };
 
 inline constexpr double kNotMeasured = std::numeric_limits<double>::quiet_NaN();

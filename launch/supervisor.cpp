@@ -14,6 +14,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "launch/files.hpp"
+
 extern char** environ;
 
 namespace twr::launch {
@@ -22,7 +24,8 @@ struct Supervisor::Child {
   ChildSpec spec;
   pid_t pid = -1;
   int out = -1;  // read end of the child's stdout+stderr
-  std::string partial;
+  std::string partial, last_line;
+  std::string log_path;
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> log{nullptr, &std::fclose};
   Exit exit;
   int restarts = 0;
@@ -50,6 +53,7 @@ void Supervisor::start(const ChildSpec& spec) {
   auto c = std::make_unique<Child>();
   c->spec = spec;
   const std::string log = log_dir_ + "/" + spec.name + ".log";
+  c->log_path = log;
   c->log.reset(std::fopen(log.c_str(), "we"));  // close-on-exec: no child inherits it
   if (!c->log) throw std::runtime_error("cannot write " + log);
   std::string command;  // the log names what was started, flags included
@@ -150,22 +154,40 @@ void Supervisor::pump(Child& c, bool flush) {
     // A line from a terminal (a child through `ssh -tt`) ends with \r\n: the \r goes.
     const std::size_t end = nl > start && c.partial[nl - 1] == '\r' ? nl - 1 : nl;
     const std::string line = c.partial.substr(start, end - start);
-    std::fprintf(c.log.get(), "%s\n", line.c_str());
+    write_log(c, line.data(), line.size());
+    c.last_line = line;
     if (echo_) std::printf("[%s] %s\n", c.spec.name.c_str(), line.c_str());
   }
   c.partial.erase(0, start);
   // A line that does not end: out in pieces of kMaxLine, so the buffer stays bounded.
   for (; c.partial.size() >= kMaxLine; c.partial.erase(0, kMaxLine)) {
-    std::fprintf(c.log.get(), "%.*s\n", static_cast<int>(kMaxLine), c.partial.c_str());
+    write_log(c, c.partial.data(), kMaxLine);
     if (echo_) std::printf("[%s] %.*s\n", c.spec.name.c_str(), static_cast<int>(kMaxLine), c.partial.c_str());
   }
   if (flush && !c.partial.empty()) {
-    std::fprintf(c.log.get(), "%s\n", c.partial.c_str());
+    write_log(c, c.partial.data(), c.partial.size());
     if (echo_) std::printf("[%s] %s\n", c.spec.name.c_str(), c.partial.c_str());
+    c.last_line = c.partial;
     c.partial.clear();
   }
-  std::fflush(c.log.get());
+  if (c.log) {
+    errno = 0;
+    if (std::fflush(c.log.get()) != 0 || std::ferror(c.log.get()) != 0) {
+      const int error = errno;
+      log_failures_.push_back("writing '" + c.log_path + "' failed: " + errno_text(error) + ": " +
+                              c.spec.name + "'s output from then on is not in it");
+      std::fprintf(stderr, "twr-convoy: error: %s\n", log_failures_.back().c_str());
+      std::fflush(stderr);
+      c.log.reset();  // written no more
+    }
+  }
   if (echo_) std::fflush(stdout);
+}
+
+void Supervisor::write_log(Child& c, const char* text, std::size_t n) {
+  if (!c.log) return;  // it failed: said once (pump)
+  std::fwrite(text, 1, n, c.log.get());
+  std::fputc('\n', c.log.get());
 }
 
 std::vector<std::string> Supervisor::poll(int wait_ms) {
@@ -197,7 +219,8 @@ std::vector<std::string> Supervisor::poll(int wait_ms) {
       ++c.restarts;
       const std::string note = "restarting (" + std::to_string(c.restarts) + " of " +
                                std::to_string(kMaxRestarts) + ") after it " + c.exit.describe();
-      std::fprintf(c.log.get(), "twr-convoy: %s\n", note.c_str());
+      const std::string logged = "twr-convoy: " + note;
+      write_log(c, logged.data(), logged.size());
       if (echo_) std::printf("[%s] twr-convoy: %s\n", name.c_str(), note.c_str());
       if (c.out >= 0) close(c.out);
       c.out = -1;
@@ -261,6 +284,9 @@ std::vector<std::string> Supervisor::crashed_while_stopping() const {
 }
 
 const Exit& Supervisor::exit_of(const std::string& name) const { return children_.at(name)->exit; }
+const std::string& Supervisor::last_line_of(const std::string& name) const {
+  return children_.at(name)->last_line;
+}
 int Supervisor::restarts_of(const std::string& name) const { return children_.at(name)->restarts; }
 pid_t Supervisor::pid_of(const std::string& name) const { return children_.at(name)->pid; }
 bool Supervisor::running(const std::string& name) const { return children_.at(name)->exit.running; }

@@ -71,6 +71,13 @@ class Supervisor {
   /// Children that a signal other than SIGTERM, SIGINT or SIGKILL ended after they were told
   /// to stop (a crash on the way out), in start order.
   std::vector<std::string> crashed_while_stopping() const;
+  /// The last line the child wrote (its error, when it failed); empty: none yet.
+  const std::string& last_line_of(const std::string& name) const;
+  /// The logs that could not be written: "writing 'logs/world.log' failed: No space left
+  /// on device (errno 28): world's output from then on is not in it", one per log, in the
+  /// order they failed. Each is said on stderr at once; the child's lines still reach
+  /// stdout (echo) and last_line_of().
+  const std::vector<std::string>& log_failures() const { return log_failures_; }
 
   static constexpr int kMaxRestarts = 5;
   /// A child's line longer than this is written out in pieces of this size [bytes].
@@ -80,11 +87,13 @@ class Supervisor {
   struct Child;
   void spawn(Child& c);
   void pump(Child& c, bool flush);
+  void write_log(Child& c, const char* text, std::size_t n);  // text, then a newline
   std::string log_dir_;
   bool echo_;
   std::map<std::string, std::unique_ptr<Child>> children_;
   std::vector<std::string> order_;
   bool signalled_ = false;
+  std::vector<std::string> log_failures_;
 };
 
 }  // namespace twr::launch

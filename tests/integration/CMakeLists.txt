@@ -192,6 +192,21 @@ twr_integration_test_case(fault.retarget_removed_robot_batch
   Fault.WithBatchedStatesARemovedRobotIsReplacedByItsTarget 118 120 realtime)
 twr_integration_test_case(fault.holding_robot_stays
   Fault.AHoldingRobotStaysInTheWorldAndStandsStill 144 120 realtime)
+# A real-time convoy whose output directory is a 64 KiB tmpfs (disk_full_test.sh; root
+# only, else skipped with the reason): every lost write named with its errno, the world
+# runs to its end, exit 1. Domain 189.
+set(twr_disk_full_locks realtime_a realtime_b)
+set(twr_disk_full_wrap "")
+if(twr_isolated)
+  set(twr_disk_full_wrap ${TWR_ISOLATE} --nice 0)
+else()
+  list(APPEND twr_disk_full_locks dds)
+endif()
+add_test(NAME fault.disk_full COMMAND ${twr_disk_full_wrap} ${CMAKE_CURRENT_SOURCE_DIR}/disk_full_test.sh
+  $<TARGET_FILE:twr-convoy> 189 ${CMAKE_CURRENT_BINARY_DIR}/tmp/disk_full)
+set_tests_properties(fault.disk_full PROPERTIES TIMEOUT 120 LABELS "integration"
+  RESOURCE_LOCK "${twr_disk_full_locks}" SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
+  ENVIRONMENT "TWR_SKIP_NOTE=${TWR_SKIP_NOTES}/fault.disk_full.txt")
 twr_integration_test_case(fault.sigterm_writes_hold
   Fault.ARobotStoppedBySigtermHoldsAtOnce 145 120 realtime)
 # A robot without a world names what it discovered: domain 169.

@@ -14,7 +14,7 @@ target_compile_definitions(twr_launch_schema_test PRIVATE TWR_DOCS_DIR="${PROJEC
 twr_warnings(twr_launch_schema_test)
 twr_discover_tests(twr_launch_schema_test LABELS "unit;launch" PROPERTIES TIMEOUT 60)
 # The child supervisor and the run summary (shell children; no DDS).
-add_executable(twr_supervisor_test supervisor_test.cpp)
+add_executable(twr_supervisor_test supervisor_test.cpp supervisor_files_test.cpp files_test.cpp)
 target_link_libraries(twr_supervisor_test PRIVATE twr_launch nlohmann_json::nlohmann_json GTest::gmock_main)
 twr_warnings(twr_supervisor_test)
 twr_discover_tests(twr_supervisor_test LABELS "unit;launch" PROPERTIES TIMEOUT 60)
