@@ -3,7 +3,7 @@
 # second. Every program that writes there must say what it lost, at once and with its
 # errno, and the run must not exit 0: world.csv ends at its last complete row,
 # recording.mcap at its last complete chunk (or is whole), summary.json is complete or
-# absent (and then stderr says so), the world runs to its last step, and the launcher
+# absent (and then stderr says why), the world runs to its last step, and the launcher
 # exits 1 naming what was lost. Root only (a tmpfs mount); without it the test prints why
 # and is skipped. The mount is undone on every exit path.
 # Usage: disk_full_test.sh TWR_CONVOY DOMAIN WORK_DIR
@@ -73,8 +73,10 @@ if grep -q "summary in $summary" "$work/stdout.txt"; then
   grep -q '"lost"' "$summary" || fail "summary.json does not say what was lost"
 else
   [ ! -e "$summary" ] || fail "summary.json left unnamed (cut or empty: $(wc -c <"$summary") bytes)"
-  grep -q "summary.*not written.*$summary.*(errno 28)" "$work/stderr.txt" ||
-    fail "no summary and stderr does not say why"
+  # Not written (the disk still full), or nothing to summarize (world.csv and
+  # recording.mcap cut before their first row): stderr says which.
+  grep -q "summary not written: writing '$summary' failed: .*(errno 28)\|no summary: neither .* holds a row" \
+    "$work/stderr.txt" || fail "no summary and stderr does not say why"
 fi
 [ "$failures" -eq 0 ] || exit 1
 echo "disk full: twr-convoy exited 1 and named every loss"
