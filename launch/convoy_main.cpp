@@ -251,7 +251,15 @@ int run(const LaunchConfig& c, const Judging& judging) {
   if (killed) {
     // A process killed (or crashed) leaves its shared-memory files: remove the ones this
     // run made that nothing has open any more.
-    const int removed = twr::launch::remove_orphaned_segments(shm_before);
+    // A data-sharing file (no lock) only if a child of this run made it: one of another
+    // convoy, whose process the scan may not see (another PID namespace), stays.
+    const std::vector<pid_t> dead = sup.ended_pids();
+    twr::launch::ShmScan scan;
+    scan.owner_dead = [&](std::uint16_t pid) {
+      return std::any_of(dead.begin(), dead.end(),
+                         [&](pid_t d) { return static_cast<std::uint16_t>(d & 0xffff) == pid; });
+    };
+    const int removed = twr::launch::remove_orphaned_segments(shm_before, scan);
     if (removed > 0)
       std::printf("twr-convoy: removed %d shared-memory files left by killed children\n", removed);
   }

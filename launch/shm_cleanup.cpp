@@ -4,8 +4,10 @@
 #include <sys/sysmacros.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -33,6 +35,25 @@ std::string segment_of(std::string n) {
     }
   }
   return n;
+}
+
+// The low 16 bits of the pid in a data-sharing file's GUID prefix
+// (fast_datasharing_01.0f.H0.H1.P0.P1.R0.R1.00.00.00.00_<entity>); nullopt when the name
+// does not hold one.
+std::optional<std::uint16_t> datasharing_pid(const std::string& n) {
+  const std::string prefix = "fast_datasharing_";
+  if (n.rfind(prefix, 0) != 0) return std::nullopt;
+  unsigned bytes[6] = {};
+  std::size_t at = prefix.size();
+  for (unsigned& b : bytes) {
+    if (at + 2 > n.size() || !std::isxdigit(static_cast<unsigned char>(n[at])) ||
+        !std::isxdigit(static_cast<unsigned char>(n[at + 1])) ||
+        (at + 2 < n.size() && n[at + 2] != '.'))
+      return std::nullopt;
+    b = static_cast<unsigned>(std::stoul(n.substr(at, 2), nullptr, 16));
+    at += 3;
+  }
+  return static_cast<std::uint16_t>(bytes[4] | (bytes[5] << 8));
 }
 
 using Inode = std::tuple<unsigned, unsigned, unsigned long long>;  // major, minor, inode
@@ -115,6 +136,10 @@ int remove_orphaned_segments(const std::set<std::string>& before, const ShmScan&
   int removed = 0;
   for (const std::string& n : listed) {
     if (before.count(n) || used.count(n) || held.count(segment_of(n))) continue;
+    if (scan.owner_dead && n.rfind("fast_datasharing_", 0) == 0) {
+      const auto pid = datasharing_pid(n);
+      if (!pid || !scan.owner_dead(*pid)) continue;  // its owner may live, unseen
+    }
     std::error_code ec;
     if (fs::remove(scan.dir / n, ec)) ++removed;
   }

@@ -1,6 +1,7 @@
 #pragma once
 // Fast DDS shared-memory files a killed process leaves in /dev/shm.
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <set>
@@ -19,6 +20,12 @@ std::set<std::string> shm_in_use();
 struct ShmScan {
   std::filesystem::path dir = "/dev/shm";
   std::function<std::set<std::string>()> in_use = shm_in_use;
+  /// When set, a data-sharing file (fast_datasharing_<GUID prefix>_<entity>, which has no
+  /// lock of its own) is removed only if the process that made it is known dead:
+  /// owner_dead(p) with p the low 16 bits of its pid, which Fast DDS writes into bytes 4
+  /// and 5 (little-endian) of the GUID prefix. A file of a process the scan cannot see (in
+  /// another PID namespace) is then kept. Unset: the scan and the locks alone decide.
+  std::function<bool(std::uint16_t)> owner_dead = {};
 };
 
 /// Removes the entries that are not in `before` and that no process has open or mapped

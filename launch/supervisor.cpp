@@ -30,6 +30,7 @@ struct Supervisor::Child {
   Exit exit;
   int restarts = 0;
   bool stopping = false;
+  std::vector<pid_t> earlier_pids;  // of the runs before a restart (all ended)
 };
 
 std::string Exit::describe() const {
@@ -65,6 +66,7 @@ void Supervisor::start(const ChildSpec& spec) {
 }
 
 void Supervisor::spawn(Child& c) {
+  if (c.pid > 0) c.earlier_pids.push_back(c.pid);
   int fds[2] = {-1, -1};
   if (!c.spec.terminal && pipe2(fds, O_CLOEXEC) != 0) {
     throw std::runtime_error("pipe: " + std::string(strerror(errno)));
@@ -284,6 +286,15 @@ std::vector<std::string> Supervisor::crashed_while_stopping() const {
 }
 
 const Exit& Supervisor::exit_of(const std::string& name) const { return children_.at(name)->exit; }
+std::vector<pid_t> Supervisor::ended_pids() const {
+  std::vector<pid_t> out;
+  for (const auto& [name, c] : children_) {
+    out.insert(out.end(), c->earlier_pids.begin(), c->earlier_pids.end());
+    if (!c->exit.running && c->pid > 0) out.push_back(c->pid);
+  }
+  return out;
+}
+
 const std::string& Supervisor::last_line_of(const std::string& name) const {
   return children_.at(name)->last_line;
 }

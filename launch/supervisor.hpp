@@ -71,6 +71,9 @@ class Supervisor {
   /// Children that a signal other than SIGTERM, SIGINT or SIGKILL ended after they were told
   /// to stop (a crash on the way out), in start order.
   std::vector<std::string> crashed_while_stopping() const;
+  /// The processes of every child run that has ended and been reaped (a restarted
+  /// child's earlier runs too): known dead.
+  std::vector<pid_t> ended_pids() const;
   /// The last line the child wrote (its error, when it failed); empty: none yet.
   const std::string& last_line_of(const std::string& name) const;
   /// The logs that could not be written: "writing 'logs/world.log' failed: No space left

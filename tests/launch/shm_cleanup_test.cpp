@@ -76,5 +76,25 @@ TEST(ShmCleanup, ASegmentWhoseLockIsHeldIsKept) {
   fs::remove_all(dir);
 }
 
+// A data-sharing file has no lock: one that a process in another PID namespace made
+// (its pid, 0x3039 = 12345, is no child of this run) is kept; one that a dead child made
+// (pid 0x30b8 = 12472, in bytes 4 and 5 of the GUID prefix) is removed.
+TEST(ShmCleanup, ADataSharingFileIsRemovedOnlyWhenItsOwnerIsKnownDead) {
+  const fs::path dir = fresh_dir("owner");
+  const std::string other = "fast_datasharing_01.0f.7f.01.39.30.e6.a6.00.00.00.00_0.0.3.3";
+  const std::string dead = "fast_datasharing_01.0f.7f.01.b8.30.e6.a6.00.00.00.00_0.0.3.3";
+  const std::string odd = "fast_datasharing_not.a.guid";
+  for (const auto& n : {other, dead, odd}) touch(dir / n);
+  ShmScan scan;
+  scan.dir = dir;
+  scan.in_use = [] { return std::set<std::string>{}; };  // the other's owner is not seen
+  scan.owner_dead = [](std::uint16_t pid) { return pid == 12472; };
+  EXPECT_EQ(remove_orphaned_segments({}, scan), 1);
+  EXPECT_TRUE(fs::exists(dir / other)) << "a file of a process not known dead was removed";
+  EXPECT_FALSE(fs::exists(dir / dead));
+  EXPECT_TRUE(fs::exists(dir / odd)) << "a file whose owner cannot be read was removed";
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace twr::launch
