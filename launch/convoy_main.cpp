@@ -270,11 +270,14 @@ int run(const LaunchConfig& c, const Judging& judging) {
   if (world_failed) lost.push_back(ended_how("world"));
   for (const std::string& f : failed_children) lost.push_back(f);
   // A child that failed as it stopped (a monitor that could not write its files exits 1
-  // when told to stop): the run lost what it was to write.
+  // when told to stop): the run lost what it was to write. When the launcher itself was
+  // stopped by a signal, only that failure (1) counts: a remote child's ssh ends with 255
+  // when the stop reaches the far side first.
   for (const std::string& name : sup.names()) {
     const auto& e = sup.exit_of(name);
     if (name == "world" || e.running || e.signal != 0 || e.status == 0 ||
-        e.status == 128 + SIGTERM || e.status == 128 + SIGINT)
+        e.status == 128 + SIGTERM || e.status == 128 + SIGINT ||
+        (twr::cli::shutdown_requested() && e.status != 1))
       continue;
     const std::string what = ended_how(name);
     if (failure.find(what) != std::string::npos) continue;  // named already

@@ -333,36 +333,29 @@ TEST(SecureBundles, TheRosterAndTheStatusesAreOriginAuthenticated) {
 }
 
 // Write access control: the monitor's identity may write no topic at all (commands,
-// states, statuses, the roster, the world's status), while the identities that own them
-// may.
+// states, statuses, the roster, the world's status), a follower's neither the roster nor
+// the world's status, while the identities that own them may.
 TEST_F(Secure, TheMonitorsIdentityCannotWriteAnything) {
   const auto dir = test_dir("secure_monitor_writes");
   ProcessGroup g(dir);
-  const std::vector<std::pair<std::string, std::string>> topics{{"cmd", "twr/1/cmd"},
-                                                                {"state", "twr/1/state"},
-                                                                {"status", "twr/1/status"},
-                                                                {"roster", "twr/roster"},
-                                                                {"world", "twr/world/status"}};
-  for (const auto& [kind, topic] : topics) {
-    SCOPED_TRACE(kind);
-    const std::string name = "monitor-writes-" + kind;
-    g.start(name, intruder(1, 0.3, secure({"--kind", kind, "--identity", "monitor"})));
+  // A follower's identity may not write the roster either: one sample stops every robot.
+  struct Refused {
+    std::string identity, kind, topic;
+  };
+  const std::vector<Refused> refused{{"monitor", "cmd", "twr/1/cmd"},
+                                     {"monitor", "state", "twr/1/state"},
+                                     {"monitor", "status", "twr/1/status"},
+                                     {"monitor", "roster", "twr/roster"},
+                                     {"monitor", "world", "twr/world/status"},
+                                     {"follower-2", "roster", "twr/roster"},
+                                     {"follower-2", "world", "twr/world/status"}};
+  for (const Refused& r : refused) {
+    SCOPED_TRACE(r.identity + " " + r.kind);
+    const std::string name = r.identity + "-writes-" + r.kind;
+    g.start(name, intruder(1, 0.3, secure({"--kind", r.kind, "--identity", r.identity})));
     ASSERT_TRUE(g.wait_all(30s)) << g.report();
     EXPECT_EQ(g.exit_code(name), 1) << g.report();
-    EXPECT_NE(g.log(name).find("create_datawriter failed for topic '" + topic + "'"),
-              std::string::npos)
-        << g.log(name);
-  }
-  // Nor may a follower's identity write the roster (a one-sample stop for every robot) or
-  // the world's status.
-  for (const auto& [kind, topic] : std::vector<std::pair<std::string, std::string>>{
-           {"roster", "twr/roster"}, {"world", "twr/world/status"}}) {
-    SCOPED_TRACE(kind);
-    const std::string name = "follower-2-writes-" + kind;
-    g.start(name, intruder(1, 0.3, secure({"--kind", kind, "--identity", "follower-2"})));
-    ASSERT_TRUE(g.wait_all(30s)) << g.report();
-    EXPECT_EQ(g.exit_code(name), 1) << g.report();
-    EXPECT_NE(g.log(name).find("create_datawriter failed for topic '" + topic + "'"),
+    EXPECT_NE(g.log(name).find("create_datawriter failed for topic '" + r.topic + "'"),
               std::string::npos)
         << g.log(name);
   }
