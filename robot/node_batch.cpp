@@ -26,9 +26,14 @@ protocol::Actions RobotNode::handle_batch(const BatchEvent& e, std::int64_t now)
   if (!loop_.accepts_states()) return {};
   const twr::StateBatch& batch = e.batch;
   // A batch of another participant than the world's: dropped whole, counted once.
-  if (world_source_.on_state(e.participant, now) == protocol::WorldSource::Verdict::kUnknown)
-    return {};
-  if (!from_world(e.participant, batch.seq(), own_guard_)) return loop_.on_dropped(now);
+  switch (judge_source(e.participant, batch.seq(), own_guard_, now)) {
+    case protocol::WorldSource::Verdict::kUnknown:
+      return {};
+    case protocol::WorldSource::Verdict::kForeign:
+      return loop_.on_dropped(now);
+    default:
+      break;
+  }
   const std::optional<std::uint32_t> target = loop_.target();
   const guard::BatchPick pick = guard::pick_entries(batch, config_.loop.id, target);
   // Each entry as a sample of its own topic: a bad target entry does not stop the own.

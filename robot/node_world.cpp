@@ -11,16 +11,18 @@
 
 namespace twr::robot {
 
-bool RobotNode::from_world(std::uint64_t participant, std::uint64_t seq, guard::StateGuard& guard) {
-  // world_source_ has judged the sample already (handle() asks it first); this counts it.
-  if (world_source_.world() == participant) return true;
+protocol::WorldSource::Verdict RobotNode::judge_source(std::uint64_t participant,
+                                                       std::uint64_t seq, guard::StateGuard& guard,
+                                                       std::int64_t now) {
+  const protocol::WorldSource::Verdict v = world_source_.on_state(participant, now);
+  if (v != protocol::WorldSource::Verdict::kForeign) return v;
   guard.count_drop(twr::DROP_FOREIGN_WRITER, seq, guard.last_seq());
   if (participant != foreign_reported_) {
     foreign_reported_ = participant;
     std::fprintf(stderr, "%s: states of participant %016llx dropped: not the world's\n",
                  config_.loop.process_name.c_str(), static_cast<unsigned long long>(participant));
   }
-  return false;
+  return v;
 }
 
 protocol::Actions RobotNode::handle_roster(const RosterEvent& e, std::int64_t now) {

@@ -227,9 +227,14 @@ protocol::Actions RobotNode::handle(Event& e, std::int64_t now) {
     // state the guard had remembered would come back as a repeat and never be acted on).
     if (!loop_.accepts_states()) return {};
     guard::StateGuard& guard = s->own ? own_guard_ : target_guard_;
-    if (world_source_.on_state(s->participant, now) == protocol::WorldSource::Verdict::kUnknown)
-      return {};  // no roster yet: no world to believe
-    if (!from_world(s->participant, s->state.seq(), guard)) return loop_.on_dropped(now);
+    switch (judge_source(s->participant, s->state.seq(), guard, now)) {
+      case protocol::WorldSource::Verdict::kUnknown:
+        return {};  // no roster yet: no world to believe
+      case protocol::WorldSource::Verdict::kForeign:
+        return loop_.on_dropped(now);
+      default:
+        break;
+    }
     if (guard.check(s->state, now).kind == guard::Verdict::kDrop) return loop_.on_dropped(now);
     return loop_.on_state(s->own, from_idl(s->state), now);
   }

@@ -144,9 +144,10 @@ class RobotNode {
   protocol::Actions handle_roster(const RosterEvent& r, std::int64_t now);
   protocol::Actions apply_roster(const twr::Roster& roster, std::int64_t now);
   protocol::Actions handle_batch(const BatchEvent& b, std::int64_t now);  // node_batch.cpp
-  // A state or batch of `participant`: false when it is not the world's (counted in `guard`
-  // as DROP_FOREIGN_WRITER with its seq, reported once per foreign participant).
-  bool from_world(std::uint64_t participant, std::uint64_t seq, guard::StateGuard& guard);
+  // world_source_'s verdict on a state or batch of `participant`; a foreign one is counted
+  // in `guard` as DROP_FOREIGN_WRITER with its seq and reported once per participant.
+  protocol::WorldSource::Verdict judge_source(std::uint64_t participant, std::uint64_t seq,
+                                              guard::StateGuard& guard, std::int64_t now);
   void perform(const protocol::Actions& a);
   void write_status(const protocol::Status& s);  // node_status.cpp
   void worker_loop();

@@ -9,15 +9,20 @@
 
 #include <cmath>
 #include <cstdio>
+#include <condition_variable>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <thread>
 
 #include "comm/cdr.hpp"
+#include "comm/participant.hpp"
+#include "comm/reader.hpp"
+#include "comm/topics.hpp"
 #include "convoy_fixture.hpp"
 #include "launch/summary.hpp"
 #include "mcap/mcap.hpp"
@@ -252,16 +257,24 @@ TEST_F(Recording, ReplayOfALockstepRunIntoTheMonitorReproducesItsFigures) {
   }
 }
 
+// A recording of twr/0/state alone: each message's sequence, log and publish times [ns]
+// and CDR bytes.
+struct StateMessage {
+  std::uint32_t seq;
+  std::uint64_t log_ns, publish_ns;
+  mcap::Bytes data;
+};
+void write_robot_states(const fs::path& file, const std::vector<StateMessage>& messages) {
+  mcap::Writer w(file.string());
+  const auto c = w.add_channel(w.add_schema("twr::RobotState", "omgidl", {}), "twr/0/state", "cdr");
+  for (const StateMessage& m : messages) w.write(c, m.seq, m.log_ns, m.publish_ns, m.data);
+  w.close();
+}
+
 TEST_F(Recording, BadFlagsOfReplayAndMonitorAreNamed) {
   const auto dir = test_dir("recording_flags");
   const fs::path file = dir / "one.mcap";
-  {
-    mcap::Writer w(file.string());
-    const auto c =
-        w.add_channel(w.add_schema("twr::RobotState", "omgidl", {}), "twr/0/state", "cdr");
-    w.write(c, 0, 1, 1, mcap::Bytes{0, 1, 0, 0});
-    w.close();
-  }
+  write_robot_states(file, {{0, 1, 1, mcap::Bytes{0, 1, 0, 0}}});
   struct Case {
     std::string args, expect;
   };
@@ -298,25 +311,31 @@ TEST_F(Recording, BadFlagsOfReplayAndMonitorAreNamed) {
 TEST_F(Recording, ReplayStopsOnSigintDuringALongSleep) {
   const auto dir = test_dir("recording_sigint");
   const fs::path file = dir / "late.mcap";
-  {
-    mcap::Writer w(file.string());
-    const auto c =
-        w.add_channel(w.add_schema("twr::RobotState", "omgidl", {}), "twr/0/state", "cdr");
-    const mcap::Bytes state = comm::serialize(twr::RobotState{});
-    w.write(c, 0, 0, 0, state);
-    w.write(c, 1, 1'000'000'000'000'000, 0, state);
-    w.close();
-  }
+  const mcap::Bytes state = comm::serialize(twr::RobotState{});
+  write_robot_states(file, {{0, 0, 0, state}, {1, 1'000'000'000'000'000, 0, state}});
+  // A reader of the topic: twr-replay waits for it, publishes the first message at once
+  // and then sleeps until the second is due; SIGINT goes once the first has arrived.
+  std::mutex mutex;
+  std::condition_variable arrived;
+  int received = 0;
+  comm::Participant watcher(std::stoi(test_domain()), "twr-test-watch", comm::Transport{});
+  comm::Reader<twr::RobotState> reader(watcher, "twr/0/state", comm::kStateProfile, {},
+                                       [&](const twr::RobotState&) {
+                                         {
+                                           std::lock_guard lock(mutex);
+                                           ++received;
+                                         }
+                                         arrived.notify_all();
+                                       });
   ProcessGroup g(dir / "proc");
-  g.start("replay", {TWR_REPLAY_BIN, file.string(), "--wait-readers", "0", "--domain",
+  g.start("replay", {TWR_REPLAY_BIN, file.string(), "--wait-readers", "30", "--domain",
                      test_domain()});
-  const auto until = std::chrono::steady_clock::now() + 30s;
-  while (g.log("replay").find("2 messages on 1 topics") == std::string::npos &&
-         std::chrono::steady_clock::now() < until && g.exit_code("replay") == -1) {
-    std::this_thread::sleep_for(50ms);
+  {
+    std::unique_lock lock(mutex);
+    ASSERT_TRUE(arrived.wait_for(lock, 30s, [&] { return received > 0; }))
+        << "the first message never arrived\n"
+        << g.report();
   }
-  ASSERT_NE(g.log("replay").find("2 messages on 1 topics"), std::string::npos) << g.report();
-  std::this_thread::sleep_for(500ms);  // into the sleep before the second message
   const auto signalled = std::chrono::steady_clock::now();
   g.signal("replay", SIGINT);
   ASSERT_TRUE(g.wait_for("replay", 3s)) << "still running 3 s after SIGINT\n" << g.report();
